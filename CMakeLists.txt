@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.25)
+project(granpack VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(GRANPACK_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(GRANPACK_NATIVE "Optimise for the build machine (-march=native)" ON)
+option(GRANPACK_TESTS "Build the tests" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+
+# Debian packages: see scripts/install-deps.sh.
+find_package(OpenMP REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CHOLMOD REQUIRED)
+include(FindMatplotlibPython)
+
+set(GRANPACK_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
+set(GRANPACK_OPT "")
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND GRANPACK_NATIVE AND NOT GRANPACK_SANITIZE)
+  set(GRANPACK_OPT -march=native)
+endif()
+if(GRANPACK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+file(GLOB_RECURSE GRANPACK_LIB_SOURCES CONFIGURE_DEPENDS
+  src/core/*.cpp src/contact/*.cpp src/neighbor/*.cpp src/dynamics/*.cpp
+  src/measure/*.cpp src/response/*.cpp src/protocol/*.cpp src/theory/*.cpp src/io/*.cpp)
+add_library(granpack_lib STATIC ${GRANPACK_LIB_SOURCES})
+target_include_directories(granpack_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_compile_options(granpack_lib PRIVATE ${GRANPACK_WARNINGS} ${GRANPACK_OPT})
+target_compile_definitions(granpack_lib PUBLIC
+  GRANPACK_VERSION="${PROJECT_VERSION}"
+  GRANPACK_PYTHON="${GRANPACK_PYTHON}"
+  GRANPACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(granpack_lib PUBLIC
+  OpenMP::OpenMP_CXX Eigen3::Eigen GSL::gsl fmt::fmt nlohmann_json::nlohmann_json
+  tomlplusplus::tomlplusplus CLI11::CLI11 CHOLMOD::CHOLMOD ${HDF5_C_LIBRARIES})
+target_include_directories(granpack_lib SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
+
+file(GLOB GRANPACK_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(granpack ${GRANPACK_CLI_SOURCES})
+target_compile_options(granpack PRIVATE ${GRANPACK_WARNINGS} ${GRANPACK_OPT})
+target_link_libraries(granpack PRIVATE granpack_lib)
+
+if(GRANPACK_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

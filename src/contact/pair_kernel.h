@@ -1,0 +1,116 @@
+// The contact law for one pair, written once (STYLE.md habit 1). It never
+// sees the neighbour list: the caller supplies the geometry, the motion of
+// the pair over the step, and the pair's tangential history, and gets back
+// the force, the torque arm and the stiffnesses. Conventions (docs/
+// conventions.md): n points from i to j; F_t is the tangential force on i;
+// j receives -F_t; both torques are R_own n x F_t.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "contact/contact_law.h"
+#include "core/types.h"
+
+namespace granpack {
+
+// Motion of the pair over one step of length dt (0 for a static evaluation).
+struct PairMotion {
+  Vec3 translation = Vec3::Zero();  // displacement of j's centre relative to i's: (u_j - u_i) dt + de d
+  Vec3 rotation = Vec3::Zero();     // (R_i w_i + R_j w_j) dt
+  double dt = 0.0;
+};
+
+struct PairForce {
+  Vec3 on_i = Vec3::Zero();        // total contact force on i; j receives -on_i
+  Vec3 n_cross_ft = Vec3::Zero();  // torque on i is R_i n_cross_ft, on j R_j n_cross_ft
+  double normal = 0.0;             // F_n including damping, >= 0
+  double normal_elastic = 0.0;     // elastic F_n (Eq. fn)
+  double normal_stiffness = 0.0;   // dF_n/dxi of the elastic law [N/m]
+  double tangential_stiffness = 0.0;  // dF_t/d(2s) = alpha k_t (R xi)^(1/2) / 2 [N/m]
+  bool sliding = false;            // the Coulomb cap was active
+};
+
+inline double reduced_radius(double Ri, double Rj) { return 2.0 * Ri * Rj / (Ri + Rj); }
+inline double half_overlap(double Ri, double Rj, double r) { return 0.5 * ((Ri + Rj) - r); }
+
+struct NormalForce {
+  double force;
+  double stiffness;  // dF/dxi
+};
+
+// Eq. fn: F_n = (2/3) k_n R^(1/2) xi^(3/2) = (2/3) k_n (R xi)^(1/2) xi, or the
+// power law F_n = c xi^b of Appendix C. sqrt_R_xi = (R xi)^(1/2).
+inline NormalForce normal_elastic(const ContactLaw& law, double xi, double sqrt_R_xi) {
+  if (law.normal.kind == NormalLaw::Kind::Hertz)
+    return {(2.0 / 3.0) * law.k_n * sqrt_R_xi * xi, law.k_n * sqrt_R_xi};
+  const double b = law.normal.exponent;
+  const double f = law.normal.coefficient * std::pow(xi, b);
+  return {f, b * f / xi};
+}
+
+// Carries the stored spring force into the plane normal to the current n,
+// keeping its magnitude (SPEC §1: rotate, do not just project).
+inline Vec3 rotate_into_tangent_plane(const Vec3& ft, const Vec3& n) {
+  const double along = ft.dot(n);
+  if (along == 0.0) return ft;
+  const Vec3 t = ft - along * n;
+  const double t2 = t.squaredNorm();
+  if (!(t2 > 0.0)) return Vec3::Zero();  // F_t parallel to n: no direction survives
+  return t * std::sqrt(ft.squaredNorm() / t2);
+}
+
+// Amontons–Coulomb: |F_t| <= limit. Returns true when the cap acted.
+inline bool coulomb_cap(Vec3& ft, double limit) {
+  const double f2 = ft.squaredNorm();
+  if (f2 <= limit * limit) return false;
+  ft *= limit / std::sqrt(f2);
+  return true;
+}
+
+// One contact, parts in the order of contact_law.h. n = d / r is the unit
+// branch vector, r = |d| < R_i + R_j. ft is the pair's history (updated).
+inline PairForce contact_force(const ContactLaw& law, double Ri, double Rj, const Vec3& n, double r,
+                               const PairMotion& motion, Vec3& ft) {
+  PairForce out;
+  // 1. geometry
+  const double xi = half_overlap(Ri, Rj, r);
+  const double sqrt_R_xi = std::sqrt(reduced_radius(Ri, Rj) * xi);
+  // 3. normal elastic
+  const NormalForce elastic = normal_elastic(law, xi, sqrt_R_xi);
+  out.normal_elastic = elastic.force;
+  out.normal_stiffness = elastic.stiffness;
+  double fn = elastic.force;
+  // 2. relative displacement of j's contact point with respect to i's
+  const Vec3 rel = motion.translation - motion.rotation.cross(n);
+  const double rel_n = rel.dot(n);
+  const Vec3 rel_t = rel - rel_n * n;
+  // 4. normal damping: dxi/dt = -(1/2) dr/dt; no attraction
+  if (motion.dt > 0.0 && (law.damping.beta_n > 0.0 || law.damping.brilliantov_A > 0.0)) {
+    const double xi_rate = -0.5 * rel_n / motion.dt;
+    const double beta = law.damping.beta_n + (2.0 / 3.0) * law.damping.brilliantov_A * law.k_n * sqrt_R_xi;
+    fn = std::max(0.0, fn + beta * xi_rate);
+  }
+  out.normal = fn;
+  out.on_i = -fn * n;
+  if (!law.has_tangential()) {
+    ft.setZero();
+    return out;
+  }
+  // 5. Mindlin spring, Eq. newft: dF_t = alpha k_t (R xi)^(1/2) ds, ds = rel_t / 2
+  const double k_s = law.alpha * law.k_t * sqrt_R_xi;
+  out.tangential_stiffness = 0.5 * k_s;
+  ft = rotate_into_tangent_plane(ft, n);
+  ft += (0.5 * k_s) * rel_t;
+  // 6. Coulomb cap on the stored spring
+  out.sliding = coulomb_cap(ft, law.friction * elastic.force);
+  // 7. tangential damping (acts now, not stored)
+  Vec3 ft_total = ft;
+  if (motion.dt > 0.0 && law.damping.beta_t > 0.0) ft_total += law.damping.beta_t * (0.5 * rel_t / motion.dt);
+  // 8. force and torque arm
+  out.on_i += ft_total;
+  out.n_cross_ft = n.cross(ft_total);
+  return out;
+}
+
+}  // namespace granpack

@@ -1,0 +1,28 @@
+// A seeded random gas (SPEC §4 step 1): N grains at uniformly random
+// positions in a cubic (square in 2D) cell whose side gives the requested
+// packing fraction. Overlaps are allowed; velocities start at zero.
+#pragma once
+
+#include "core/cell.h"
+#include "core/material.h"
+#include "core/particles.h"
+#include "core/random.h"
+#include "core/size_distribution.h"
+
+namespace granpack {
+
+struct GasSpec {
+  std::size_t n = 1000;
+  int dim = 3;
+  double packing_fraction = 0.3;
+  SizeDistribution radii;
+};
+
+struct Gas {
+  Cell cell;
+  Particles particles;
+};
+
+Gas random_gas(const GasSpec& spec, const Material& material, Random& rng);
+
+}  // namespace granpack

@@ -1,0 +1,56 @@
+#include "dynamics/integrator.h"
+
+namespace granpack {
+
+namespace {
+
+void half_kick(Particles& p, double dt, const GlobalDamping& damping) {
+  const double h = 0.5 * dt;
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.velocity[i] += h * (p.force[i] / p.mass[i] - damping.translational * p.velocity[i]);
+    p.omega[i] += h * (p.torque[i] / p.inertia[i] - damping.rotational * p.omega[i]);
+  }
+}
+
+// 2D mode: grains move in the plane and spin about its normal only.
+void enforce_plane(Particles& p) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.velocity[i].z() = 0.0;
+    p.omega[i].x() = 0.0;
+    p.omega[i].y() = 0.0;
+  }
+}
+
+}  // namespace
+
+ForceSummary prime_forces(System& system) { return system.compute_forces(StepIncrement{}); }
+
+ForceSummary velocity_verlet_step(System& system, double dt, const Mat3& strain_increment, const GlobalDamping& damping) {
+  Particles& p = system.particles();
+  const std::size_t n = p.size();
+  half_kick(p, dt, damping);
+  if (system.dim() == 2) enforce_plane(p);
+  const bool strained = !strain_increment.isZero(0.0);
+  const Mat3 map = Mat3::Identity() + strain_increment;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.position[i] += p.velocity[i] * dt;
+    if (strained) p.position[i] = map * p.position[i];
+  }
+  if (strained) system.cell().deform(strain_increment);
+
+  StepIncrement increment;
+  increment.dt = dt;
+  increment.strain = strain_increment;
+  increment.has_strain = strained;
+  const ForceSummary summary = system.compute_forces(increment);
+  half_kick(p, dt, damping);
+  if (system.dim() == 2) enforce_plane(p);
+  ++system.step;
+  system.time += dt;
+  return summary;
+}
+
+}  // namespace granpack

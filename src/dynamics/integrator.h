@@ -1,0 +1,29 @@
+// Velocity Verlet for translations and rotations (Sec. md, Eqs. RFDF,
+// RFDM), with the paper's global viscous damping on velocities relative to
+// the affine flow of the cell: -gamma m u and -gamma_r I w.
+//
+// One step of length dt with an affine strain increment de:
+//   u += dt/2 (F/m - gamma u);  w += dt/2 (T/I - gamma_r w)
+//   x  = (I + de)(x + u dt);    H  = (I + de) H
+//   forces at the new positions (the springs integrate u dt + de d)
+//   u += dt/2 (F/m - gamma u);  w += dt/2 (T/I - gamma_r w)
+// The damping uses the velocity at the start of each half kick, so the
+// state (x, u, w, F, T) at the end of a step is all a restart needs.
+#pragma once
+
+#include "dynamics/system.h"
+
+namespace granpack {
+
+struct GlobalDamping {
+  double translational = 0.0;  // gamma [1/s]
+  double rotational = 0.0;     // gamma_r [1/s]
+};
+
+// Forces for the current configuration without advancing springs; call once
+// before the first step of a fresh system.
+ForceSummary prime_forces(System& system);
+
+ForceSummary velocity_verlet_step(System& system, double dt, const Mat3& strain_increment, const GlobalDamping& damping);
+
+}  // namespace granpack

@@ -1,0 +1,99 @@
+// A System is the state of a simulation (cell, grains, contact history)
+// plus the description of how grains interact (contact law) and the
+// neighbour list that finds the contacts. It computes contact forces,
+// torques and the contact stress; integrators and protocols drive it.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "contact/contact_law.h"
+#include "core/cell.h"
+#include "core/particles.h"
+#include "neighbor/verlet_list.h"
+
+namespace granpack {
+
+// What happened to the cell and grains over the step whose forces are being
+// computed: the tangential springs integrate this motion.
+struct StepIncrement {
+  double dt = 0.0;                // 0: a static evaluation (no spring increment, no damping)
+  Mat3 strain = Mat3::Zero();     // affine strain increment de applied in this step
+  bool has_strain = false;
+};
+
+// Totals of one force evaluation (deterministic: fixed-order block sums).
+struct ForceSummary {
+  Mat3 stress = Mat3::Zero();   // Love–Weber contact stress, compressive positive [Pa] (2D: [N/m])
+  std::size_t contacts = 0;
+  double sum_contact_force = 0.0;     // sum over contacts of |f| [N]
+  double max_overlap_ratio = 0.0;     // max over contacts of xi / min(R_i, R_j)
+  double max_contact_frequency2 = 0.0;  // max over contacts of k (1/m_i + 1/m_j) [1/s^2]
+  double pressure(int dim) const { return stress.trace() / dim; }
+};
+
+class System {
+ public:
+  System(Cell cell, Particles particles, ContactLaw law, double skin);
+
+  Cell& cell() { return cell_; }
+  const Cell& cell() const { return cell_; }
+  Particles& particles() { return particles_; }
+  const Particles& particles() const { return particles_; }
+  const ContactLaw& law() const { return law_; }
+  // Changing the law keeps the history; callers reset it when the tangential part starts afresh.
+  void set_law(const ContactLaw& law);
+  int dim() const { return cell_.dim(); }
+  std::size_t size() const { return particles_.size(); }
+
+  const VerletList& neighbors() const { return list_; }
+  // Tangential spring force of each listed pair (force on the row grain i).
+  const std::vector<Vec3>& history() const { return history_; }
+  void clear_history();
+
+  // Rebuilds the list if any pair could have come into contact unseen.
+  // Returns true if it rebuilt.
+  bool update_neighbors();
+  // Wraps positions into the cell, optionally sorts grains spatially,
+  // rebuilds the list and carries the history across.
+  void rebuild_neighbors();
+  // Rebuilds the list from a stored reference (reading a state file),
+  // so that the pair order, and hence every later bit, matches the run that wrote it.
+  void restore_neighbors(const Mat3& reference_matrix, const std::vector<Vec3>& reference_reduced,
+                         std::uint64_t builds);
+  // Replaces the history by stored contacts (row grain index, partner index,
+  // F_t on the row grain); returns how many found no pair in the list.
+  struct StoredContact {
+    std::uint32_t i, j;
+    Vec3 ft;
+  };
+  std::size_t restore_history(const std::vector<StoredContact>& contacts);
+  std::vector<StoredContact> stored_history() const;
+
+  // Contact forces and torques into particles().force / torque.
+  ForceSummary compute_forces(const StepIncrement& increment);
+  const ForceSummary& last_forces() const { return summary_; }
+
+  std::uint64_t neighbor_builds() const { return builds_; }
+  // Integration clock, advanced by the integrators.
+  std::uint64_t step = 0;
+  double time = 0.0;  // [s]
+  void set_sort_interval(int every_n_builds) { sort_interval_ = every_n_builds; }
+
+  // Elastic energy in all contacts (static evaluation, history untouched).
+  double elastic_energy() const;
+  double kinetic_energy() const;
+
+ private:
+  Cell cell_;
+  Particles particles_;
+  ContactLaw law_;
+  VerletList list_;
+  std::vector<Vec3> history_;
+  std::vector<Vec3> pair_force_, pair_torque_;
+  ForceSummary summary_;
+  std::uint64_t builds_ = 0;
+  int sort_interval_ = 20;
+};
+
+}  // namespace granpack

@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+
+# granpack_test(<name> <label> [sources...]): one executable per file; the
+# label picks the suite: unit (fast, also run under the sanitizers),
+# physics (small simulations), interface (the granpack command).
+function(granpack_test name label)
+  add_executable(${name} ${name}.cpp ${ARGN})
+  target_link_libraries(${name} PRIVATE granpack_lib GTest::gtest GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${GRANPACK_WARNINGS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS ${label}
+    ENVIRONMENT "GRANPACK_BIN=$<TARGET_FILE:granpack>;GRANPACK_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+endfunction()
+
+granpack_test(test_cell unit)
+granpack_test(test_contact_law unit)
+granpack_test(test_neighbor unit)
+granpack_test(test_dynamics unit)

@@ -1,0 +1,130 @@
+// Integrator and force loop on small systems: a head-on Hertz collision
+// (energy and restitution), momentum conservation in a periodic packing,
+// and bitwise independence of the thread count.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include "dynamics/integrator.h"
+#include "dynamics/time_step.h"
+#include "test_support.h"
+
+using namespace granpack;
+using granpack::testing::gas_system;
+using granpack::testing::shake;
+
+namespace {
+
+constexpr double kDefaultStepFactor = 0.1;  // the `a` of Appendix D that granpack uses by default
+
+System two_spheres(double speed) {
+  Particles p;
+  p.resize(2);
+  p.id = {1, 2};
+  p.radius = {0.105e-3, 0.095e-3};
+  const Material glass;
+  p.assign_mass(glass);
+  const double gap = 1e-6;
+  p.position[0] = Vec3(1e-3, 1e-3, 1e-3);
+  p.position[1] = p.position[0] + Vec3(p.radius[0] + p.radius[1] + gap, 0, 0);
+  // Centre-of-mass frame, approaching along x.
+  p.velocity[0] = Vec3(speed * p.mass[1] / (p.mass[0] + p.mass[1]), 0, 0);
+  p.velocity[1] = Vec3(-speed * p.mass[0] / (p.mass[0] + p.mass[1]), 0, 0);
+  return System(Cell::cube(3, 2e-3), std::move(p), ContactLaw::from_material(glass), 1e-5);
+}
+
+}  // namespace
+
+TEST(Collision, HeadOnHertzConservesEnergyAndRestitutionIsOne) {
+  for (double speed : {0.01, 0.1, 1.0}) {
+    System s = two_spheres(speed);
+    const double dt = paper_time_step(kDefaultStepFactor, s.particles().min_radius(), Material{});
+    prime_forces(s);
+    const double e0 = s.kinetic_energy() + s.elastic_energy();
+    double worst = 0.0;
+    bool touched = false;
+    for (int k = 0; k < 2000000; ++k) {
+      const ForceSummary f = velocity_verlet_step(s, dt, Mat3::Zero(), GlobalDamping{});
+      if (f.contacts > 0) {
+        touched = true;
+        worst = std::max(worst, std::abs(s.kinetic_energy() + s.elastic_energy() - e0) / e0);
+      } else if (touched) {
+        break;
+      }
+    }
+    ASSERT_TRUE(touched);
+    const auto& v = s.particles().velocity;
+    const double e_final = s.kinetic_energy();
+    // Velocity Verlet is symplectic: the energy error during contact is
+    // O((omega dt)^2) with omega dt < 0.05 here, and returns after contact.
+    EXPECT_LT(worst, 1e-3) << "speed " << speed;
+    EXPECT_NEAR(e_final, e0, 1e-6 * e0) << "speed " << speed;
+    const double restitution = (v[1].x() - v[0].x()) / speed;
+    EXPECT_NEAR(restitution, 1.0, 1e-6) << "speed " << speed;
+  }
+}
+
+TEST(Periodic, MomentumIsConservedWithoutGlobalDamping) {
+  for (int dim : {2, 3}) {
+    ContactLaw law = ContactLaw::from_material(Material{});
+    System s = gas_system(400, dim, dim == 3 ? 0.58 : 0.80, 3, law);
+    shake(s, 0.05, 9);
+    const double dt = paper_time_step(0.05, s.particles().min_radius(), Material{});
+    prime_forces(s);
+    auto momentum = [&] {
+      Vec3 P = Vec3::Zero();
+      for (std::size_t i = 0; i < s.size(); ++i) P += s.particles().mass[i] * s.particles().velocity[i];
+      return P;
+    };
+    // Pair forces enter i and j with opposite signs, so each step's total
+    // impulse is zero up to the rounding of the sums: |dP| stays below a few
+    // ulps (2^-52 = 2.2e-16) of the impulses exchanged, summed over steps.
+    double impulses = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) impulses += s.particles().mass[i] * s.particles().velocity[i].norm();
+    const Vec3 P0 = momentum();
+    std::size_t contacts = 0;
+    for (int k = 0; k < 300; ++k) {
+      contacts = velocity_verlet_step(s, dt, Mat3::Zero(), GlobalDamping{}).contacts;
+      for (const Vec3& f : s.particles().force) impulses += f.norm() * dt;
+    }
+    ASSERT_GT(contacts, 0u);
+    EXPECT_LT((momentum() - P0).norm(), 1e-15 * impulses) << "dim " << dim;
+    if (dim == 2) {
+      for (std::size_t i = 0; i < s.size(); ++i) EXPECT_EQ(s.particles().position[i].z(), 0.0);
+    }
+  }
+}
+
+TEST(Periodic, ThreadCountDoesNotChangeABit) {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    ContactLaw law = ContactLaw::from_material(Material{});
+    System s = gas_system(1500, 3, 0.6, 21, law);
+    shake(s, 0.02, 4);
+    const double dt = paper_time_step(0.05, s.particles().min_radius(), Material{});
+    Mat3 de = Mat3::Zero();
+    de(0, 1) = de(1, 0) = 1e-7;
+    GlobalDamping damping{1e4, 1e4};
+    prime_forces(s);
+    ForceSummary f;
+    for (int k = 0; k < 200; ++k) f = velocity_verlet_step(s, dt, de, damping);
+    return std::make_pair(s.particles().position, f.stress);
+  };
+  const auto one = run(1);
+  const auto two = run(2);
+  omp_set_num_threads(omp_get_num_procs());
+  ASSERT_EQ(one.first.size(), two.first.size());
+  for (std::size_t i = 0; i < one.first.size(); ++i)
+    for (int c = 0; c < 3; ++c) ASSERT_EQ(one.first[i][c], two.first[i][c]) << "grain " << i;
+  EXPECT_EQ(one.second, two.second);
+}
+
+TEST(TimeStep, FlagsAStepTooLargeForTheStiffestContact) {
+  ForceSummary f;
+  f.max_contact_frequency2 = 1e14;  // omega = 1e7 /s
+  EXPECT_TRUE(check_time_step(1e-8, f).ok);
+  const TimeStepCheck bad = check_time_step(1e-7, f);
+  EXPECT_FALSE(bad.ok);
+  EXPECT_NEAR(bad.safe_dt, 3e-8, 1e-20);
+  EXPECT_NE(bad.message.find("use dt <="), std::string::npos);
+}

@@ -1,0 +1,50 @@
+// Small builders shared by the tests.
+#pragma once
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "core/random_gas.h"
+#include "dynamics/system.h"
+
+namespace granpack::testing {
+
+// A random gas of n glass grains (bidisperse, SPEC defaults) at packing fraction phi.
+inline System gas_system(std::size_t n, int dim, double phi, std::uint64_t seed, const ContactLaw& law,
+                         double skin_fraction = 0.1) {
+  GasSpec spec;
+  spec.n = n;
+  spec.dim = dim;
+  spec.packing_fraction = phi;
+  Random rng(seed);
+  Gas gas = random_gas(spec, Material{}, rng);
+  const double skin = skin_fraction * gas.particles.min_radius();
+  return System(gas.cell, std::move(gas.particles), law, skin);
+}
+
+// Random velocities and spins of the given scale with zero total momentum.
+inline void shake(System& s, double speed, std::uint64_t seed) {
+  Random rng(seed);
+  auto& p = s.particles();
+  Vec3 total = Vec3::Zero();
+  double mass = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.velocity[i] = speed * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), s.dim() == 3 ? rng.uniform(-1, 1) : 0.0);
+    p.omega[i] = (speed / p.radius[i]) * Vec3(s.dim() == 3 ? rng.uniform(-1, 1) : 0.0, s.dim() == 3 ? rng.uniform(-1, 1) : 0.0, rng.uniform(-1, 1));
+    total += p.mass[i] * p.velocity[i];
+    mass += p.mass[i];
+  }
+  for (auto& v : p.velocity) v -= total / mass;
+}
+
+// A fresh scratch directory for one test.
+inline std::filesystem::path scratch_dir(const std::string& name) {
+  const char* base = std::getenv("GRANPACK_TEST_TMP");
+  std::filesystem::path dir = std::filesystem::path(base ? base : "/tmp/granpack-tests") / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace granpack::testing
