@@ -1,0 +1,69 @@
+// Self-consistent effective medium approximation (sc-EMA) over the
+// distribution of contacts per grain (paper Sec. "sc-ema", Eqs. Kema, mema,
+// Fema, km_i, inclusion; SPEC §6).
+//
+// The packing is a composite of spherical inclusions; class i (fraction
+// c_i, Z_i contacts per grain) has the EMT moduli at its own static
+// compressive strain e_i = -eps_i > 0 (Eq. km_i, CORRECTED):
+//   K_i  = phi k_n / (12 pi) Z_i e_i^(1/2)
+//   mu_i = phi (k_n + 3/2 alpha k_t) / (20 pi) Z_i e_i^(1/2)
+// The paper prints e_i^(3/2), a misprint: a modulus is dp/deps ~ e^(1/2)
+// (compare Eq. K_gap); the same holds for its prefactors "16.2, 9.7, 15.8,
+// 9.5 GPa", which multiply (-eps*)^(1/2).
+// The effective K*, mu* solve (Eqs. Kema, mema, Fema)
+//   sum_i c_i (K* - K_i) / (K_i + 4 mu*/3) = 0,
+//   sum_i c_i (mu* - mu_i) / (mu_i + F*) = 0,  F* = mu* (9K* + 8mu*) / (6(K* + 2mu*)),
+// and the inclusion strains follow the macroscopic strain e* (Eq. inclusion)
+//   de_i / de* = (K* + 4mu*/3) / (K_i + 4mu*/3),
+// integrated along the loading path from zero strain; the pressure follows
+// as p = int 3 K* de* (hydrostatic loading, volumetric strain 3 eps*).
+//
+// Numerics: Kema is solved for K* at fixed mu* and mema for mu* with Kema
+// nested inside, both by GSL's Brent method (each root is bracketed by the
+// smallest and largest phase modulus). The path is integrated with GSL's
+// rk8pd in tau = ln e* for the states ln e_i and ln p, from e* = 1e-40 x the
+// target with the affine start e_i = e*; the start is forgotten like a power
+// of e_start / e*, far below the tolerance (the equations are invariant under
+// rescaling of all strains, so the path is self-similar: K*, mu* ~ e*^(1/2)).
+#pragma once
+
+#include <vector>
+
+#include "core/material.h"
+#include "theory/contact_numbers.h"
+#include "theory/emt.h"
+
+namespace granpack::theory {
+
+struct EffectiveMedium {
+  double bulk = 0.0;   // K*
+  double shear = 0.0;  // mu*
+};
+
+// Solves Eqs. Kema, mema, Fema for phase fractions c_i (summing to 1) and
+// phase moduli K_i, mu_i > 0 (any consistent unit).
+EffectiveMedium scema_solve(const std::vector<double>& fractions, const std::vector<double>& bulk,
+                            const std::vector<double>& shear);
+
+struct ScemaResult {
+  double strain = 0.0;    // e* = -eps* > 0
+  double pressure = 0.0;  // p = int_0^e* 3 K* de* [Pa]
+  double bulk = 0.0;      // K* [Pa]
+  double shear = 0.0;     // mu* [Pa]
+  std::vector<double> inclusion_strain;  // e_i, in the order of the (normalised) distribution
+  ContactNumberDistribution distribution;  // the normalised input
+  double mean_Z = 0.0;                     // sum c_i Z_i
+  EmtModuli emt_same_strain;               // EMT at Z = mean_Z and the same e*
+  EmtModuli emt_same_pressure;             // EMT at Z = mean_Z and the same p
+  int ode_steps = 0;
+};
+
+// sc-EMA at the macroscopic static strain e* = -eps* > 0.
+ScemaResult scema_at_strain(const Material& material, const ContactNumberDistribution& distribution, double phi,
+                            double alpha, double strain);
+// sc-EMA at confining pressure p > 0 [Pa]: e* is found so that the path's
+// p matches to relative 1e-12.
+ScemaResult scema_at_pressure(const Material& material, const ContactNumberDistribution& distribution,
+                              double phi, double alpha, double pressure);
+
+}  // namespace granpack::theory
