@@ -30,7 +30,9 @@ include(FindMatplotlibPython)
 set(GRANPACK_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
 set(GRANPACK_OPT "")
 if(CMAKE_BUILD_TYPE STREQUAL "Release" AND GRANPACK_NATIVE AND NOT GRANPACK_SANITIZE)
-  set(GRANPACK_OPT -march=native)
+  # GCC 12 flags Eigen's AVX-512 intrinsics as maybe-uninitialized (a known
+  # false positive in avx512fintrin.h); the warning stays on elsewhere.
+  set(GRANPACK_OPT -march=native -Wno-maybe-uninitialized)
 endif()
 if(GRANPACK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

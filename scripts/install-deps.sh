@@ -4,6 +4,9 @@
 # missing. As root it runs apt-get; otherwise it prints the exact command.
 set -euo pipefail
 
+# CMake find_package names they provide: GTest, benchmark, OpenMP (g++),
+# Eigen3, CHOLMOD (libsuitesparse-dev), GSL, CLI11, tomlplusplus,
+# nlohmann_json, fmt, HDF5; Python: matplotlib, numpy, h5py.
 packages=(
   cmake g++ make pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev

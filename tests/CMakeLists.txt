@@ -17,3 +17,17 @@ granpack_test(test_cell unit)
 granpack_test(test_contact_law unit)
 granpack_test(test_neighbor unit)
 granpack_test(test_dynamics unit)
+granpack_test(test_lammps_peer physics)
+
+find_program(GRANPACK_LAMMPS_EXECUTABLE NAMES lmp lmp_serial)
+if(GRANPACK_LAMMPS_EXECUTABLE)
+  target_compile_definitions(test_lammps_peer PRIVATE GRANPACK_LAMMPS="${GRANPACK_LAMMPS_EXECUTABLE}")
+else()
+  message(STATUS "LAMMPS not found: the peer comparison tests will be skipped")
+endif()
+
+# Theory tests (pure functions, src/theory) register themselves here.
+option(GRANPACK_THEORY_TESTS "Build the theory tests" ON)
+if(GRANPACK_THEORY_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/theory/CMakeLists.txt)
+  add_subdirectory(theory)
+endif()

@@ -1,1 +1,38 @@
-int main() { return 0; }
+// granpack: one program, one subcommand per job (DESIGN.md "Command line").
+// Exit codes: 0 success, 2 bad usage or input, 1 physics failure.
+#include <fmt/core.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "cli/commands.h"
+#include "core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"granpack: jammed packings of Hertz-Mindlin spheres, their elastic moduli and the theories of "
+               "Makse, Gland, Johnson & Schwartz, PRE 70, 061302 (2004)",
+               "granpack"};
+  app.set_version_flag("--version", std::string("granpack ") + GRANPACK_VERSION);
+  app.require_subcommand(1);
+  granpack::cli::add_forces_command(app);
+  granpack::cli::add_convert_command(app);
+  granpack::cli::add_bench_command(app);
+  granpack::cli::add_theory_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  } catch (const granpack::InputError& e) {
+    fmt::print(stderr, "granpack: error: {}\n", e.what());
+    return 2;
+  } catch (const granpack::PhysicsError& e) {
+    fmt::print(stderr, "granpack: physics failure: {}\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "granpack: internal error: {}\n", e.what());
+    return 3;
+  }
+  return 0;
+}

@@ -1,6 +1,9 @@
 // A seeded random gas (SPEC §4 step 1): N grains at uniformly random
 // positions in a cubic (square in 2D) cell whose side gives the requested
-// packing fraction. Overlaps are allowed; velocities start at zero.
+// packing fraction. Velocities start at zero. Overlaps are allowed unless
+// non_overlapping is set: then grains are placed by random sequential
+// addition (a rejected position is drawn again), which works up to
+// phi of about 0.3 in 3D (RSA jams near 0.38) and 0.5 in 2D.
 #pragma once
 
 #include "core/cell.h"
@@ -16,6 +19,7 @@ struct GasSpec {
   int dim = 3;
   double packing_fraction = 0.3;
   SizeDistribution radii;
+  bool non_overlapping = false;
 };
 
 struct Gas {

@@ -1,0 +1,74 @@
+// granpack forces: static contact forces, stress and coordination of a
+// given configuration (packing.h5 or LAMMPS dump). Writes summary.json,
+// grains.csv (force and torque per grain) and contacts.csv (per contact).
+#include <fmt/format.h>
+
+#include "cli/commands.h"
+#include "cli/measures_json.h"
+#include "cli/model_options.h"
+#include "cli/run_output.h"
+#include "dynamics/integrator.h"
+#include "io/atomic_write.h"
+#include "io/packing_input.h"
+
+namespace granpack::cli {
+
+namespace {
+
+struct ForcesOptions {
+  std::string in, out;
+  int dim = 3;
+  ModelOptions model;
+};
+
+std::string grains_csv(const Particles& p) {
+  std::string out = "id,radius_m,fx_N,fy_N,fz_N,tx_Nm,ty_Nm,tz_Nm\n";
+  for (std::size_t i = 0; i < p.size(); ++i)
+    out += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", p.id[i], p.radius[i], p.force[i].x(),
+                       p.force[i].y(), p.force[i].z(), p.torque[i].x(), p.torque[i].y(), p.torque[i].z());
+  return out;
+}
+
+std::string contacts_csv(const Particles& p, const std::vector<ContactRecord>& contacts) {
+  std::string out = "id_i,id_j,overlap_m,fn_N,ftx_N,fty_N,ftz_N,dx_m,dy_m,dz_m,sliding\n";
+  for (const auto& c : contacts)
+    out += fmt::format("{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", p.id[c.i], p.id[c.j],
+                       c.overlap, c.normal_force, c.tangential_force.x(), c.tangential_force.y(), c.tangential_force.z(),
+                       c.branch.x(), c.branch.y(), c.branch.z(), c.sliding ? 1 : 0);
+  return out;
+}
+
+void run_forces(const ForcesOptions& o) {
+  const Model model = build_model(o.model);
+  model.config.finish();
+  io::LoadedState state = io::load_packing(o.in, {model.material, model.law, model.dynamics.skin_fraction, o.dim});
+  System& system = state.system;
+  prime_forces(system);  // static forces of this configuration with its stored history
+  const auto contacts = contact_records(system);
+  const PackingMeasures m = measure_packing(system, contacts);
+
+  RunOutput out(o.out, "forces");
+  io::write_text_atomically(out.file("grains.csv"), grains_csv(system.particles()));
+  io::write_text_atomically(out.file("contacts.csv"), contacts_csv(system.particles(), contacts));
+  nlohmann::json summary = measures_json(system, m);
+  summary["input"] = o.in;
+  out.write_summary(summary);
+  fmt::print("forces: {} grains, {} contacts, p = {:.6g} {}, Z = {:.4f} (non-rattler {:.4f}), phi = {:.4f} -> {}\n",
+             system.size(), contacts.size(), m.pressure, system.dim() == 2 ? "N/m" : "Pa", m.coordination.Z,
+             m.coordination.Z_nonrattler, m.packing_fraction, o.out);
+}
+
+}  // namespace
+
+void add_forces_command(CLI::App& app) {
+  auto options = std::make_shared<ForcesOptions>();
+  auto* cmd = app.add_subcommand("forces", "Static contact forces, stress and Z of a configuration (packing.h5 or LAMMPS dump)");
+  cmd->add_option("--in", options->in, "packing.h5 or LAMMPS text dump")->required();
+  cmd->add_option("--out", options->out, "output directory (summary.json, grains.csv, contacts.csv)")->required();
+  cmd->add_option("--dim", options->dim, "2 or 3: dimension of a LAMMPS dump (a state file knows its own)")
+      ->check(CLI::IsMember({2, 3}));
+  options->model.add_to(*cmd);
+  cmd->callback([options] { run_forces(*options); });
+}
+
+}  // namespace granpack::cli

@@ -1,0 +1,16 @@
+// The granpack subcommands (DESIGN.md "Command line"). Each add_*_command
+// registers one subcommand on the application and sets its callback; the
+// callback throws InputError (exit 2) or PhysicsError (exit 1) and main()
+// maps them onto exit codes. Each lives in its own cmd_*.cpp.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace granpack::cli {
+
+void add_forces_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+void add_theory_command(CLI::App& app);
+
+}  // namespace granpack::cli

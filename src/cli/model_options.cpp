@@ -1,0 +1,37 @@
+#include "cli/model_options.h"
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace granpack::cli {
+
+void ModelOptions::add_to(CLI::App& cmd) {
+  cmd.add_option("--config", config_path, "TOML file with [material], [contact], [grains], [dynamics] (see README)");
+  cmd.add_option("--alpha", alpha, "tangential stiffness scale alpha in [0, 1] (Eq. newft)");
+  cmd.add_option("--friction-coefficient", friction, "Coulomb coefficient mu_f >= 0");
+  cmd.add_option("--tangential", tangential, "tangential forces: on (Mindlin) or off (frictionless)")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd.add_option("--time-step-factor", time_step_factor, "a in dt = a R_min (rho/mu)^(1/2), in (0, 1)");
+}
+
+Model build_model(const ModelOptions& options) {
+  Model m;
+  if (!options.config_path.empty()) m.config = io::ConfigReader::from_file(options.config_path);
+  m.material = io::read_material(m.config);
+  m.law = io::read_contact_law(m.config, m.material);
+  m.radii = io::read_size_distribution(m.config);
+  m.dynamics = io::read_dynamics(m.config);
+  if (options.alpha) m.law.alpha = *options.alpha;
+  if (options.friction) m.law.friction = *options.friction;
+  if (options.tangential) m.law.tangential = *options.tangential == "on" ? TangentialLaw::Mindlin : TangentialLaw::None;
+  if (options.time_step_factor) {
+    if (!(*options.time_step_factor > 0.0 && *options.time_step_factor < 1.0))
+      throw InputError(fmt::format("--time-step-factor = {}: must lie in (0, 1)", *options.time_step_factor));
+    m.dynamics.time_step_factor = *options.time_step_factor;
+  }
+  m.law.validate();
+  return m;
+}
+
+}  // namespace granpack::cli

@@ -1,0 +1,35 @@
+// Options shared by the commands that build a model: --config FILE (TOML,
+// io/model_config.h) and command-line overrides of its most used keys.
+// Command-line values win over the file; defaults are SPEC §1's.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+#include "contact/contact_law.h"
+#include "io/config.h"
+#include "io/model_config.h"
+
+namespace granpack::cli {
+
+struct ModelOptions {
+  std::string config_path;
+  std::optional<double> alpha, friction;
+  std::optional<std::string> tangential;  // "on" | "off"
+  std::optional<double> time_step_factor;
+
+  void add_to(CLI::App& cmd);
+};
+
+struct Model {
+  io::ConfigReader config;  // finish() is left to the command, which reads its own keys too
+  Material material;
+  ContactLaw law;
+  SizeDistribution radii;
+  io::DynamicsSettings dynamics;
+};
+
+Model build_model(const ModelOptions& options);
+
+}  // namespace granpack::cli

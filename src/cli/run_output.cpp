@@ -1,0 +1,47 @@
+#include "cli/run_output.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "core/error.h"
+#include "io/atomic_write.h"
+
+namespace granpack::cli {
+
+RunOutput::RunOutput(std::filesystem::path dir, std::string command)
+    : dir_(std::move(dir)), command_(std::move(command)), terminal_(::isatty(STDERR_FILENO) == 1) {}
+
+std::filesystem::path RunOutput::file(const std::string& name) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec) throw InputError(fmt::format("--out {}: cannot create directory ({})", dir_.string(), ec.message()));
+  return dir_ / name;
+}
+
+void RunOutput::log(nlohmann::json record) {
+  if (!log_.is_open()) {
+    log_.open(file("log.jsonl"), std::ios::app);
+    if (!log_) throw InputError(fmt::format("{}: cannot write log.jsonl", dir_.string()));
+  }
+  record["command"] = command_;
+  log_ << record.dump() << '\n';
+  log_.flush();
+}
+
+void RunOutput::progress(const std::string& line) const {
+  if (terminal_) std::fprintf(stderr, "\r\033[K%s", line.c_str());
+}
+
+void RunOutput::end_progress() const {
+  if (terminal_) std::fprintf(stderr, "\n");
+}
+
+void RunOutput::write_summary(nlohmann::json summary) {
+  summary["command"] = command_;
+  summary["program_version"] = GRANPACK_VERSION;
+  io::write_text_atomically(file("summary.json"), summary.dump(2) + "\n");
+}
+
+}  // namespace granpack::cli

@@ -1,0 +1,36 @@
+// What every command writes into its --out directory (DESIGN.md "Command
+// line"): summary.json (named fields, SI units), log.jsonl (one JSON object
+// per line as the run goes), and, on a terminal, a progress line. The
+// directory is created only when the first file is written, after all
+// input has been checked, so bad input leaves nothing behind.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace granpack::cli {
+
+class RunOutput {
+ public:
+  RunOutput(std::filesystem::path dir, std::string command);
+  const std::filesystem::path& dir() const { return dir_; }
+  std::filesystem::path file(const std::string& name);  // creates dir_ on first use
+
+  void log(nlohmann::json record);  // appends a line to log.jsonl (with "command")
+  // A one-line status on stderr when it is a terminal (rewritten in place).
+  void progress(const std::string& line) const;
+  void end_progress() const;
+  // summary.json, written atomically; adds "command" and "program_version".
+  void write_summary(nlohmann::json summary);
+
+ private:
+  std::filesystem::path dir_;
+  std::string command_;
+  std::ofstream log_;
+  bool terminal_;
+};
+
+}  // namespace granpack::cli

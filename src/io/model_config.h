@@ -1,0 +1,32 @@
+// The model a run simulates, read from a configuration (TOML keys below; SI
+// units) with SPEC §1 defaults. The command line overrides what it names.
+//   [material]  shear_modulus [Pa], poisson, density [kg/m^3]
+//   [contact]   normal = "hertz"|"power", normal_coefficient [N/m^b], normal_exponent,
+//               tangential = "mindlin"|"none", alpha, friction,
+//               beta_n, beta_t [N s/m], brilliantov_A [s]
+//   [grains]    distribution = "bidisperse"|"monodisperse"|"uniform"|"lognormal",
+//               r1, r2 [m], fraction_r1, lognormal_sigma
+//   [dynamics]  time_step_factor (a of Appendix D), skin_fraction (of R_min),
+//               damping [1/s], rotational_damping [1/s]
+#pragma once
+
+#include "contact/contact_law.h"
+#include "core/material.h"
+#include "core/size_distribution.h"
+#include "io/config.h"
+
+namespace granpack::io {
+
+struct DynamicsSettings {
+  double time_step_factor = 0.1;
+  double skin_fraction = 0.1;
+  double damping = 0.0;             // gamma; 0: the protocol chooses
+  double rotational_damping = 0.0;  // gamma_r
+};
+
+Material read_material(ConfigReader& config);
+ContactLaw read_contact_law(ConfigReader& config, const Material& material);
+SizeDistribution read_size_distribution(ConfigReader& config);
+DynamicsSettings read_dynamics(ConfigReader& config);
+
+}  // namespace granpack::io

@@ -1,0 +1,24 @@
+#include "io/packing_input.h"
+
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "io/lammps_dump.h"
+
+namespace granpack::io {
+
+LoadedState load_packing(const std::filesystem::path& path, const PackingModel& model) {
+  if (!std::filesystem::exists(path)) throw InputError(fmt::format("--in {}: no such file", path.string()));
+  if (is_hdf5_file(path)) return read_state_file(path);
+  DumpFrame frame = read_lammps_dump(path, model.dump_dim);
+  frame.particles.assign_mass(model.material);
+  const double skin = model.skin_fraction * frame.particles.min_radius();
+  RunRecord record;
+  record.material = model.material;
+  record.protocol = nlohmann::json{{"source", "LAMMPS dump"}, {"file", path.string()}, {"timestep", frame.timestep}}.dump();
+  return LoadedState{System(frame.cell, std::move(frame.particles), model.law, skin), record};
+}
+
+}  // namespace granpack::io

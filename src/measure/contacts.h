@@ -1,0 +1,28 @@
+// The contacts of a configuration as a plain list, evaluated statically from
+// the System's current state (SPEC §9: diagnostics never change history:
+// the tangential forces are read from a copy). Everything the measurements,
+// the force-chain analysis and the linear response need about one contact.
+#pragma once
+
+#include <vector>
+
+#include "dynamics/system.h"
+
+namespace granpack {
+
+struct ContactRecord {
+  std::uint32_t i, j;     // grain indices, i < j
+  Vec3 branch;            // d = x_j - x_i (minimum image) [m]
+  Vec3 normal;            // n = d / |d|
+  double overlap;         // half overlap xi [m]
+  double normal_force;    // F_n >= 0 [N] (elastic)
+  Vec3 tangential_force;  // F_t on grain i [N]
+  Vec3 force_on_j;        // f_j = F_n n - F_t [N]
+  double normal_stiffness;      // dF_n/dxi [N/m]
+  double tangential_stiffness;  // alpha k_t (R xi)^(1/2) / 2 [N/m]
+  bool sliding;
+};
+
+std::vector<ContactRecord> contact_records(const System& system);
+
+}  // namespace granpack

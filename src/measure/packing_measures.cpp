@@ -1,0 +1,37 @@
+#include "measure/packing_measures.h"
+
+#include <algorithm>
+
+#include "measure/packing_fraction.h"
+
+namespace granpack {
+
+PackingMeasures measure_packing(const System& system, const std::vector<ContactRecord>& contacts) {
+  PackingMeasures m;
+  const auto& R = system.particles().radius;
+  double sum_force = 0.0;
+  for (const auto& c : contacts) {
+    m.stress += symmetric_outer(c.branch, c.force_on_j);
+    sum_force += c.force_on_j.norm();
+    m.max_overlap_ratio = std::max(m.max_overlap_ratio, c.overlap / std::min(R[c.i], R[c.j]));
+    if (c.sliding) ++m.sliding_contacts;
+  }
+  m.stress /= system.cell().volume();
+  m.pressure = m.stress.trace() / system.dim();
+  m.packing_fraction = packing_fraction(system);
+  m.coordination = coordination(system.size(), system.dim(), system.law().has_tangential(), contacts);
+  if (contacts.empty()) return m;
+  m.mean_contact_force = sum_force / static_cast<double>(contacts.size());
+  const auto& f = system.particles().force;
+  double unbalanced = 0.0;
+  std::size_t counted = 0;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    if (!m.coordination.is_rattler[i]) {
+      unbalanced += f[i].norm();
+      ++counted;
+    }
+  if (counted > 0) m.unbalanced_force_ratio = unbalanced / static_cast<double>(counted) / m.mean_contact_force;
+  return m;
+}
+
+}  // namespace granpack
