@@ -12,6 +12,8 @@ namespace granpack::theory {
 namespace {
 
 using Matrix36 = Eigen::Matrix<double, 3, 6>;
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Matrix6a = Eigen::Matrix<double, 6, 6>;  // local work matrices (aligned)
 
 Mat3 cross_matrix(const Vec3& c) {
   Mat3 m;
@@ -26,12 +28,21 @@ Mat3 contact_stiffness(const GrainContact& q, double alpha) {
   return q.k_normal * nn + alpha * q.k_tangential * (Mat3::Identity() - nn);
 }
 
-// J y = X + omega x c for y = (X, omega).
-Matrix36 grain_jacobian(const GrainContact& q) {
+// J y = X + omega x c for y = (X, L omega): the rotation is carried as the
+// displacement L omega at the grain's mean lever L, so that both blocks of
+// A have the same units and scale (an unscaled A has eigenvalues K and K R^2,
+// 1e8 apart for R = 0.1 mm, and loses eight digits in the solve).
+Matrix36 grain_jacobian(const GrainContact& q, double scale) {
   Matrix36 j;
   j.leftCols<3>() = Mat3::Identity();
-  j.rightCols<3>() = -cross_matrix(q.lever * q.branch.normalized());
+  j.rightCols<3>() = -cross_matrix((q.lever / scale) * q.branch.normalized());
   return j;
+}
+
+double mean_lever(const GrainContacts& contacts) {
+  double sum = 0.0;
+  for (const auto& q : contacts) sum += q.lever;
+  return sum > 0.0 ? sum / static_cast<double>(contacts.size()) : 1.0;
 }
 
 // u = eps d for the Voigt strain v = (e11, e22, e33, 2e23, 2e13, 2e12).
@@ -56,8 +67,8 @@ void require_contacts(const GrainContacts& contacts) {
 }
 
 // Moore-Penrose inverse of the symmetric positive semidefinite A.
-Matrix6 pseudo_inverse(const Matrix6& a, bool& singular) {
-  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(a);
+Matrix6a pseudo_inverse(const Matrix6a& a, bool& singular) {
+  const Eigen::SelfAdjointEigenSolver<Matrix6a> eig(a);
   const Vector6 lambda = eig.eigenvalues();
   const double tol = 1e-12 * std::max(lambda.cwiseAbs().maxCoeff(), 0.0);
   Vector6 inv = Vector6::Zero();
@@ -100,12 +111,13 @@ GrainRelaxation relax_grain(const GrainContacts& contacts, const Mat3& strain, d
   require_non_negative("alpha", alpha, "tangential stiffness scale");
   if (!strain.allFinite() || (strain - strain.transpose()).norm() > 1e-12 * strain.norm())
     throw InputError("strain: must be a finite symmetric 3x3 tensor");
-  Matrix6 a = Matrix6::Zero();
+  Matrix6a a = Matrix6a::Zero();
   Vector6 b = Vector6::Zero();
   GrainRelaxation out;
+  const double scale = mean_lever(contacts);
   for (const auto& q : contacts) {
     const Mat3 s = contact_stiffness(q, alpha);
-    const Matrix36 j = grain_jacobian(q);
+    const Matrix36 j = grain_jacobian(q, scale);
     const Vec3 u = strain * q.branch;  // affine displacement of neighbour q (Eq. affine)
     a += j.transpose() * s * j;
     b += j.transpose() * (s * u);  // (F_u, N_u) of Eqs. D1 and the torque
@@ -113,7 +125,7 @@ GrainRelaxation relax_grain(const GrainContacts& contacts, const Mat3& strain, d
   }
   const Vector6 y = pseudo_inverse(a, out.singular) * b;
   out.X = y.head<3>();
-  out.omega = y.tail<3>();
+  out.omega = y.tail<3>() / scale;
   out.work = out.work_affine - 0.5 * b.dot(y);  // Eq. D7
   return out;
 }
@@ -134,17 +146,18 @@ SingleParticleModuli single_particle_moduli(const std::vector<GrainContacts>& gr
   out.grains = grains.size();
   for (const auto& contacts : grains) {
     require_contacts(contacts);
-    Matrix6 a = Matrix6::Zero(), b = Matrix6::Zero(), g = Matrix6::Zero();
+    Matrix6a a = Matrix6a::Zero(), b = Matrix6a::Zero(), g = Matrix6a::Zero();
+    const double scale = mean_lever(contacts);
     for (const auto& q : contacts) {
       const Mat3 s = contact_stiffness(q, alpha);
-      const Matrix36 j = grain_jacobian(q);
+      const Matrix36 j = grain_jacobian(q, scale);
       const Matrix36 d = strain_map(q.branch);
       a += j.transpose() * s * j;
       b += j.transpose() * s * d;
       g += d.transpose() * s * d;
     }
     bool singular = false;
-    const Matrix6 relaxed = g - b.transpose() * pseudo_inverse(a, singular) * b;
+    const Matrix6a relaxed = g - b.transpose() * pseudo_inverse(a, singular) * b;
     out.stiffness_affine += g;
     out.stiffness += relaxed;
     out.contacts += contacts.size();

@@ -39,8 +39,10 @@
 
 namespace granpack::theory {
 
-using Matrix6 = Eigen::Matrix<double, 6, 6>;
-using Vector6 = Eigen::Matrix<double, 6, 1>;
+// DontAlign: these cross the library boundary, and granpack_lib may be
+// built with -march=native (32-byte Eigen alignment) while its users are
+// not; an aligned 6x6 member would give the struct two layouts (ABI break).
+using Matrix6 = Eigen::Matrix<double, 6, 6, Eigen::DontAlign>;
 
 struct GrainContact {
   Vec3 branch = Vec3::Zero();  // d^(q): centre of the grain -> centre of neighbour q [m]
