@@ -18,6 +18,8 @@ granpack_test(test_contact_law unit)
 granpack_test(test_neighbor unit)
 granpack_test(test_dynamics unit)
 granpack_test(test_lammps_peer physics)
+granpack_test(test_state_file unit)
+granpack_test(test_bad_input interface)
 
 find_program(GRANPACK_LAMMPS_EXECUTABLE NAMES lmp lmp_serial)
 if(GRANPACK_LAMMPS_EXECUTABLE)

@@ -91,10 +91,12 @@ TEST(Cell, WrapPutsPointsInThePrimaryCell) {
   for (int k = 0; k < 200; ++k) {
     const Vec3 x(rng.uniform(-1e-2, 1e-2), rng.uniform(-1e-2, 1e-2), rng.uniform(-1e-2, 1e-2));
     const Vec3 s = cell.reduced(cell.wrap(x));
+    // Exactly inside, as reduced() sees it: the neighbour bins rely on it.
     for (int c = 0; c < 3; ++c) {
-      EXPECT_GE(s[c], -1e-15);
-      EXPECT_LT(s[c], 1.0 + 1e-15);
+      EXPECT_GE(s[c], 0.0);
+      EXPECT_LE(s[c], 1.0);
     }
+    EXPECT_EQ(cell.wrap(cell.wrap(x)), cell.wrap(x)) << "wrapping must be idempotent";
     // Same point modulo the lattice.
     const Vec3 diff = cell.reduced(x - cell.wrap(x));
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(diff[c], std::round(diff[c]), 1e-9);

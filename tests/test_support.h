@@ -48,3 +48,28 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
 }
 
 }  // namespace granpack::testing
+
+#include <sys/wait.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace granpack::testing {
+
+struct CommandResult {
+  int exit_code;
+  std::string output;  // stdout and stderr together
+};
+
+// Runs `granpack <arguments>` (the binary under test, GRANPACK_BIN).
+inline CommandResult run_granpack(const std::string& arguments, const std::filesystem::path& scratch) {
+  const std::filesystem::path log = scratch / "command.log";
+  const std::string cmd = std::string("'") + std::getenv("GRANPACK_BIN") + "' " + arguments + " > '" + log.string() + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+}  // namespace granpack::testing

@@ -33,12 +33,23 @@ double Cell::volume() const {
 void Cell::update_inverse() { Hinv_ = H_.inverse(); }
 
 Vec3 Cell::wrap(const Vec3& x) const {
-  Vec3 s = reduced(x);
-  for (int k = 0; k < dim_; ++k) {
-    s[k] -= std::floor(s[k]);
-    if (s[k] >= 1.0) s[k] = 0.0;  // floor of a value just below an integer
+  // Subtract whole cell vectors until the reduced coordinates, as reduced()
+  // computes them, lie in [0, 1]. A position already inside is returned
+  // unchanged (bit for bit), so wrapping is idempotent.
+  Vec3 y = x;
+  for (int pass = 0; pass < 3; ++pass) {
+    const Vec3 s = reduced(y);
+    std::array<int, 3> n{0, 0, 0};
+    bool inside = true;
+    for (int k = 0; k < dim_; ++k)
+      if (!(s[k] >= 0.0 && s[k] <= 1.0)) {
+        n[k] = static_cast<int>(std::floor(s[k]));
+        inside = false;
+      }
+    if (inside) return y;
+    y -= image_shift(n);
   }
-  return cartesian(s);
+  return y;
 }
 
 Vec3 Cell::minimum_image(const Vec3& d) const {

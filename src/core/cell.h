@@ -28,7 +28,8 @@ class Cell {
 
   Vec3 reduced(const Vec3& x) const { return Hinv_ * x; }
   Vec3 cartesian(const Vec3& s) const { return H_ * s; }
-  // Position mapped into the primary cell (reduced coordinates in [0, 1)).
+  // Position mapped into the primary cell (reduced coordinates in [0, 1]);
+  // a position already inside is returned unchanged.
   Vec3 wrap(const Vec3& x) const;
   // Shortest periodic image of the separation d.
   Vec3 minimum_image(const Vec3& d) const;

@@ -43,7 +43,9 @@ Bins make_bins(const Cell& cell, const std::vector<Vec3>& reduced, double cutoff
   for (std::size_t i = 0; i < n; ++i) {
     std::array<int, 3> b{0, 0, 0};
     for (int k = 0; k < cell.dim(); ++k) {
-      const double s = reduced[i][k] - std::floor(reduced[i][k]);
+      // Reduced positions are wrapped into [0, 1] (Cell::wrap); s = 1 is the
+      // far face of the last bin, so the pair images below stay consistent.
+      const double s = std::clamp(reduced[i][k], 0.0, 1.0);
       b[k] = std::min(bins.count[k] - 1, static_cast<int>(s * bins.count[k]));
     }
     bins.of[i] = b;

@@ -1,0 +1,105 @@
+// Bad input (issue 2, DESIGN.md "Command line"): exit 2, a message that
+// names the key or file and what is allowed, and no partial output.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "dynamics/integrator.h"
+#include "io/lammps_dump.h"
+#include "io/state_file.h"
+#include "test_support.h"
+
+namespace granpack {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BadInput : ::testing::Test {
+  fs::path dir;
+  fs::path good_dump, good_h5;
+  void SetUp() override {
+    dir = testing::scratch_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    System s = testing::gas_system(50, 3, 0.3, 1, ContactLaw::from_material(Material{}));
+    prime_forces(s);
+    good_dump = dir / "good.dump";
+    good_h5 = dir / "good.h5";
+    io::write_lammps_dump(good_dump, s.cell(), s.particles(), 0);
+    io::write_state_file(good_h5, s, io::RunRecord{});
+  }
+  void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
+  std::string read(const fs::path& file) {
+    std::ifstream in(file);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  // Runs forces on `input` and expects exit 2, a message containing `named`, no --out.
+  void expect_refused(const std::string& arguments, const std::string& named) {
+    const fs::path out = dir / "out";
+    const auto r = testing::run_granpack(arguments + " --out '" + out.string() + "'", dir);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(named), std::string::npos) << "message should name '" << named << "': " << r.output;
+    EXPECT_FALSE(fs::exists(out)) << "a refused run must not leave " << out;
+  }
+};
+
+TEST_F(BadInput, GoodInputsAreAccepted) {
+  const auto r = testing::run_granpack("forces --in '" + good_dump.string() + "' --out '" + (dir / "a").string() + "'", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const auto h = testing::run_granpack("forces --in '" + good_h5.string() + "' --out '" + (dir / "b").string() + "'", dir);
+  EXPECT_EQ(h.exit_code, 0) << h.output;
+  EXPECT_TRUE(fs::exists(dir / "a" / "summary.json"));
+}
+
+TEST_F(BadInput, NegativeRadiusInDump) {
+  std::string text = read(good_dump);
+  const auto line = text.find("\n1 1 ");  // atom id 1: "id type radius ..."
+  ASSERT_NE(line, std::string::npos);
+  write(dir / "bad.dump", text.substr(0, line + 5) + "-" + text.substr(line + 5));
+  expect_refused("forces --in '" + (dir / "bad.dump").string() + "'", "radius");
+}
+
+TEST_F(BadInput, ZeroGrains) {
+  write(dir / "empty.dump", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\nITEM: ATOMS id x y z radius\n");
+  expect_refused("forces --in '" + (dir / "empty.dump").string() + "'", "at least one grain");
+  expect_refused("bench --N 0 --steps 1", "--N 0");
+}
+
+TEST_F(BadInput, TruncatedDump) {
+  const std::string text = read(good_dump);
+  write(dir / "cut.dump", text.substr(0, text.size() / 2));
+  expect_refused("forces --in '" + (dir / "cut.dump").string() + "'", "cut.dump");
+}
+
+TEST_F(BadInput, MissingAndTruncatedStateFile) {
+  expect_refused("forces --in '" + (dir / "missing.h5").string() + "'", "missing.h5");
+  const std::string bytes = read(good_h5);
+  write(dir / "cut.h5", bytes.substr(0, bytes.size() / 2));
+  expect_refused("forces --in '" + (dir / "cut.h5").string() + "'", "cut.h5");
+}
+
+TEST_F(BadInput, UnknownKeyInConfig) {
+  write(dir / "typo.toml", "[material]\nshear_modulus = 29e9\nshear_modulu = 1.0\n");
+  expect_refused("forces --in '" + good_dump.string() + "' --config '" + (dir / "typo.toml").string() + "'",
+                 "material.shear_modulu");
+}
+
+TEST_F(BadInput, WrongTypeInConfig) {
+  write(dir / "type.toml", "[material]\nshear_modulus = \"glass\"\n");
+  expect_refused("forces --in '" + good_dump.string() + "' --config '" + (dir / "type.toml").string() + "'",
+                 "material.shear_modulus");
+}
+
+TEST_F(BadInput, OutOfRangeValues) {
+  write(dir / "range.toml", "[material]\npoisson = 0.7\n");
+  expect_refused("forces --in '" + good_dump.string() + "' --config '" + (dir / "range.toml").string() + "'", "poisson");
+  expect_refused("forces --in '" + good_dump.string() + "' --alpha 2", "alpha");
+}
+
+TEST_F(BadInput, UnknownOutputFormat) {
+  const auto r = testing::run_granpack("convert --in '" + good_dump.string() + "' --out '" + (dir / "x.xyz").string() + "'", dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find(".xyz"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "x.xyz"));
+}
+
+}  // namespace
+}  // namespace granpack
