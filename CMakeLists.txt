@@ -28,11 +28,12 @@ find_package(CHOLMOD REQUIRED)
 include(FindMatplotlibPython)
 
 set(GRANPACK_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
-set(GRANPACK_OPT "")
 if(CMAKE_BUILD_TYPE STREQUAL "Release" AND GRANPACK_NATIVE AND NOT GRANPACK_SANITIZE)
   # GCC 12 flags Eigen's AVX-512 intrinsics as maybe-uninitialized (a known
   # false positive in avx512fintrin.h); the warning stays on elsewhere.
-  set(GRANPACK_OPT -march=native -Wno-maybe-uninitialized)
+  # Applied to every target: Eigen's fixed-size types must have the same
+  # alignment in the library and in the tests that link it.
+  add_compile_options(-march=native -Wno-maybe-uninitialized)
 endif()
 if(GRANPACK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -44,7 +45,7 @@ file(GLOB_RECURSE GRANPACK_LIB_SOURCES CONFIGURE_DEPENDS
   src/measure/*.cpp src/response/*.cpp src/protocol/*.cpp src/theory/*.cpp src/io/*.cpp)
 add_library(granpack_lib STATIC ${GRANPACK_LIB_SOURCES})
 target_include_directories(granpack_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_compile_options(granpack_lib PRIVATE ${GRANPACK_WARNINGS} ${GRANPACK_OPT})
+target_compile_options(granpack_lib PRIVATE ${GRANPACK_WARNINGS})
 target_compile_definitions(granpack_lib PUBLIC
   GRANPACK_VERSION="${PROJECT_VERSION}"
   GRANPACK_PYTHON="${GRANPACK_PYTHON}"
@@ -56,7 +57,7 @@ target_include_directories(granpack_lib SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 
 file(GLOB GRANPACK_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(granpack ${GRANPACK_CLI_SOURCES})
-target_compile_options(granpack PRIVATE ${GRANPACK_WARNINGS} ${GRANPACK_OPT})
+target_compile_options(granpack PRIVATE ${GRANPACK_WARNINGS})
 target_link_libraries(granpack PRIVATE granpack_lib)
 
 if(GRANPACK_TESTS)
