@@ -1,0 +1,94 @@
+// The exact static (t -> infinity) linear response of a packing (SPEC §5
+// "Beyond the paper"; derivation in docs/linear_response.md).
+//
+// At the reference state, with fresh tangential springs (F_t = 0, the
+// paper's moduli protocol) of stiffness alpha k_t (R xi)^(1/2) / 2:
+//   1. rattlers are removed (frictionless rule D + 1 contacts for alpha = 0,
+//      frictional rule 2 with rotations; with rotations in 3D also grains
+//      with two contacts that are not antiparallel, which roll freely);
+//   2. H, the stiffness matrix of the network in (u, phi = R theta), is
+//      assembled with one grain's translation pinned (global translations);
+//   3. H is factorised once (CHOLMOD) and solved for the relaxation q = H^-1 f
+//      under the force field f of each of the six unit strains;
+//   4. C = (A - f^T H^-1 f) / V, A / V the affine part, and
+//      B = C + prestress correction (voigt.h), the stress–strain
+//      coefficients a strain step measures (mu_B = mu_C - p/2, K_B = K_C + 2p/3).
+// A matrix that cannot be factorised (floppy network, unremoved rattler,
+// unstable prestressed mode) or is numerically singular is reported in
+// `status` and `message`; C and B are then NaN (the affine parts stay valid).
+// The state is used as given: `unbalanced_force_ratio` says how far it is
+// from equilibrium (the response assumes force balance).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "dynamics/system.h"
+#include "response/voigt.h"
+
+namespace granpack {
+
+struct LinearResponseOptions {
+  // Tangential stiffness scale in [0, 1]; default: the law's alpha (0 if it
+  // has no tangential part). alpha = 0 uses translations only.
+  std::optional<double> alpha;
+  // Factorisations whose pivot ratio (min/max pivot of the Jacobi-scaled
+  // H) is below this are reported ill-conditioned (numerically singular).
+  double min_pivot_ratio = 1e-12;
+  // Two contacts count as antiparallel (3D, rotations) when |n_1 + n_2| is below this.
+  double antiparallel_tolerance = 1e-3;
+};
+
+enum class ResponseStatus {
+  ok,
+  no_rigid_network,       // no grains or no contacts left once rattlers are removed
+  not_positive_definite,  // Cholesky broke down: singular (floppy) or indefinite (unstable)
+  ill_conditioned,        // factorised, but the pivot ratio says numerically singular
+};
+const char* to_string(ResponseStatus s);
+
+struct LinearResponse {
+  ResponseStatus status = ResponseStatus::ok;
+  std::string message;  // what went wrong, or "ok"
+  bool ok() const { return status == ResponseStatus::ok; }
+
+  int dim = 3;
+  double alpha = 0.0;
+  bool rotations = false;
+  double volume = 0.0;  // [m^3] (2D: [m^2])
+  // Voigt tensors (voigt.h conventions) [Pa] (2D: [N/m]). C: second
+  // derivative of the energy density (relaxed); B: stress–strain
+  // coefficients (relaxed; what the paper measures); *_affine: grains
+  // held at the affine positions (all contacts, rattlers included).
+  VoigtMatrix C, C_affine, B, B_affine;
+  Moduli C_moduli, C_affine_moduli, B_moduli, B_affine_moduli;
+  bool has_negative_modulus = false;  // B_moduli.has_negative (SPEC §5: flagged, not hidden)
+
+  Mat3 stress = Mat3::Zero();  // prestress, Love–Weber with F_t = 0, compressive positive
+  double pressure = 0.0;
+
+  // Network
+  std::size_t grains = 0, contacts = 0;
+  std::size_t rattlers = 0;           // by the coordination rule (`rattler_rule`)
+  std::size_t rolling_removed = 0;    // two-contact grains removed as rolling (3D, rotations)
+  std::size_t spin_regularised = 0;   // two antiparallel contacts: their free spin is pinned
+  std::size_t network_grains = 0, network_contacts = 0, dofs = 0;
+  std::string rattler_rule;
+  double removed_force_ratio = 0.0;       // max F_n over removed contacts / mean F_n
+  double unbalanced_force_ratio = 0.0;    // mean |F| over network grains / mean F_n (F_t = 0)
+  double ignored_tangential_ratio = 0.0;  // max |F_t| / F_n of the input history (not used)
+
+  // Solver
+  double pivot_ratio = 0.0;
+  // After a breakdown, the inertia of the Jacobi-scaled H from LDL^T:
+  // pivots below 1e-8 of the largest count as zero (floppy modes), the
+  // others as negative (unstable modes) or positive; -1: not computed.
+  long negative_pivots = -1, zero_pivots = -1;
+  double relative_residual = 0.0;  // max over the strains of |H q - f| / |f|
+  double factor_nonzeros = 0.0;
+  double seconds_assemble = 0.0, seconds_factorize = 0.0, seconds_solve = 0.0;
+};
+
+LinearResponse linear_response(const System& system, const LinearResponseOptions& options = {});
+
+}  // namespace granpack

@@ -1,0 +1,3 @@
+# Linear-response tests (src/response).
+granpack_test(test_response_stiffness unit)
+granpack_test(test_response_crystal unit)
