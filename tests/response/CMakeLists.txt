@@ -1,3 +1,4 @@
 # Linear-response tests (src/response).
 granpack_test(test_response_stiffness unit)
 granpack_test(test_response_crystal unit)
+granpack_test(test_response_packing physics)

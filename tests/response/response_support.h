@@ -1,5 +1,5 @@
-// Packings for the linear-response tests: an FCC crystal built by hand and
-// small random packings compressed and relaxed with the engine.
+// Packings for the linear-response tests: crystals built by hand and small
+// jammed random packings relaxed with a test-only FIRE minimiser.
 #pragma once
 
 #include <algorithm>
@@ -9,7 +9,7 @@
 #include "dynamics/integrator.h"
 #include "dynamics/system.h"
 #include "dynamics/time_step.h"
-#include "protocol/compression.h"
+#include "measure/contacts.h"
 #include "response/linear_response.h"
 
 namespace granpack::testing {
@@ -62,11 +62,12 @@ inline System simple_cubic(int n, double R, double overlap_ratio, const ContactL
 // mean |F_i| over grains / mean |f| over contacts (grains without contacts carry no force).
 inline double unbalanced_ratio(const System& s) {
   const auto& F = s.particles().force;
-  const std::size_t contacts = s.last_forces().contacts;
-  if (contacts == 0) return INFINITY;
-  double sum = 0.0;
+  const std::vector<ContactRecord> contacts = contact_records(s);
+  if (contacts.empty()) return INFINITY;
+  double sum = 0.0, sum_contact = 0.0;
   for (const auto& f : F) sum += f.norm();
-  return (sum / static_cast<double>(F.size())) / (s.sum_contact_force() / static_cast<double>(contacts));
+  for (const auto& k : contacts) sum_contact += k.force_on_j.norm();
+  return (sum / static_cast<double>(F.size())) / (sum_contact / static_cast<double>(contacts.size()));
 }
 
 // FIRE (Bitzek et al., PRL 97, 170201, 2006; their default parameters) at
