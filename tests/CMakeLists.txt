@@ -28,8 +28,6 @@ else()
   message(STATUS "LAMMPS not found: the peer comparison tests will be skipped")
 endif()
 
-# Theory tests (pure functions, src/theory) register themselves here.
-option(GRANPACK_THEORY_TESTS "Build the theory tests" ON)
-if(GRANPACK_THEORY_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/theory/CMakeLists.txt)
-  add_subdirectory(theory)
-endif()
+# Theory (pure functions) and linear response tests.
+add_subdirectory(theory)
+add_subdirectory(response)

@@ -140,8 +140,9 @@ TEST(Mindlin, TorquesBalanceTheTangentialForce) {
   // Torque on each grain is R_own n x F_t and is perpendicular to both n and F_t.
   const Vec3 tau_i = R1 * f.n_cross_ft, tau_j = R2 * f.n_cross_ft;
   EXPECT_NEAR(tau_i.norm(), R1 * ft.norm(), 1e-15 * R1 * ft.norm());
-  EXPECT_NEAR(tau_i.dot(ft), 0.0, 1e-25);
-  EXPECT_NEAR(tau_j.dot(n), 0.0, 1e-25);
+  // Orthogonality to round-off, relative to the size of the product.
+  EXPECT_NEAR(tau_i.dot(ft), 0.0, 1e-15 * tau_i.norm() * ft.norm());
+  EXPECT_NEAR(tau_j.dot(n), 0.0, 1e-15 * tau_j.norm());
   // Angular momentum balance about the origin with x_i = 0, x_j = r n:
   // the torques equal minus the moment of the pair forces up to the arm
   // defect (R_i + R_j - r) n x F_t = 2 xi n x F_t (radius used as arm, as the paper and LAMMPS do).

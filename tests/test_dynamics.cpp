@@ -96,6 +96,7 @@ TEST(Periodic, MomentumIsConservedWithoutGlobalDamping) {
 }
 
 TEST(Periodic, ThreadCountDoesNotChangeABit) {
+  const granpack::testing::ThreadSmallSystems thread_small_systems;
   auto run = [](int threads) {
     omp_set_num_threads(threads);
     ContactLaw law = ContactLaw::from_material(Material{});

@@ -55,6 +55,7 @@ class Restart : public ::testing::TestWithParam<int> {};
 
 TEST_P(Restart, ContinuingFromPackingH5GivesTheSameBits) {
   const int threads = GetParam();
+  const testing::ThreadSmallSystems thread_small_systems;
   const auto dir = testing::scratch_dir(fmt::format("restart_{}", threads));
   double dt = 0.0;
   System start = moving_packing(dt);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/parallel.h"
 #include "core/random_gas.h"
 #include "dynamics/system.h"
 
@@ -37,6 +38,14 @@ inline void shake(System& s, double speed, std::uint64_t seed) {
   }
   for (auto& v : p.velocity) v -= total / mass;
 }
+
+// While alive, every parallel loop uses threads even for small systems, so
+// thread-count independence is tested on systems that run fast.
+struct ThreadSmallSystems {
+  std::size_t saved = parallel_min_grains();
+  ThreadSmallSystems() { parallel_min_grains() = 0; }
+  ~ThreadSmallSystems() { parallel_min_grains() = saved; }
+};
 
 // A fresh scratch directory for one test.
 inline std::filesystem::path scratch_dir(const std::string& name) {

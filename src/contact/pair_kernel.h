@@ -68,14 +68,19 @@ inline bool coulomb_cap(Vec3& ft, double limit) {
   return true;
 }
 
+// 1. geometry of a touching pair: half overlap xi > 0 and reduced radius R.
+struct PairGeometry {
+  double xi;
+  double reduced_radius;
+};
+
 // One contact, parts in the order of contact_law.h. n = d / r is the unit
-// branch vector, r = |d| < R_i + R_j. ft is the pair's history (updated).
-inline PairForce contact_force(const ContactLaw& law, double Ri, double Rj, const Vec3& n, double r,
-                               const PairMotion& motion, Vec3& ft) {
+// branch vector. ft is the pair's history (updated).
+inline PairForce contact_force(const ContactLaw& law, const PairGeometry& g, const Vec3& n, const PairMotion& motion,
+                               Vec3& ft) {
   PairForce out;
-  // 1. geometry
-  const double xi = half_overlap(Ri, Rj, r);
-  const double sqrt_R_xi = std::sqrt(reduced_radius(Ri, Rj) * xi);
+  const double xi = g.xi;
+  const double sqrt_R_xi = std::sqrt(g.reduced_radius * xi);
   // 3. normal elastic
   const NormalForce elastic = normal_elastic(law, xi, sqrt_R_xi);
   out.normal_elastic = elastic.force;
@@ -111,6 +116,12 @@ inline PairForce contact_force(const ContactLaw& law, double Ri, double Rj, cons
   out.on_i += ft_total;
   out.n_cross_ft = n.cross(ft_total);
   return out;
+}
+
+// The same for grains of radii R_i, R_j at distance r < R_i + R_j.
+inline PairForce contact_force(const ContactLaw& law, double Ri, double Rj, const Vec3& n, double r,
+                               const PairMotion& motion, Vec3& ft) {
+  return contact_force(law, PairGeometry{half_overlap(Ri, Rj, r), reduced_radius(Ri, Rj)}, n, motion, ft);
 }
 
 }  // namespace granpack

@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "contact/pair_kernel.h"
+#include "core/parallel.h"
 #include "dynamics/system.h"
 
 namespace granpack {
@@ -22,7 +23,6 @@ constexpr std::size_t kForceBlock = 256;  // rows per work unit (fixed: determin
 struct BlockTotals {
   double s[6] = {0, 0, 0, 0, 0, 0};  // xx yy zz xy xz yz of sum d (x) f_j
   std::size_t contacts = 0;
-  double sum_force = 0.0;
   double max_overlap_ratio = 0.0;
   double max_frequency2 = 0.0;
 };
@@ -45,7 +45,9 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   const Vec3* u = particles_.velocity.data();
   const Vec3* w = particles_.omega.data();
   const double* R = particles_.radius.data();
-  const double* m = particles_.mass.data();
+  const double* inv_m = inverse_mass_.data();
+  const double* inv_R = inverse_radius_.data();
+  const double* pair_R = pair_reduced_radius_.data();
   const std::uint32_t* row = pl.row_begin.data();
   const std::uint32_t* partner = pl.partner.data();
   const std::uint8_t* image = pl.image.data();
@@ -60,7 +62,7 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   const std::size_t blocks = (n + kForceBlock - 1) / kForceBlock;
   std::vector<BlockTotals> totals(blocks);
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_min_grains())
   for (std::size_t blk = 0; blk < blocks; ++blk) {
     BlockTotals acc;
     const std::size_t end = std::min(n, (blk + 1) * kForceBlock);
@@ -88,7 +90,8 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
         motion.translation = (u[j] - ui) * dt;
         if (strained) motion.translation += de * d;
         motion.rotation = (Rwi + Rj * w[j]) * dt;
-        const PairForce f = contact_force(law, Ri, Rj, nrm, r, motion, hist[p]);
+        const double overlap = 0.5 * (contact - r);
+        const PairForce f = contact_force(law, PairGeometry{overlap, pair_R[p]}, nrm, motion, hist[p]);
         pf[p] = f.on_i;
         pt[p] = f.n_cross_ft;
         // Love–Weber (Eq. stress): d (x) f_j with f_j = -f_i, compressive positive.
@@ -100,11 +103,9 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
         acc.s[4] += 0.5 * (d.x() * fj.z() + d.z() * fj.x());
         acc.s[5] += 0.5 * (d.y() * fj.z() + d.z() * fj.y());
         ++acc.contacts;
-        acc.sum_force += std::sqrt(f.on_i.squaredNorm());
-        const double xi_contact = 0.5 * (contact - r);
-        acc.max_overlap_ratio = std::max(acc.max_overlap_ratio, xi_contact / std::min(Ri, Rj));
+        acc.max_overlap_ratio = std::max(acc.max_overlap_ratio, overlap * std::max(inv_R[i], inv_R[j]));
         // Normal stiffness along r is (1/2) dF_n/dxi; the pair's reduced mass sets its frequency.
-        acc.max_frequency2 = std::max(acc.max_frequency2, 0.5 * f.normal_stiffness * (1.0 / m[i] + 1.0 / m[j]));
+        acc.max_frequency2 = std::max(acc.max_frequency2, 0.5 * f.normal_stiffness * (inv_m[i] + inv_m[j]));
       }
     }
     totals[blk] = acc;
@@ -114,7 +115,7 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   Vec3* T = particles_.torque.data();
   const std::uint32_t* pbegin = pl.partner_begin.data();
   const std::uint32_t* ppairs = pl.partner_pairs.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_min_grains())
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f = Vec3::Zero();
     Vec3 t = Vec3::Zero();
@@ -136,7 +137,6 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   for (const BlockTotals& b : totals) {
     for (int k = 0; k < 6; ++k) sum[k] += b.s[k];
     s.contacts += b.contacts;
-    s.sum_contact_force += b.sum_force;
     s.max_overlap_ratio = std::max(s.max_overlap_ratio, b.max_overlap_ratio);
     s.max_contact_frequency2 = std::max(s.max_contact_frequency2, b.max_frequency2);
   }

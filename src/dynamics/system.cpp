@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "contact/contact_energy.h"
+#include "contact/pair_kernel.h"
 #include "core/error.h"
 
 namespace granpack {
@@ -85,6 +86,7 @@ void System::rebuild_neighbors() {
     }
   }
   list_.build(cell_, reduced, particles_.radius);
+  refresh_pair_constants();
   restore_history(carried);  // pairs that moved out of reach have opened: their history is gone
   ++builds_;
 }
@@ -93,6 +95,7 @@ void System::restore_neighbors(const Mat3& reference_matrix, const std::vector<V
                                std::uint64_t builds) {
   if (reference_reduced.size() != size()) throw InputError("neighbour reference has the wrong number of grains");
   list_.build(Cell(dim(), reference_matrix), reference_reduced, particles_.radius);
+  refresh_pair_constants();
   history_.assign(list_.pairs().size(), Vec3::Zero());
   builds_ = builds;
 }
@@ -120,6 +123,27 @@ std::size_t System::restore_history(const std::vector<StoredContact>& contacts) 
           break;
         }
   return contacts.size() - matched;
+}
+
+void System::refresh_pair_constants() {
+  const PairList& pl = list_.pairs();
+  const auto& R = particles_.radius;
+  pair_reduced_radius_.resize(pl.size());
+  for (std::uint32_t i = 0; i + 1 < pl.row_begin.size(); ++i)
+    for (std::uint32_t p = pl.row_begin[i]; p < pl.row_begin[i + 1]; ++p)
+      pair_reduced_radius_[p] = reduced_radius(R[i], R[pl.partner[p]]);
+  inverse_mass_.resize(size());
+  inverse_radius_.resize(size());
+  for (std::size_t i = 0; i < size(); ++i) {
+    inverse_mass_[i] = 1.0 / particles_.mass[i];
+    inverse_radius_[i] = 1.0 / R[i];
+  }
+}
+
+double System::sum_contact_force() const {
+  double sum = 0.0;
+  for (std::size_t p = 0; p < pair_force_.size() && p < list_.pairs().size(); ++p) sum += pair_force_[p].norm();
+  return sum;
 }
 
 double System::kinetic_energy() const {

@@ -26,7 +26,6 @@ struct StepIncrement {
 struct ForceSummary {
   Mat3 stress = Mat3::Zero();   // Love–Weber contact stress, compressive positive [Pa] (2D: [N/m])
   std::size_t contacts = 0;
-  double sum_contact_force = 0.0;     // sum over contacts of |f| [N]
   double max_overlap_ratio = 0.0;     // max over contacts of xi / min(R_i, R_j)
   double max_contact_frequency2 = 0.0;  // max over contacts of k (1/m_i + 1/m_j) [1/s^2]
   double pressure(int dim) const { return stress.trace() / dim; }
@@ -73,6 +72,9 @@ class System {
   // Contact forces and torques into particles().force / torque.
   ForceSummary compute_forces(const StepIncrement& increment);
   const ForceSummary& last_forces() const { return summary_; }
+  // Sum over contacts of |f| in the last evaluation [N] (on demand: kept
+  // out of the hot loop).
+  double sum_contact_force() const;
 
   std::uint64_t neighbor_builds() const { return builds_; }
   // Integration clock, advanced by the integrators.
@@ -91,6 +93,10 @@ class System {
   VerletList list_;
   std::vector<Vec3> history_;
   std::vector<Vec3> pair_force_, pair_torque_;
+  // Per-pair and per-grain constants of the hot loop, refreshed at every
+  // list build (grains are reordered then): reduced radius, 1/m, 1/R.
+  void refresh_pair_constants();
+  std::vector<double> pair_reduced_radius_, inverse_mass_, inverse_radius_;
   ForceSummary summary_;
   std::uint64_t builds_ = 0;
   int sort_interval_ = 20;

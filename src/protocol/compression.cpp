@@ -19,7 +19,7 @@ double quick_unbalanced_ratio(const System& system, const ForceSummary& f) {
   const auto& force = system.particles().force;
   double sum = 0.0;
   for (const auto& v : force) sum += v.norm();
-  return (sum / static_cast<double>(force.size())) / (f.sum_contact_force / static_cast<double>(f.contacts));
+  return (sum / static_cast<double>(force.size())) / (system.sum_contact_force() / static_cast<double>(f.contacts));
 }
 
 }  // namespace

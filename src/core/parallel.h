@@ -1,0 +1,18 @@
+// When to use OpenMP threads. Each parallel loop of a step costs a fork and
+// a barrier (microseconds, far more when another process competes for the
+// cores); below a few thousand grains that exceeds the work per step, so
+// small systems run on one thread. Results do not depend on it: every
+// parallel loop gives the same bits on any thread count (tests set the
+// threshold to 0 to check exactly that on small systems).
+#pragma once
+
+#include <cstddef>
+
+namespace granpack {
+
+inline std::size_t& parallel_min_grains() {
+  static std::size_t threshold = 4096;
+  return threshold;
+}
+
+}  // namespace granpack
