@@ -17,7 +17,6 @@
 #include "cli/model_options.h"
 #include "cli/run_output.h"
 #include "core/error.h"
-#include "core/random_gas.h"
 #include "dynamics/time_step.h"
 #include "io/lammps_data.h"
 #include "io/packing_input.h"
@@ -40,17 +39,8 @@ struct BenchOptions {
 };
 
 System build_bench_packing(const BenchOptions& o, const Model& model, double& dt) {
-  GasSpec gas;
-  gas.n = o.n;
-  gas.dim = o.dim;
-  gas.packing_fraction = o.dim == 3 ? 0.3 : 0.5;
-  gas.radii = model.radii;
-  gas.non_overlapping = true;
-  Random rng(o.seed);
-  Gas g = random_gas(gas, model.material, rng);
-  const double skin = model.dynamics.skin_fraction * g.particles.min_radius();
-  dt = paper_time_step(model.dynamics.time_step_factor, g.particles.min_radius(), model.material);
-  System system(g.cell, std::move(g.particles), ContactLaw::frictionless(model.material), skin);
+  System system = make_gas_system(model, o.n, o.dim, o.dim == 3 ? 0.3 : 0.5, o.seed, ContactLaw::frictionless(model.material));
+  dt = model_time_step(model, system);
   // A quick, loose preparation: the benchmark only needs a dense, loaded
   // contact network (`granpack prepare` makes equilibrium packings).
   CompressionSettings c;
@@ -109,7 +99,7 @@ void run_bench(const BenchOptions& o, const CLI::App& cmd) {
     loaded.emplace(io::load_packing(o.in, {model.material, model.law, model.dynamics.skin_fraction, o.dim}));
     dt = loaded->record.time_step > 0.0
              ? loaded->record.time_step
-             : paper_time_step(model.dynamics.time_step_factor, loaded->system.particles().min_radius(), model.material);
+             : model_time_step(model, loaded->system);
   } else {
     if (o.n < 2) throw InputError(fmt::format("--N {}: need at least 2 grains", o.n));
     if (!(o.pressure > 0.0)) throw InputError(fmt::format("--p {}: must be > 0 [Pa]", o.pressure));

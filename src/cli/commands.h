@@ -8,6 +8,7 @@
 
 namespace granpack::cli {
 
+void add_prepare_command(CLI::App& app);
 void add_forces_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_bench_command(CLI::App& app);

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
                "granpack"};
   app.set_version_flag("--version", std::string("granpack ") + GRANPACK_VERSION);
   app.require_subcommand(1);
+  granpack::cli::add_prepare_command(app);
   granpack::cli::add_forces_command(app);
   granpack::cli::add_convert_command(app);
   granpack::cli::add_bench_command(app);

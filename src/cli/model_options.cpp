@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/random_gas.h"
+#include "dynamics/time_step.h"
 
 namespace granpack::cli {
 
@@ -32,6 +34,27 @@ Model build_model(const ModelOptions& options) {
   }
   m.law.validate();
   return m;
+}
+
+}  // namespace granpack::cli
+
+namespace granpack::cli {
+
+System make_gas_system(const Model& model, std::size_t n, int dim, double phi, std::uint64_t seed, const ContactLaw& law) {
+  GasSpec gas;
+  gas.n = n;
+  gas.dim = dim;
+  gas.packing_fraction = phi;
+  gas.radii = model.radii;
+  gas.non_overlapping = true;
+  Random rng(seed);
+  Gas g = random_gas(gas, model.material, rng);
+  const double skin = model.dynamics.skin_fraction * g.particles.min_radius();
+  return System(g.cell, std::move(g.particles), law, skin);
+}
+
+double model_time_step(const Model& model, const System& system) {
+  return paper_time_step(model.dynamics.time_step_factor, system.particles().min_radius(), model.material);
 }
 
 }  // namespace granpack::cli

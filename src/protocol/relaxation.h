@@ -1,0 +1,45 @@
+// Relaxation at fixed cell (SPEC §4 protocol 3, and the relaxation between
+// compression steps): damped dynamics (the paper's) or FIRE (accelerated,
+// frictionless stages only) until mechanical equilibrium, i.e. the
+// unbalanced-force ratio (measure/packing_measures.h, rattlers excluded) is
+// below its tolerance. Below jamming a packing cannot carry load: the
+// relaxation then ends "unjammed" once p falls below pressure_floor (point
+// A of Fig. coord a: p and Z relax to zero). Balance is only declared when
+// rattler removal leaves a rigid backbone.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+
+#include "dynamics/integrator.h"
+
+namespace granpack {
+
+enum class Relaxer { Damped, Fire };
+
+struct RelaxSettings {
+  Relaxer method = Relaxer::Damped;
+  double time_step = 0.0;         // dt [s] (FIRE's starting step)
+  GlobalDamping damping;          // damped dynamics only
+  double force_tolerance = 1e-5;  // on the unbalanced-force ratio
+  double pressure_floor = 0.0;    // [Pa]: below it the packing counts as unjammed
+  std::uint64_t check_interval = 100;
+  std::uint64_t max_steps = 1000000;
+};
+
+struct RelaxResult {
+  std::uint64_t steps = 0;
+  bool converged = false;  // balanced (or unjammed)
+  bool unjammed = false;
+  double unbalanced_force_ratio = 0.0;
+  double pressure = 0.0;
+};
+
+using RelaxObserver = std::function<void(const System&, const ForceSummary&, double unbalanced)>;
+
+RelaxResult relax(System& system, const RelaxSettings& settings, const RelaxObserver& observer = {});
+
+// The unbalanced-force ratio of the current forces, rattlers excluded.
+double current_unbalanced_force_ratio(const System& system);
+
+}  // namespace granpack
