@@ -94,6 +94,14 @@ TEST_F(BadInput, OutOfRangeValues) {
   expect_refused("forces --in '" + good_dump.string() + "' --alpha 2", "alpha");
 }
 
+TEST_F(BadInput, PrepareRefusesImpossibleRuns) {
+  expect_refused("prepare --N 500 --p 0", "--p 0");
+  expect_refused("prepare --N 500 --p -1e5", "target pressure must be > 0");
+  expect_refused("prepare --N 5 --p 1e5", "too few grains");
+  expect_refused("prepare --N 500 --p 1e5 --max-steps 100", "impossible budget");
+  expect_refused("prepare --N 500 --p 1e5 --friction on --relaxer fire", "fire");
+}
+
 TEST_F(BadInput, UnknownOutputFormat) {
   const auto r = testing::run_granpack("convert --in '" + good_dump.string() + "' --out '" + (dir / "x.xyz").string() + "'", dir);
   EXPECT_EQ(r.exit_code, 2);

@@ -2,10 +2,8 @@
 // SPEC §6 from plain numbers, as JSON on stdout (src/theory, docs/theory.md).
 // Every value is checked by the theory functions, which throw InputError
 // naming the parameter, its value and the allowed range (exit 2).
-// Hook for packings: `--in packing.h5` is not wired yet; when the state file
-// exists it should fill Z, phi and p (emt), the contacts of every grain
-// (single-particle: theory::GrainContacts via theory::hertz_mindlin_contact)
-// and the contacts per grain (scema: theory::contact_number_distribution).
+// `--in packing.h5` (emt, scema, single-particle) takes the material, p,
+// phi, Z and the contacts from a packing instead (cli/theory_packing.h).
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -17,6 +15,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/theory_packing.h"
 #include "core/error.h"
 #include "theory/acoustics.h"
 #include "theory/corrected_emt.h"
@@ -48,7 +47,26 @@ struct TheoryOptions {
   unsigned long long seed = 1;
   std::vector<double> alphas{0.0, 0.25, 0.5, 0.75, 1.0};
   double K = -1, mu = -1, vp = -1, vs = -1;
+  std::string in;  // packing.h5: overrides the material, p, phi, Z and the contacts
 };
+
+// The options with the packing's material, p, phi and Z, when --in is given.
+TheoryOptions with_packing(const TheoryOptions& given, const PackingForTheory& packing) {
+  TheoryOptions o = given;
+  o.mu_g = packing.material.shear_modulus;
+  o.nu_g = packing.material.poisson;
+  o.rho_g = packing.material.density;
+  o.p = packing.pressure;
+  o.phi = packing.phi;
+  o.Z = packing.Z_nonrattler;
+  o.dim = packing.dim;
+  return o;
+}
+
+json packing_source(const std::string& path, const PackingForTheory& packing) {
+  return {{"source", path}, {"p", packing.pressure}, {"phi", packing.phi}, {"Z_nonrattler", packing.Z_nonrattler},
+          {"grains_without_rattlers", packing.grains.size()}};
+}
 
 Material material_of(const TheoryOptions& o) {
   Material m;
@@ -104,7 +122,9 @@ json moduli_json(double K, double mu, double phi, double rho_g, int dim) {
   return j;
 }
 
-void run_emt(const TheoryOptions& o) {
+void run_emt(const TheoryOptions& given) {
+  const PackingForTheory packing = given.in.empty() ? PackingForTheory{} : packing_for_theory(given.in);
+  const TheoryOptions o = given.in.empty() ? given : with_packing(given, packing);
   const Material m = material_of(o);
   if (o.dim != 2 && o.dim != 3) throw InputError(fmt::format("--dim = {}: must be 2 or 3", o.dim));
   json out{{"theory", o.corrected ? "corrected-emt" : "emt"}, {"dim", o.dim}, {"k_n", m.k_n()}, {"k_t", m.k_t()},
@@ -139,6 +159,7 @@ void run_emt(const TheoryOptions& o) {
                                          {"poisson_alpha_1", th::emt_poisson_3d(o.nu_g)}}
                                   : json{{"K_over_mu", th::emt_k_over_mu_2d(o.nu_g, o.alpha)},
                                          {"poisson_2d_alpha_1", th::emt_poisson_2d(o.nu_g)}};
+  if (!o.in.empty()) out["packing"] = packing_source(o.in, packing);
   std::puts(out.dump(2).c_str());
 }
 
@@ -170,10 +191,15 @@ void run_gap(const TheoryOptions& o) {
   std::puts(out.dump(2).c_str());
 }
 
-void run_scema(const TheoryOptions& o) {
+void run_scema(const TheoryOptions& given) {
+  const PackingForTheory packing = given.in.empty() ? PackingForTheory{} : packing_for_theory(given.in);
+  const TheoryOptions o = given.in.empty() ? given : with_packing(given, packing);
   const Material m = material_of(o);
   th::ContactNumberDistribution d;
-  for (const auto& [z, c] : parse_pairs("--contacts-per-grain", o.contacts)) d.push_back({z, c});
+  if (o.in.empty())
+    for (const auto& [z, c] : parse_pairs("--contacts-per-grain", o.contacts)) d.push_back({z, c});
+  else
+    d = th::contact_number_distribution(packing.contacts_per_grain);
   const th::ScemaResult r = th::scema_at_pressure(m, d, o.phi, o.alpha, o.p);
   json classes = json::array();
   for (std::size_t i = 0; i < r.distribution.size(); ++i)
@@ -193,11 +219,24 @@ void run_scema(const TheoryOptions& o) {
            {"emt_same_pressure", {{"K", r.emt_same_pressure.bulk}, {"mu", r.emt_same_pressure.shear}}},
            {"classes", classes},
            {"ode_steps", r.ode_steps}};
+  if (!o.in.empty()) out["packing"] = packing_source(o.in, packing);
   std::puts(out.dump(2).c_str());
 }
 
-void run_single_particle(const TheoryOptions& o) {
-  const Material m = material_of(o);
+// The grains the single-particle theory runs on: a synthetic contact set, or
+// the non-rattler grains of a packing (--in).
+struct SingleParticleInput {
+  std::vector<th::GrainContacts> grains;
+  double volume = 0.0, Z = 0.0;
+  json source;
+};
+
+SingleParticleInput single_particle_input(const TheoryOptions& o, const Material& m) {
+  if (!o.in.empty()) {
+    PackingForTheory packing = packing_for_theory(o.in);
+    json source = packing_source(o.in, packing);
+    return {std::move(packing.grains), packing.volume, packing.Z_nonrattler, std::move(source)};
+  }
   if (o.grains < 1) throw InputError(fmt::format("--grains = {}: must be >= 1", o.grains));
   th::ContactDirections dirs;
   if (o.directions == "random")
@@ -206,22 +245,28 @@ void run_single_particle(const TheoryOptions& o) {
     dirs = th::ContactDirections::Spread;
   else
     throw InputError(fmt::format("--directions = '{}': must be random or spread", o.directions));
-  const th::SyntheticPacking s = th::synthetic_packing(m, static_cast<std::size_t>(o.grains), o.contacts_per_grain,
-                                                       o.radius, o.p, o.phi, dirs, o.seed);
+  th::SyntheticPacking s = th::synthetic_packing(m, static_cast<std::size_t>(o.grains), o.contacts_per_grain, o.radius, o.p,
+                                                 o.phi, dirs, o.seed);
+  SingleParticleInput in{std::move(s.grains), s.volume, static_cast<double>(o.contacts_per_grain), {}};
+  in.source = {{"source", "synthetic"}, {"directions", o.directions}, {"grains", o.grains},
+               {"contacts_per_grain", o.contacts_per_grain}, {"seed", o.seed}, {"xi", s.xi}, {"volume", s.volume}};
+  return in;
+}
+
+void run_single_particle(const TheoryOptions& given) {
+  const TheoryOptions o = given.in.empty() ? given : with_packing(given, packing_for_theory(given.in));
+  const Material m = material_of(o);
+  const SingleParticleInput in = single_particle_input(o, m);
   json rows = json::array();
-  for (const th::SingleParticleModuli& r : th::single_particle_moduli(s.grains, s.volume, o.alphas)) {
-    const th::EmtModuli e = th::emt_3d(m, {o.p, o.phi, static_cast<double>(o.contacts_per_grain), r.alpha});
+  for (const th::SingleParticleModuli& r : th::single_particle_moduli(in.grains, in.volume, o.alphas)) {
+    const th::EmtModuli e = th::emt_3d(m, {o.p, o.phi, in.Z, r.alpha});
     rows.push_back({{"alpha", r.alpha},           {"K", r.bulk},
                     {"mu", r.shear},              {"mu_xy", r.shear_xy},
                     {"K_affine", r.bulk_affine},  {"mu_affine", r.shear_affine},
                     {"K_emt", e.bulk},            {"mu_emt", e.shear},
                     {"singular_grains", r.singular_grains}});
   }
-  json out{{"theory", "single-particle"},
-           {"contacts", {{"source", "synthetic"}, {"directions", o.directions}, {"grains", o.grains},
-                         {"contacts_per_grain", o.contacts_per_grain}, {"seed", o.seed}, {"xi", s.xi},
-                         {"volume", s.volume}}},
-           {"inputs", {{"p", o.p}, {"phi", o.phi}, {"radius", o.radius}}},
+  json out{{"theory", "single-particle"}, {"contacts", in.source}, {"inputs", {{"p", o.p}, {"phi", o.phi}, {"radius", o.radius}}},
            {"results", rows}};
   std::puts(out.dump(2).c_str());
 }
@@ -271,6 +316,7 @@ void add_theory_command(CLI::App& app) {
   emt->add_option("--phic", o.phic, "phi_c of phi(p) (default: the paper's fit)");
   emt->add_option("--p1", o.p1, "p1 of phi(p) [Pa] (default: the paper's fit)");
   emt->add_option("--b", o.b, "exponent b of phi(p) (default: the paper's fit)");
+  emt->add_option("--in", o.in, "packing.h5: take the material, p, phi and Z (without rattlers) from it");
   emt->callback([opts] { run_emt(*opts); });
 
   auto* gap = cmd->add_subcommand("gap", "gap-distribution EMT, Eqs. gap, p_gap, K_gap; --fit fits a_1 to K(p)");
@@ -287,6 +333,7 @@ void add_theory_command(CLI::App& app) {
   add_material(scema, o);
   scema->add_option("--contacts-per-grain", o.contacts, "distribution 'Z1:c1,Z2:c2,...' (fractions are normalised)")
       ->capture_default_str();
+  scema->add_option("--in", o.in, "packing.h5: take the material, p, phi and the contacts per grain from it");
   scema->callback([opts] { run_scema(*opts); });
 
   auto* sp = cmd->add_subcommand("single-particle", "single-particle relaxation, Eqs. D1-D7, on a synthetic contact set");
@@ -299,6 +346,7 @@ void add_theory_command(CLI::App& app) {
   sp->add_option("--directions", o.directions, "random (disordered) or spread (near isotropic)")->capture_default_str();
   sp->add_option("--seed", o.seed, "random seed")->capture_default_str();
   sp->add_option("--radius", o.radius, "grain radius R [m], > 0")->capture_default_str();
+  sp->add_option("--in", o.in, "packing.h5: run on its non-rattler grains and their contacts");
   sp->callback([opts] { run_single_particle(*opts); });
 
   auto* ac = cmd->add_subcommand("acoustics", "v_p, v_s from K, mu (Eqs. vp, vs) or K, mu from v_p, v_s");

@@ -2,7 +2,6 @@
 // values exit 2 naming the parameter (issue 5). Runs the binary named by
 // GRANPACK_BIN (set by ctest); skipped when it is not there.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -10,24 +9,20 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/random_gas.h"
+#include "dynamics/integrator.h"
+#include "io/state_file.h"
+#include "measure/packing_measures.h"
+#include "protocol/preparation.h"
+#include "test_support.h"
+
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string output;
-};
+using granpack::testing::CommandResult;
 
-CliRun run(const std::string& args) {
-  const char* bin = std::getenv("GRANPACK_BIN");
-  CliRun r;
-  if (!bin || !std::filesystem::exists(bin)) return r;
-  FILE* pipe = popen((std::string(bin) + " " + args + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe)) r.output += buf;
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+CommandResult run(const std::string& args) {
+  static const auto dir = granpack::testing::scratch_dir("theory_cli");
+  return granpack::testing::run_granpack(args, dir);
 }
 
 bool have_binary() {
@@ -39,8 +34,8 @@ bool have_binary() {
 
 TEST(TheoryCli, EmtPrintsJson) {
   if (!have_binary()) GTEST_SKIP() << "GRANPACK_BIN not built";
-  const CliRun r = run("theory emt --p 1e5 --phi 0.64 --Z 6 --alpha 1");
-  ASSERT_EQ(r.status, 0) << r.output;
+  const CommandResult r = run("theory emt --p 1e5 --phi 0.64 --Z 6 --alpha 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
   EXPECT_NEAR(j["moduli"]["K_over_mu"].get<double>(), 9.0 / 12.6, 1e-13);  // Eq. kovermu at nu_g = 0.2
   EXPECT_NEAR(j["moduli"]["poisson"].get<double>(), 0.2 / 8.8, 1e-13);     // Eq. nu_e
@@ -63,8 +58,51 @@ TEST(TheoryCli, BadInputExitsTwoNamingTheParameter) {
       {"theory acoustics --K 1e8 --mu 1e8 --phi 1.1", "phi = 1.1"},
   };
   for (const auto& [args, needle] : cases) {
-    const CliRun r = run(args);
-    EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+    const CommandResult r = run(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
     EXPECT_NE(r.output.find(needle), std::string::npos) << args << "\n" << r.output;
   }
+}
+
+// --in packing.h5: the theories take p, phi, Z and the contacts from the
+// packing (a small jammed frictionless packing).
+TEST(TheoryCli, InTakesTheStateFromAPacking) {
+  if (!have_binary()) GTEST_SKIP() << "GRANPACK_BIN not built";
+  using namespace granpack;
+  GasSpec spec;
+  spec.n = 200;
+  spec.packing_fraction = 0.3;
+  spec.non_overlapping = true;
+  Random rng(4);
+  Gas g = random_gas(spec, Material{}, rng);
+  System s(g.cell, std::move(g.particles), ContactLaw::frictionless(Material{}), 1e-5);
+  PreparationSettings ps;
+  ps.target_pressure = 1e6;
+  ps.relaxer = Relaxer::Fire;
+  ps.time_step = 2.8e-9;
+  ps.compression_rate = 1e-5 / ps.time_step;
+  ps.force_tolerance = 1e-4;
+  ps.pressure_tolerance = 1e-2;
+  ASSERT_TRUE(prepare_packing(s, ps).converged);
+  const auto dir = granpack::testing::scratch_dir("theory_in");
+  io::write_state_file(dir / "packing.h5", s, io::RunRecord{});
+  const PackingMeasures m = measure_packing(s);
+
+  const CommandResult emt = run("theory emt --in '" + (dir / "packing.h5").string() + "'");
+  ASSERT_EQ(emt.exit_code, 0) << emt.output;
+  const auto e = nlohmann::json::parse(emt.output);
+  EXPECT_DOUBLE_EQ(e["inputs"]["p"].get<double>(), m.pressure);
+  EXPECT_DOUBLE_EQ(e["inputs"]["Z"].get<double>(), m.coordination.Z_nonrattler);
+  EXPECT_DOUBLE_EQ(e["inputs"]["phi"].get<double>(), m.packing_fraction);
+
+  const CommandResult sp = run("theory single-particle --alpha 0 1 --in '" + (dir / "packing.h5").string() + "'");
+  ASSERT_EQ(sp.exit_code, 0) << sp.output;
+  const auto j = nlohmann::json::parse(sp.output);
+  EXPECT_EQ(j["contacts"]["grains_without_rattlers"].get<std::size_t>(), s.size() - m.coordination.rattlers);
+  // Relaxation can only lower the moduli (Sec. theory).
+  for (const auto& row : j["results"]) EXPECT_LE(row["mu"].get<double>(), row["mu_affine"].get<double>() * (1 + 1e-12));
+
+  const CommandResult sc = run("theory scema --in '" + (dir / "packing.h5").string() + "'");
+  ASSERT_EQ(sc.exit_code, 0) << sc.output;
+  EXPECT_NEAR(nlohmann::json::parse(sc.output)["mean_Z"].get<double>(), m.coordination.Z_nonrattler, 1e-9);
 }

@@ -1,0 +1,143 @@
+// Preparation (issue 3): jammed packings from a random gas reach the
+// coordination and packing fraction the paper reports, hold the target
+// pressure, and the protocols agree. Small N keeps `make check` fast; the
+// bounds are the issue's, which allow for the finite-size scatter of N ~ 500.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/random_gas.h"
+#include "dynamics/time_step.h"
+#include "measure/packing_measures.h"
+#include "protocol/preparation.h"
+
+namespace granpack {
+namespace {
+
+System gas(std::size_t n, int dim, std::uint64_t seed, const ContactLaw& law) {
+  GasSpec spec;
+  spec.n = n;
+  spec.dim = dim;
+  spec.packing_fraction = dim == 3 ? 0.3 : 0.5;
+  spec.non_overlapping = true;
+  Random rng(seed);
+  Gas g = random_gas(spec, Material{}, rng);
+  return System(g.cell, std::move(g.particles), law, 0.1 * g.particles.min_radius());
+}
+
+PreparationSettings settings(const System& s, double p, Relaxer relaxer) {
+  PreparationSettings ps;
+  ps.target_pressure = p;
+  ps.relaxer = relaxer;
+  ps.time_step = paper_time_step(0.1, s.particles().min_radius(), Material{});
+  ps.compression_rate = 1e-5 / ps.time_step;
+  ps.damping = {2e-3 / ps.time_step, 2e-3 / ps.time_step};
+  return ps;
+}
+
+struct Prepared {
+  PreparationResult result;
+  PackingMeasures measures;
+};
+
+Prepared prepare(System& s, const PreparationSettings& ps) {
+  Prepared out{prepare_packing(s, ps), {}};
+  out.measures = measure_packing(s);
+  return out;
+}
+
+TEST(Prepare, Frictionless3DJamsNearIsostaticityAndHoldsThePressure) {
+  System s = gas(500, 3, 1, ContactLaw::frictionless(Material{}));
+  const PreparationSettings ps = settings(s, 1e4, Relaxer::Fire);
+  const Prepared low = prepare(s, ps);
+  ASSERT_TRUE(low.result.converged) << low.result.diagnosis;
+  // The servo's own criteria, measured independently on the final state.
+  EXPECT_LT(std::abs(low.measures.pressure - 1e4) / 1e4, ps.pressure_tolerance);
+  EXPECT_LT(low.measures.unbalanced_force_ratio, ps.force_tolerance);
+  EXPECT_GE(low.measures.coordination.Z_nonrattler, 6.0);
+  EXPECT_LE(low.measures.coordination.Z_nonrattler, 6.6);
+  EXPECT_GE(low.measures.packing_fraction, 0.62);
+  EXPECT_LE(low.measures.packing_fraction, 0.66);
+
+  // Z rises with p (Fig. coord a): continue compressing the same packing.
+  double previous = low.measures.coordination.Z_nonrattler;
+  for (double p : {1e5, 1e6, 1e7}) {
+    const Prepared next = prepare(s, settings(s, p, Relaxer::Fire));
+    ASSERT_TRUE(next.result.converged) << next.result.diagnosis;
+    EXPECT_GT(next.measures.coordination.Z_nonrattler, previous) << "at p = " << p;
+    previous = next.measures.coordination.Z_nonrattler;
+  }
+}
+
+TEST(Prepare, Frictionless2DJamsNearIsostaticity) {
+  // 2D pressure is a force per length: 10 N/m is 50 kPa times a grain diameter.
+  System s = gas(500, 2, 1, ContactLaw::frictionless(Material{}));
+  const Prepared r = prepare(s, settings(s, 10.0, Relaxer::Fire));
+  ASSERT_TRUE(r.result.converged) << r.result.diagnosis;
+  EXPECT_GE(r.measures.coordination.Z_nonrattler, 4.0);
+  EXPECT_LE(r.measures.coordination.Z_nonrattler, 4.5);
+  EXPECT_GE(r.measures.packing_fraction, 0.81);
+  EXPECT_LE(r.measures.packing_fraction, 0.86);
+}
+
+TEST(Prepare, TrajectoryShowsTheUnjammedCompressionThenTheJammedState) {
+  System s = gas(300, 3, 2, ContactLaw::frictionless(Material{}));
+  const Prepared r = prepare(s, settings(s, 1e5, Relaxer::Fire));
+  ASSERT_TRUE(r.result.converged);
+  // Relaxed states below jamming carry (almost) no load: point A of Fig. coord a.
+  std::size_t unjammed = 0;
+  for (const auto& t : r.result.trajectory)
+    if (t.stage == "relaxed" && t.phi < 0.6 && t.pressure < 1e-2 * 1e5) ++unjammed;
+  EXPECT_GT(unjammed, 3u);
+  EXPECT_EQ(r.result.trajectory.back().stage, "final");
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+double standard_error(const std::vector<double>& v) {
+  const double m = mean(v);
+  double s = 0.0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()));
+}
+
+TEST(Prepare, RelaxAndServoProtocolsGiveTheSameCoordination) {
+  // Relax at fixed cell after passing p_t, then servo each seed's gas to the
+  // pressure its relaxed packing ended at: same Z(p) within 3 standard errors.
+  std::vector<double> z_relax, z_servo;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    System a = gas(300, 3, 10 + seed, ContactLaw::frictionless(Material{}));
+    PreparationSettings relax = settings(a, 1e5, Relaxer::Fire);
+    relax.protocol = PrepProtocol::Relax;
+    const Prepared r = prepare(a, relax);
+    ASSERT_TRUE(r.result.converged) << r.result.diagnosis;
+    System b = gas(300, 3, 10 + seed, ContactLaw::frictionless(Material{}));
+    const Prepared s = prepare(b, settings(b, r.measures.pressure, Relaxer::Fire));
+    ASSERT_TRUE(s.result.converged) << s.result.diagnosis;
+    z_relax.push_back(r.measures.coordination.Z_nonrattler);
+    z_servo.push_back(s.measures.coordination.Z_nonrattler);
+  }
+  const double se = std::hypot(standard_error(z_relax), standard_error(z_servo));
+  EXPECT_LE(std::abs(mean(z_relax) - mean(z_servo)), 3.0 * std::max(se, 1e-3))
+      << "relax " << mean(z_relax) << ", servo " << mean(z_servo) << ", se " << se;
+}
+
+TEST(Prepare, FrictionLowersCoordinationAndPackingFraction) {
+  System frictionless = gas(300, 3, 3, ContactLaw::frictionless(Material{}));
+  const Prepared f0 = prepare(frictionless, settings(frictionless, 1e5, Relaxer::Fire));
+  ASSERT_TRUE(f0.result.converged);
+  System frictional = gas(300, 3, 3, ContactLaw::from_material(Material{}));
+  PreparationSettings ps = settings(frictional, 1e5, Relaxer::Damped);
+  ps.force_tolerance = 1e-3;  // damped frictional relaxation is slow; Z and phi are settled long before 1e-5
+  const Prepared f1 = prepare(frictional, ps);
+  ASSERT_TRUE(f1.result.converged) << f1.result.diagnosis;
+  EXPECT_LT(f1.measures.coordination.Z_nonrattler, f0.measures.coordination.Z_nonrattler);
+  EXPECT_LT(f1.measures.packing_fraction, f0.measures.packing_fraction);
+}
+
+}  // namespace
+}  // namespace granpack
