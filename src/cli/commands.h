@@ -13,5 +13,6 @@ void add_forces_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_theory_command(CLI::App& app);
+void add_moduli_command(CLI::App& app);
 
 }  // namespace granpack::cli

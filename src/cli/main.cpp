@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   granpack::cli::add_convert_command(app);
   granpack::cli::add_bench_command(app);
   granpack::cli::add_theory_command(app);
+  granpack::cli::add_moduli_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,247 @@
+// granpack moduli: elastic moduli of an equilibrium packing.h5 (SPEC §5).
+//   --method dynamic  the paper's strain steps (protocol/elastic_moduli.h):
+//                     affine ("MD AM") and relaxed moduli of every test,
+//                     +d and -d, each amplitude of --strain;
+//   --method linear   the exact static response (response/linear_response.h);
+//   --method both     both, with their relative difference.
+// summary.json: `dynamic` / `linear` objects with K, mu, K_affine, mu_affine,
+// K_over_mu, poisson, v_p, v_s (linear: C too); with several --alpha each is
+// keyed by alpha ("0", "0.5", "1"). K and mu are the stress–strain (B)
+// moduli, the ones a strain step measures. traces.csv: the relaxation
+// traces (tension-positive stress change since the step, and G(t) =
+// dsigma_ab(t) / (2d) for the simple shears). Exit 2 for a packing out of
+// equilibrium (unless --force), 1 if a relaxation did not converge.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "cli/commands.h"
+#include "cli/run_output.h"
+#include "core/error.h"
+#include "dynamics/time_step.h"
+#include "io/atomic_write.h"
+#include "io/state_file.h"
+#include "measure/packing_fraction.h"
+#include "protocol/elastic_moduli.h"
+#include "protocol/relaxation.h"
+#include "response/linear_response.h"
+#include "theory/acoustics.h"
+#include "theory/isotropic.h"
+
+namespace granpack::cli {
+
+namespace {
+
+using nlohmann::json;
+
+struct ModuliOptions {
+  std::string in, out, method = "dynamic";
+  std::vector<double> alphas{1.0}, strains{1e-6};
+  bool force = false;
+  double max_unbalanced = 1e-4, damping = 0.0, relative_tolerance = 1e-5;
+  std::uint64_t max_steps = 2000000;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+json matrix_json(const VoigtMatrix& M) {
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index j = 0; j < M.cols(); ++j) row.push_back(M(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json directions_json(const Moduli& m) {
+  json d = json::object();
+  for (const auto& s : m.directions) d[s.name] = s.modulus;
+  return d;
+}
+
+// K, mu and what follows from them; undefined values (mu <= 0, NaN) are null.
+json moduli_json(const Moduli& relaxed, const Moduli& affine, int dim, double phi, double rho_g) {
+  const double K = relaxed.bulk, mu = relaxed.shear;
+  const bool defined = std::isfinite(K) && std::isfinite(mu);
+  json j{{"K", K}, {"mu", mu}, {"K_affine", affine.bulk}, {"mu_affine", affine.shear},
+         {"K_over_mu", defined ? json(K / mu) : json()}, {"K_over_mu_affine", affine.bulk / affine.shear},
+         {"poisson", json()}, {"v_p", json()}, {"v_s", json()}, {"min_shear", relaxed.min_shear},
+         {"has_negative_modulus", relaxed.has_negative || affine.has_negative},
+         {"directions", directions_json(relaxed)}, {"directions_affine", directions_json(affine)}};
+  if (defined) j["poisson"] = dim == 3 ? theory::poisson_ratio_3d(K, mu) : theory::poisson_ratio_2d(K, mu);
+  if (defined && dim == 3 && mu > 0.0 && K >= 0.0) {
+    const theory::SoundSpeeds v = theory::sound_speeds(K, mu, phi, rho_g);
+    j["v_p"] = v.p_wave;
+    j["v_s"] = v.s_wave;
+  }
+  return j;
+}
+
+json dynamic_json(const ElasticModuli& e, double phi, double rho_g, double wall) {
+  const AmplitudeResult& h = e.main();
+  json j = moduli_json(h.relaxed, h.affine, e.dim, phi, rho_g);
+  json tests = json::array(), sweep = json::array();
+  for (const auto& t : h.tests)
+    tests.push_back({{"name", t.name}, {"plus", t.plus}, {"minus", t.minus}, {"mean", t.mean}, {"affine", t.affine},
+                     {"converged", t.converged}, {"steps", t.steps}});
+  for (const auto& a : e.amplitudes)
+    sweep.push_back({{"strain", a.strain}, {"K", a.relaxed.bulk}, {"mu", a.relaxed.shear}, {"K_plus", a.plus.bulk},
+                     {"K_minus", a.minus.bulk}, {"mu_plus", a.plus.shear}, {"mu_minus", a.minus.shear},
+                     {"K_affine", a.affine.bulk}, {"mu_affine", a.affine.shear},
+                     {"plus_minus_difference", a.plus_minus_difference}, {"converged", a.converged}});
+  j.update({{"alpha", e.alpha}, {"strain", h.strain}, {"K_plus", h.plus.bulk}, {"K_minus", h.minus.bulk},
+            {"mu_plus", h.plus.shear}, {"mu_minus", h.minus.shear}, {"tests", tests}, {"B", matrix_json(h.B)},
+            {"B_affine", matrix_json(h.B_affine)}, {"by_strain", sweep}, {"linear_window", e.linear_window},
+            {"reference_pressure", e.pressure}, {"converged", e.converged},
+            {"settle", {{"converged", e.settled}, {"steps", e.settle_steps}, {"tolerance", e.settle_tolerance}}},
+            {"wall_s", wall}});
+  return j;
+}
+
+json linear_json(const LinearResponse& r, double phi, double rho_g, double wall) {
+  json j = moduli_json(r.B_moduli, r.B_affine_moduli, r.dim, phi, rho_g);
+  j.update({{"alpha", r.alpha}, {"status", to_string(r.status)}, {"message", r.message}, {"C", matrix_json(r.C)},
+            {"C_affine", matrix_json(r.C_affine)}, {"B", matrix_json(r.B)}, {"B_affine", matrix_json(r.B_affine)},
+            {"K_C", r.C_moduli.bulk}, {"mu_C", r.C_moduli.shear}, {"network_grains", r.network_grains},
+            {"rattlers", r.rattlers}, {"rolling_removed", r.rolling_removed}, {"dofs", r.dofs},
+            {"relative_residual", r.relative_residual}, {"pivot_ratio", r.pivot_ratio},
+            {"negative_pivots", r.negative_pivots}, {"zero_pivots", r.zero_pivots},
+            {"unbalanced_force_ratio", r.unbalanced_force_ratio}, {"wall_s", wall}});
+  return j;
+}
+
+json difference_json(const json& dynamic, const json& linear) {
+  json d = json::object();
+  for (const char* key : {"K", "mu", "K_affine", "mu_affine"}) {
+    const json& a = dynamic[key];
+    const json& b = linear[key];
+    d[key] = a.is_number() && b.is_number() ? json((a.get<double>() - b.get<double>()) / std::abs(b.get<double>())) : json();
+  }
+  return d;
+}
+
+std::string trace_rows(const std::string& test, double alpha, double d, int sign, const StrainStepResult& r) {
+  // G for simple shear in plane ab: the off-diagonal entry of the strain.
+  int a = -1, b = -1;
+  for (int i = 0; i < 3; ++i)
+    for (int k = i + 1; k < 3; ++k)
+      if (r.strain(i, k) != 0.0) a = i, b = k;
+  const bool simple = test.starts_with("simple") && a >= 0;
+  std::string out;
+  for (const auto& s : r.trace) {
+    const Mat3 t = -(s.stress - r.stress_before);  // tension positive
+    out += fmt::format("{},{},{},{},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{}\n", alpha, d, test, sign,
+                       s.step, s.time, t(0, 0), t(1, 1), t(2, 2), t(1, 2), t(0, 2), t(0, 1),
+                       simple ? fmt::format("{:.10g}", t(a, b) / (2.0 * r.strain(a, b))) : "");
+  }
+  return out;
+}
+
+void run_moduli(const ModuliOptions& o) {
+  for (double a : o.alphas)
+    if (!(a >= 0.0 && a <= 1.0)) throw InputError(fmt::format("--alpha {}: must lie in [0, 1]", a));
+  for (double d : o.strains)
+    if (!(d > 0.0 && d <= 1e-2)) throw InputError(fmt::format("--strain {}: amplitudes must lie in (0, 1e-2]", d));
+  if (!(o.relative_tolerance > 0.0 && o.relative_tolerance < 1.0))
+    throw InputError(fmt::format("--relative-tolerance {}: must lie in (0, 1)", o.relative_tolerance));
+  io::LoadedState loaded = io::read_state_file(o.in);
+  const System& packing = loaded.system;
+  const Material& material = loaded.record.material;
+  // Equilibrium of the state the moduli start from: fresh springs (F_t = 0).
+  const System fresh = moduli_state(packing, 0.0);
+  const double unbalanced = current_unbalanced_force_ratio(fresh);
+  if (!(unbalanced <= o.max_unbalanced) && !o.force)
+    throw InputError(fmt::format("--in {}: not in equilibrium: unbalanced-force ratio {:.3g} (fresh springs) is above "
+                                 "--max-unbalanced {:.3g}; relax it further, or give --force to measure it anyway",
+                                 o.in, unbalanced, o.max_unbalanced));
+  const bool dynamic = o.method != "linear", linear = o.method != "dynamic";
+  const double dt = loaded.record.time_step > 0.0 ? loaded.record.time_step
+                                                  : paper_time_step(0.1, packing.particles().min_radius(), material);
+  const double phi = packing_fraction(packing), rho_g = material.density;
+
+  RunOutput out(o.out, "moduli");
+  std::string traces = "alpha,strain,test,sign,step,time_s,dsigma_xx,dsigma_yy,dsigma_zz,dsigma_yz,dsigma_xz,dsigma_xy,G\n";
+  json dyn = json::object(), lin = json::object(), diff = json::object();
+  bool all_converged = true;
+  for (double alpha : o.alphas) {
+    const std::string key = fmt::format("{}", alpha);
+    if (dynamic) {
+      ModuliSettings s;
+      s.alpha = alpha;
+      s.strains = o.strains;
+      s.step.time_step = dt;
+      s.step.damping = o.damping > 0.0 ? GlobalDamping{o.damping, o.damping} : default_moduli_damping(alpha, dt);
+      s.step.relative_tolerance = o.relative_tolerance;
+      s.step.max_steps = o.max_steps;
+      const auto t0 = std::chrono::steady_clock::now();
+      const ElasticModuli e = elastic_moduli(packing, s, [&](const std::string& test, double d, int sign, const StrainStepResult& r) {
+        traces += trace_rows(test, alpha, d, sign, r);
+        out.log({{"alpha", alpha}, {"test", test}, {"strain", d}, {"sign", sign}, {"steps", r.steps}, {"converged", r.converged},
+                 {"unbalanced_after_step", r.unbalanced_after_step}, {"unbalanced_final", r.unbalanced_final}});
+        out.progress(fmt::format("moduli: alpha {} d {:.1e} {} {}: {} steps{}", alpha, d, test, sign > 0 ? "+" : "-", r.steps,
+                                 r.converged ? "" : " (NOT converged)"));
+      });
+      out.end_progress();
+      dyn[key] = dynamic_json(e, phi, rho_g, seconds_since(t0));
+      dyn[key]["damping_per_s"] = s.step.damping.translational;
+      all_converged = all_converged && e.converged;
+    }
+    if (linear) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const LinearResponse r = linear_response(packing, {alpha});
+      lin[key] = linear_json(r, phi, rho_g, seconds_since(t0));
+      if (!r.ok()) fmt::print(stderr, "moduli: alpha {}: linear response {}: {}\n", alpha, to_string(r.status), r.message);
+    }
+    if (dynamic && linear) diff[key] = difference_json(dyn[key], lin[key]);
+    for (const auto& [name, j] : {std::pair{"dynamic", &dyn}, std::pair{"linear", &lin}})
+      if (j->contains(key))
+        fmt::print("moduli: alpha {} {}: K = {:.6g}, mu = {:.6g} (affine {:.6g}, {:.6g}){}\n", alpha, name,
+                   (*j)[key]["K"].is_number() ? (*j)[key]["K"].get<double>() : NAN,
+                   (*j)[key]["mu"].is_number() ? (*j)[key]["mu"].get<double>() : NAN, (*j)[key]["K_affine"].get<double>(),
+                   (*j)[key]["mu_affine"].get<double>(), (*j)[key]["has_negative_modulus"].get<bool>() ? " NEGATIVE modulus" : "");
+  }
+  const bool keyed = o.alphas.size() > 1;
+  auto pick = [&](const json& j) { return keyed ? j : j.begin().value(); };
+  json summary{{"input", o.in}, {"N", packing.size()}, {"dim", packing.dim()}, {"phi", phi},
+               {"p", fresh.last_forces().pressure(packing.dim())}, {"method", o.method}, {"alphas", o.alphas},
+               {"strains", o.strains}, {"unbalanced_force_ratio", unbalanced}, {"forced", o.force && unbalanced > o.max_unbalanced},
+               {"time_step_s", dt}, {"relative_tolerance", o.relative_tolerance},
+               {"units", {{"moduli", packing.dim() == 2 ? "N/m" : "Pa"}, {"v_p", "m/s"}, {"v_s", "m/s"},
+                          {"convention", "tension-positive stress-strain (B) moduli; Voigt xx yy zz yz xz xy"}}}};
+  if (dynamic) summary["dynamic"] = pick(dyn);
+  if (linear) summary["linear"] = pick(lin);
+  if (dynamic && linear) summary["relative_difference"] = pick(diff);
+  if (dynamic) io::write_text_atomically(out.file("traces.csv"), traces);
+  out.write_summary(summary);
+  if (!all_converged)
+    throw PhysicsError(fmt::format("a strain-step relaxation did not reach its tolerance within --max-steps {} (see {}/log.jsonl); "
+                                   "raise --max-steps or --damping",
+                                   o.max_steps, o.out));
+}
+
+}  // namespace
+
+void add_moduli_command(CLI::App& app) {
+  auto o = std::make_shared<ModuliOptions>();
+  auto* cmd = app.add_subcommand("moduli", "Elastic moduli of a packing: strain steps (paper) and/or exact linear response (SPEC §5)");
+  cmd->add_option("--in", o->in, "packing.h5 of an equilibrium state")->required();
+  cmd->add_option("--out", o->out, "output directory (summary.json, traces.csv, log.jsonl)")->required();
+  cmd->add_option("--alpha", o->alphas, "tangential stiffness scale(s) in [0, 1], e.g. 0,0.5,1")->delimiter(',');
+  cmd->add_option("--method", o->method, "dynamic (strain steps), linear (exact static response) or both")
+      ->check(CLI::IsMember({"dynamic", "linear", "both"}));
+  cmd->add_option("--strain", o->strains, "strain amplitude(s) d of the steps, e.g. 1e-4,1e-5,1e-6")->delimiter(',');
+  cmd->add_flag("--force", o->force, "measure a packing that is not in equilibrium");
+  cmd->add_option("--max-unbalanced", o->max_unbalanced, "equilibrium: largest unbalanced-force ratio accepted");
+  cmd->add_option("--damping", o->damping, "global damping gamma of the relaxation [1/s] (default 2e-3 / dt, alpha = 0: 6e-4 / dt)");
+  cmd->add_option("--relative-tolerance", o->relative_tolerance,
+                  "relaxed when the unbalanced-force ratio is below this times its value right after the step");
+  cmd->add_option("--max-steps", o->max_steps, "step budget of each relaxation");
+  cmd->callback([o] { run_moduli(*o); });
+}
+
+}  // namespace granpack::cli

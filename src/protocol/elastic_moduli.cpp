@@ -1,0 +1,156 @@
+#include "protocol/elastic_moduli.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+#include "protocol/relaxation.h"
+
+namespace granpack {
+
+namespace {
+
+// Tension-positive Voigt vector of a stress change (compressive-positive input).
+Eigen::VectorXd tension_change(const Mat3& after, const Mat3& before, int dim) {
+  Eigen::VectorXd v(voigt_size(dim));
+  for (int I = 0; I < v.size(); ++I) {
+    const auto [i, j] = voigt_pair(dim, I);
+    v(I) = -(after(i, j) - before(i, j));
+  }
+  return v;
+}
+
+// Engineering Voigt vector of a strain.
+Eigen::VectorXd voigt_strain(const Mat3& e, int dim) {
+  Eigen::VectorXd v(voigt_size(dim));
+  for (int I = 0; I < v.size(); ++I) {
+    const auto [i, j] = voigt_pair(dim, I);
+    v(I) = i == j ? e(i, j) : 2.0 * e(i, j);
+  }
+  return v;
+}
+
+// Ratio right after an affine step of `strain` (sets the settling tolerance).
+double ratio_after_step(const System& state, const Mat3& strain) {
+  System probe = state;
+  for (auto& x : probe.particles().position) x = (Mat3::Identity() + strain) * x;
+  probe.cell().deform(strain);
+  StepIncrement inc;
+  inc.strain = strain;
+  inc.has_strain = true;
+  probe.compute_forces(inc);
+  return current_unbalanced_force_ratio(probe);
+}
+
+double relative(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), std::numeric_limits<double>::min()); }
+
+}  // namespace
+
+std::vector<StrainTest> strain_tests(int dim) {
+  std::vector<StrainTest> t;
+  for (int I = 0; I < voigt_size(dim); ++I) {
+    const bool shear = I >= dim;
+    t.push_back({(shear ? "simple " : "uniaxial ") + voigt_name(dim, I), (shear ? 2.0 : 1.0) * unit_voigt_strain(dim, I)});
+  }
+  Mat3 pure = Mat3::Zero();
+  pure(0, 0) = 1.0;
+  pure(1, 1) = -1.0;
+  t.push_back({"pure xx-yy", pure});
+  return t;
+}
+
+ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& s, const ModuliObserver& observer) {
+  if (s.strains.empty()) throw InputError("--strain: give at least one amplitude");
+  for (double d : s.strains)
+    if (!(d > 0.0 && d <= 1e-2)) throw InputError(fmt::format("--strain {}: amplitudes must lie in (0, 1e-2]", d));
+  const int dim = packing.dim(), nv = voigt_size(dim);
+  const double k_factor = 2.0 - 2.0 / dim;  // K = M_aa - (4/3) mu in 3D, M_aa - mu in 2D
+  const std::vector<StrainTest> tests = strain_tests(dim);
+
+  ElasticModuli out;
+  out.alpha = s.alpha;
+  out.dim = dim;
+  out.headline = static_cast<std::size_t>(std::min_element(s.strains.begin(), s.strains.end()) - s.strains.begin());
+  System state = moduli_state(packing, s.alpha);
+  out.settle_tolerance = std::max(s.step.relative_tolerance * ratio_after_step(state, s.strains[out.headline] * tests[0].strain),
+                                  s.step.force_tolerance);
+  out.settled = settle(state, s.step, out.settle_tolerance, &out.settle_steps);
+  out.reference_stress = state.last_forces().stress;
+  out.pressure = out.reference_stress.trace() / dim;
+  out.converged = out.settled;
+
+  for (double d : s.strains) {
+    AmplitudeResult a;
+    a.strain = d;
+    a.converged = true;
+    a.B_plus = a.B_minus = a.B_affine = VoigtMatrix::Zero(nv, nv);
+    struct Raw {
+      Eigen::VectorXd relaxed[2], affine[2];
+    };
+    std::vector<Raw> raw(tests.size());
+    for (std::size_t t = 0; t < tests.size(); ++t) {
+      TestResult tr;
+      tr.name = tests[t].name;
+      tr.converged = true;
+      for (int k = 0; k < 2; ++k) {
+        const int sign = k == 0 ? 1 : -1;
+        const StrainStepResult r = strain_step(state, sign * d * tests[t].strain, s.step);
+        if (observer) observer(tests[t].name, d, sign, r);
+        raw[t].relaxed[k] = tension_change(r.stress_relaxed, r.stress_before, dim) / (sign * d);
+        raw[t].affine[k] = tension_change(r.stress_affine, r.stress_before, dim) / (sign * d);
+        tr.converged = tr.converged && r.converged;
+        tr.steps += r.steps;
+      }
+      a.converged = a.converged && tr.converged;
+      a.tests.push_back(tr);
+      // Uniaxial and simple shear tests are the columns of B (per unit engineering strain).
+      const Eigen::VectorXd e = voigt_strain(tests[t].strain, dim);
+      Eigen::Index I = 0;
+      if (e.cwiseAbs().maxCoeff(&I) == e.cwiseAbs().sum()) {
+        a.B_plus.col(I) = raw[t].relaxed[0] / e(I);
+        a.B_minus.col(I) = raw[t].relaxed[1] / e(I);
+        a.B_affine.col(I) = 0.5 * (raw[t].affine[0] + raw[t].affine[1]) / e(I);
+      }
+    }
+    a.B = 0.5 * (a.B_plus + a.B_minus);
+    a.relaxed = moduli_of(a.B, dim);
+    a.plus = moduli_of(a.B_plus, dim);
+    a.minus = moduli_of(a.B_minus, dim);
+    a.affine = moduli_of(a.B_affine, dim);
+    // Each test's own modulus (Eqs. UCT, NPST, NBT) from its stress changes.
+    for (std::size_t t = 0; t < tests.size(); ++t) {
+      auto modulus = [&](const Eigen::VectorXd& v, double mu) {
+        const Eigen::VectorXd e = voigt_strain(tests[t].strain, dim);
+        if (tests[t].name.starts_with("uniaxial")) {
+          Eigen::Index I = 0;
+          e.cwiseAbs().maxCoeff(&I);
+          return v(I) - k_factor * mu;
+        }
+        if (tests[t].name.starts_with("simple")) return v.dot(e) / e.squaredNorm();  // Dtau_ab / (2d)
+        return 0.25 * (v(0) - v(1));                                                 // (Dtau_xx - Dtau_yy) / (4d)
+      };
+      TestResult& tr = a.tests[t];
+      tr.plus = modulus(raw[t].relaxed[0], a.plus.shear);
+      tr.minus = modulus(raw[t].relaxed[1], a.minus.shear);
+      tr.mean = 0.5 * (tr.plus + tr.minus);
+      tr.affine = modulus(0.5 * (raw[t].affine[0] + raw[t].affine[1]), a.affine.shear);
+      out.has_negative = out.has_negative || tr.mean < 0.0 || tr.affine < 0.0;
+    }
+    a.plus_minus_difference = std::max(std::abs(a.plus.bulk - a.minus.bulk) / std::abs(a.relaxed.bulk),
+                                       std::abs(a.plus.shear - a.minus.shear) / std::abs(a.relaxed.shear));
+    out.has_negative = out.has_negative || a.relaxed.has_negative || a.affine.has_negative;
+    out.converged = out.converged && a.converged;
+    out.amplitudes.push_back(std::move(a));
+  }
+  const AmplitudeResult& h = out.main();
+  for (const auto& a : out.amplitudes)
+    if (relative(a.relaxed.bulk, h.relaxed.bulk) <= s.window_tolerance &&
+        relative(a.relaxed.shear, h.relaxed.shear) <= s.window_tolerance)
+      out.linear_window.push_back(a.strain);
+  return out;
+}
+
+}  // namespace granpack

@@ -1,0 +1,115 @@
+#include "protocol/strain_step.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "protocol/relaxation.h"
+
+namespace granpack {
+
+namespace {
+
+void validate(const StrainStepSettings& s) {
+  if (!(s.time_step > 0.0)) throw InputError(fmt::format("strain step: time step {} must be > 0 [s]", s.time_step));
+  if (!(s.damping.translational > 0.0))
+    throw InputError(fmt::format("strain step: damping {} must be > 0 [1/s] (the relaxation needs it)", s.damping.translational));
+  if (!(s.relative_tolerance > 0.0 && s.relative_tolerance < 1.0))
+    throw InputError(fmt::format("strain step: relative tolerance {} must lie in (0, 1)", s.relative_tolerance));
+  if (s.check_interval == 0) throw InputError("strain step: check interval must be >= 1");
+}
+
+void stop_grains(System& system) {
+  for (auto& v : system.particles().velocity) v.setZero();
+  for (auto& w : system.particles().omega) w.setZero();
+}
+
+// Damped dynamics at fixed cell until the ratio is below `tolerance` or the
+// budget is spent; `sample(step, summary)` sees every step.
+template <class Sample>
+bool damped_relaxation(System& system, const StrainStepSettings& s, double tolerance, std::uint64_t& steps, double& ratio,
+                       Sample sample) {
+  ratio = current_unbalanced_force_ratio(system);
+  if (ratio < tolerance) return true;
+  for (steps = 1;; ++steps) {
+    const ForceSummary f = velocity_verlet_step(system, s.time_step, Mat3::Zero(), s.damping);
+    sample(steps, f);
+    if (steps % s.check_interval == 0 || steps >= s.max_steps) {
+      ratio = current_unbalanced_force_ratio(system);
+      if (ratio < tolerance) return true;
+      if (steps >= s.max_steps) return false;
+    }
+  }
+}
+
+}  // namespace
+
+GlobalDamping default_moduli_damping(double alpha, double time_step) {
+  const double gamma = (alpha > 0.0 ? 2e-3 : 6e-4) / time_step;
+  return {gamma, gamma};
+}
+
+System moduli_state(const System& packing, double alpha) {
+  if (!(alpha >= 0.0 && alpha <= 1.0)) throw InputError(fmt::format("--alpha {}: must lie in [0, 1]", alpha));
+  System state = packing;
+  ContactLaw law = packing.law();
+  law.alpha = alpha;
+  law.tangential = alpha > 0.0 ? TangentialLaw::Mindlin : TangentialLaw::None;
+  law.friction = kModuliFriction;
+  state.set_law(law);
+  state.clear_history();  // fresh springs: F_t = 0
+  stop_grains(state);
+  prime_forces(state);
+  return state;
+}
+
+bool settle(System& state, const StrainStepSettings& s, double tolerance, std::uint64_t* steps) {
+  validate(s);
+  std::uint64_t n = 0;
+  double ratio = 0.0;
+  const bool ok = damped_relaxation(state, s, tolerance, n, ratio, [](std::uint64_t, const ForceSummary&) {});
+  stop_grains(state);
+  prime_forces(state);
+  if (steps) *steps = n;
+  return ok;
+}
+
+StrainStepResult strain_step(const System& state, const Mat3& strain, const StrainStepSettings& s) {
+  validate(s);
+  System system = state;
+  StrainStepResult r;
+  r.strain = strain;
+  r.stress_before = prime_forces(system).stress;
+
+  // The affine step: cell and grains map by (I + de); the springs see de d.
+  const Mat3 map = Mat3::Identity() + strain;
+  for (auto& x : system.particles().position) x = map * x;
+  system.cell().deform(strain);
+  StepIncrement affine;
+  affine.strain = strain;
+  affine.has_strain = true;
+  r.stress_affine = system.compute_forces(affine).stress;
+  r.trace.push_back({0, 0.0, r.stress_affine});
+  r.unbalanced_after_step = current_unbalanced_force_ratio(system);
+  r.tolerance = std::max(s.relative_tolerance * r.unbalanced_after_step, s.force_tolerance);
+
+  // Relaxation, sampled at steps growing by 10^(1/samples_per_decade).
+  const double growth = std::pow(10.0, 1.0 / std::max(1, s.samples_per_decade));
+  std::uint64_t next = 1;
+  Mat3 last = r.stress_affine;
+  r.converged = damped_relaxation(system, s, r.tolerance, r.steps, r.unbalanced_final,
+                                  [&](std::uint64_t step, const ForceSummary& f) {
+                                    last = f.stress;
+                                    if (step < next) return;
+                                    r.trace.push_back({step, static_cast<double>(step) * s.time_step, f.stress});
+                                    next = std::max(step + 1, static_cast<std::uint64_t>(std::ceil(static_cast<double>(step) * growth)));
+                                  });
+  r.stress_relaxed = last;
+  if (r.trace.back().step != r.steps)
+    r.trace.push_back({r.steps, static_cast<double>(r.steps) * s.time_step, r.stress_relaxed});
+  return r;
+}
+
+}  // namespace granpack

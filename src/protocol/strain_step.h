@@ -1,0 +1,80 @@
+// One strain test of the paper's moduli protocol (SPEC §5, Sec. "Calculation
+// of elastic moduli with MD"), on a copy of an equilibrium state:
+//   1. the moduli law: tangential stiffness alpha k_t restored with fresh
+//      springs (F_t = 0) and a large mu_f (no contact slides; alpha = 0:
+//      no tangential force at all), grains at rest (`moduli_state`);
+//   2. an affine step de at t = 0: H -> (I + de) H, x -> (I + de) x, the
+//      springs integrate de d (one static evaluation with the strain, no
+//      grain motion): the stress right after it gives the affine
+//      ("MD AM", point B of Fig. nonaffine) modulus;
+//   3. relaxation at fixed cell with the damped dynamics (integrator.h),
+//      sigma(t) sampled at logarithmically spaced steps for the traces,
+//      until the unbalanced-force ratio (rattlers excluded) falls below a
+//      tolerance: the relaxed (t -> infinity) stress.
+// Stresses are Love–Weber, COMPRESSIVE positive, as the engine reports them;
+// elastic_moduli.h turns the changes into tension-positive moduli.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "dynamics/integrator.h"
+
+namespace granpack {
+
+// Coulomb coefficient of the moduli law: "large", so that no contact slides
+// under a strain of 1e-4 or less (|F_t| / F_n stays far below it).
+inline constexpr double kModuliFriction = 1e6;
+
+// The equilibrium state with the moduli law of step 1 (fresh springs,
+// velocities and spins zeroed, forces primed).
+System moduli_state(const System& packing, double alpha);
+
+// Global damping of the relaxation when none is given: gamma dt = 2e-3 with
+// tangential stiffness, 6e-4 without. Measured on N = 300 glass at 1 MPa
+// (steps to relax a simple shear to 1e-5 of its initial unbalanced force):
+// alpha = 1: 12000 (2e-3) vs 40000 (6e-4); alpha = 0: 127000 (2e-3), 52000
+// (6e-4), 89000 (2e-4). Frictionless packings have soft shear modes (mu ~ 10 p)
+// that the larger damping overdamps; the optimum is about twice their
+// frequency, so larger packings (softer long-wave modes) may want less.
+GlobalDamping default_moduli_damping(double alpha, double time_step);
+
+struct StrainStepSettings {
+  double time_step = 0.0;  // dt [s]
+  GlobalDamping damping;   // gamma, gamma_r [1/s]
+  // Relaxed when the unbalanced-force ratio is below
+  // max(relative_tolerance * (ratio right after the step), force_tolerance).
+  // 1e-5 leaves the frictionless (alpha = 0) shear moduli about 0.5 % above
+  // their converged value (1e-4: 4 %, 1e-6: 0.05 %; N = 300, 1 MPa).
+  double relative_tolerance = 1e-5;
+  double force_tolerance = 1e-12;
+  std::uint64_t check_interval = 50;   // steps between equilibrium checks
+  std::uint64_t max_steps = 2000000;
+  int samples_per_decade = 20;         // trace density (log-spaced steps)
+};
+
+struct StressSample {
+  std::uint64_t step;
+  double time;                 // since the step [s]
+  Mat3 stress;                 // compressive positive [Pa] (2D: [N/m])
+};
+
+struct StrainStepResult {
+  Mat3 strain = Mat3::Zero();  // de, tension positive
+  Mat3 stress_before = Mat3::Zero(), stress_affine = Mat3::Zero(), stress_relaxed = Mat3::Zero();
+  std::vector<StressSample> trace;  // step 0 is the affine stress
+  bool converged = false;
+  std::uint64_t steps = 0;
+  double unbalanced_after_step = 0.0;  // ratio right after the affine step
+  double unbalanced_final = 0.0;
+  double tolerance = 0.0;              // the ratio the relaxation had to reach
+};
+
+// `state` is the output of moduli_state (or a relaxation of it); it is copied, not changed.
+StrainStepResult strain_step(const System& state, const Mat3& strain, const StrainStepSettings& settings);
+
+// Relaxes `state` in place at fixed cell with the same dynamics until the
+// unbalanced-force ratio is below `tolerance`; returns whether it got there.
+bool settle(System& state, const StrainStepSettings& settings, double tolerance, std::uint64_t* steps = nullptr);
+
+}  // namespace granpack
