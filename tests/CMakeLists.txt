@@ -20,6 +20,8 @@ granpack_test(test_dynamics unit)
 granpack_test(test_lammps_peer physics)
 granpack_test(test_state_file unit)
 granpack_test(test_bad_input interface)
+granpack_test(test_moduli physics)
+granpack_test(test_moduli_cli interface)
 granpack_test(test_prepare physics)
 
 find_program(GRANPACK_LAMMPS_EXECUTABLE NAMES lmp lmp_serial)

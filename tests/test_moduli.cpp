@@ -1,0 +1,163 @@
+// The paper's strain-step moduli (protocol/elastic_moduli.h) on a small
+// jammed packing, against the exact linear response (issue 4 checks):
+// dynamic and linear agree, the affine parts are the same numbers, the
+// frictionless shear modulus is the stress–strain B (Wallace) and not the
+// energy's C, +d and -d agree, and K barely changes with alpha while mu
+// collapses (the paper's central finding).
+//
+// One packing for every test: N = 300 frictionless glass at 1 MPa, prepared
+// with the library's FIRE servo to an unbalanced-force ratio of 1e-9 (the
+// linear response assumes force balance; at 1e-5 the residue it ignores
+// shifts mu(alpha = 0) by about 2 %). Strain d = 1e-6 at alpha = 1 and
+// 1e-7 at alpha = 0: the frictionless shear moduli are only ~15 p, and at
+// d = 1e-6 contacts with the smallest overlaps already change, so +d and -d
+// differ by about 1 % there (their mean, the central difference, does not).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include "dynamics/time_step.h"
+#include "protocol/elastic_moduli.h"
+#include "protocol/preparation.h"
+#include "response/linear_response.h"
+#include "test_support.h"
+
+namespace granpack {
+namespace {
+
+struct Measured {
+  std::optional<System> packing;
+  ElasticModuli dyn0, dyn1;
+  LinearResponse lin0, lin1;
+};
+
+const Measured& measured() {
+  static const Measured m = [] {
+    Measured r;
+    const Material glass;
+    r.packing.emplace(testing::gas_system(300, 3, 0.3, 7, ContactLaw::frictionless(glass)));
+    System& packing = *r.packing;
+    PreparationSettings p;
+    p.target_pressure = 1e6;
+    p.relaxer = Relaxer::Fire;
+    p.time_step = paper_time_step(0.1, packing.particles().min_radius(), glass);
+    p.compression_rate = 1e-5 / p.time_step;
+    p.damping = {2e-3 / p.time_step, 2e-3 / p.time_step};
+    p.force_tolerance = 1e-9;
+    const PreparationResult prepared = prepare_packing(packing, p);
+    EXPECT_TRUE(prepared.converged) << prepared.diagnosis;
+    for (double alpha : {0.0, 1.0}) {
+      ModuliSettings s;
+      s.alpha = alpha;
+      s.strains = {alpha > 0.0 ? 1e-6 : 1e-7};
+      s.step.time_step = p.time_step;
+      s.step.damping = default_moduli_damping(alpha, p.time_step);
+      (alpha > 0.0 ? r.dyn1 : r.dyn0) = elastic_moduli(packing, s);
+      LinearResponseOptions o;
+      o.alpha = alpha;
+      (alpha > 0.0 ? r.lin1 : r.lin0) = linear_response(packing, o);
+    }
+    for (const auto* e : {&r.dyn0, &r.dyn1}) {
+      const auto& lin = e->alpha > 0.0 ? r.lin1 : r.lin0;
+      const auto& a = e->main();
+      auto d = [](double x, double y) { return (x - y) / std::abs(y); };
+      std::printf("alpha %.0f, p = %.4g Pa, d = %.0e: dynamic K %.6g mu %.6g (affine %.6g %.6g; +-d differ %.2g; softest %.3g; "
+                  "%s)\n  linear B: K %.6g mu %.6g (affine %.6g %.6g), C: mu %.6g\n  (dyn - lin)/lin: K %.2g mu %.2g "
+                  "K_affine %.2g mu_affine %.2g; (mu - mu_B)/(mu_C - mu_B) = %.3g\n",
+                  e->alpha, e->pressure, a.strain, a.relaxed.bulk, a.relaxed.shear, a.affine.bulk, a.affine.shear,
+                  a.plus_minus_difference, a.relaxed.min_shear, e->has_negative ? "negative flagged" : "none negative",
+                  lin.B_moduli.bulk, lin.B_moduli.shear, lin.B_affine_moduli.bulk, lin.B_affine_moduli.shear, lin.C_moduli.shear,
+                  d(a.relaxed.bulk, lin.B_moduli.bulk), d(a.relaxed.shear, lin.B_moduli.shear),
+                  d(a.affine.bulk, lin.B_affine_moduli.bulk), d(a.affine.shear, lin.B_affine_moduli.shear),
+                  (a.relaxed.shear - lin.B_moduli.shear) / (lin.C_moduli.shear - lin.B_moduli.shear));
+    }
+    return r;
+  }();
+  return m;
+}
+
+double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+TEST(Moduli, RelaxationsConverge) {
+  const Measured& m = measured();
+  EXPECT_TRUE(m.dyn0.converged);
+  EXPECT_TRUE(m.dyn1.converged);
+  ASSERT_TRUE(m.lin0.ok()) << m.lin0.message;
+  ASSERT_TRUE(m.lin1.ok()) << m.lin1.message;
+}
+
+TEST(Moduli, DynamicAgreesWithLinearResponse) {
+  const Measured& m = measured();
+  // alpha = 1: no soft modes, the relaxation converges quickly; measured
+  // differences are a few 1e-6. Bound: the issue's 1 %.
+  EXPECT_LT(rel(m.dyn1.main().relaxed.bulk, m.lin1.B_moduli.bulk), 0.01);
+  EXPECT_LT(rel(m.dyn1.main().relaxed.shear, m.lin1.B_moduli.shear), 0.01);
+  // alpha = 0: mu is only ~15 p and its soft modes relax slowest; the
+  // relaxation stops at 1e-5 of the initial unbalanced force, which can
+  // leave a shear modulus up to ~0.5 % high (strain_step.h; on the CLI's
+  // seed-1 packing mu came out 0.2 % high). Measured here: K 6e-8, mu 7e-6.
+  // Bound 1 % for both (tighter than the issue's 5 %).
+  EXPECT_LT(rel(m.dyn0.main().relaxed.bulk, m.lin0.B_moduli.bulk), 0.01);
+  EXPECT_LT(rel(m.dyn0.main().relaxed.shear, m.lin0.B_moduli.shear), 0.01);
+  // Every direction, not only the averages (simple and pure shears).
+  const auto& dirs = m.dyn1.main().relaxed.directions;
+  for (std::size_t k = 0; k < dirs.size(); ++k)
+    EXPECT_LT(rel(dirs[k].modulus, m.lin1.B_moduli.directions[k].modulus), 0.01) << dirs[k].name;
+}
+
+TEST(Moduli, AffineEqualsLinearAffine) {
+  // The affine step and B_affine are the same first derivative; the step is
+  // a central difference at d, so they differ by O(d^2) and round-off of
+  // stress changes ~1e-4 p: measured 2e-10 (alpha = 0), 9e-8 (alpha = 1).
+  const Measured& m = measured();
+  for (const auto& pair : {std::pair{&m.dyn0, &m.lin0}, std::pair{&m.dyn1, &m.lin1}}) {
+    const VoigtMatrix& a = pair.first->main().B_affine;
+    const VoigtMatrix& b = pair.second->B_affine;
+    EXPECT_LT((a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff(), 1e-6) << "alpha " << pair.first->alpha;
+    EXPECT_LT(rel(pair.first->main().affine.bulk, pair.second->B_affine_moduli.bulk), 1e-6);
+    EXPECT_LT(rel(pair.first->main().affine.shear, pair.second->B_affine_moduli.shear), 1e-6);
+  }
+}
+
+TEST(Moduli, FrictionlessShearIsBNotC) {
+  // mu_C - mu_B = p/2 exactly (Wallace); at 1 MPa that is ~3 % of mu(alpha = 0).
+  // Measured: (mu - mu_B) / (mu_C - mu_B) = -2e-4 here, 0.04 on the CLI's seed-1
+  // packing; bound 0.1 (C would give 1).
+  const Measured& m = measured();
+  const double mu = m.dyn0.main().relaxed.shear;
+  const double mu_B = m.lin0.B_moduli.shear, mu_C = m.lin0.C_moduli.shear;
+  EXPECT_NEAR(mu_C - mu_B, 0.5 * m.lin0.pressure, 1e-6 * mu_C);
+  EXPECT_LT(std::abs(mu - mu_B), 0.1 * std::abs(mu_C - mu_B)) << "dynamic " << mu << " B " << mu_B << " C " << mu_C;
+  // Softest shear: the sign the linear response finds is the one the steps find (flagged, not clipped).
+  if (std::abs(m.lin0.B_moduli.min_shear) > 0.2 * mu_B) {
+    EXPECT_EQ(m.dyn0.main().relaxed.min_shear < 0.0, m.lin0.B_moduli.min_shear < 0.0);
+    EXPECT_EQ(m.dyn0.has_negative, m.lin0.has_negative_modulus);
+  }
+}
+
+TEST(Moduli, PlusAndMinusAgreeInTheLinearWindow) {
+  // |X(+d) - X(-d)| / X over K and mu. alpha = 1 at d = 1e-6: measured
+  // 3.4e-4 (the quadratic term of the response), bound 1e-3. alpha = 0 at
+  // d = 1e-7: measured 1.1e-4; the soft shears feel contact changes first
+  // (about 1 % at d = 1e-6), bound 1 %.
+  const Measured& m = measured();
+  EXPECT_LT(m.dyn1.main().plus_minus_difference, 1e-3);
+  EXPECT_LT(m.dyn0.main().plus_minus_difference, 1e-2);
+  for (const auto& t : m.dyn1.main().tests) EXPECT_LT(rel(t.plus, t.minus), 1e-3) << t.name;
+}
+
+TEST(Moduli, ShearCollapsesWithoutTangentialStiffness) {
+  // The paper's central finding; loose thresholds on purpose (issue 4).
+  const Measured& m = measured();
+  const double K0 = m.dyn0.main().relaxed.bulk, K1 = m.dyn1.main().relaxed.bulk;
+  EXPECT_LT(m.dyn0.main().relaxed.shear / m.dyn1.main().relaxed.shear, 0.5);
+  EXPECT_LT(std::abs(K0 - K1) / K1, 0.15);
+  // Relaxation lowers the moduli; the affine bulk modulus does not depend on alpha.
+  EXPECT_LT(m.dyn1.main().relaxed.shear, m.dyn1.main().affine.shear);
+  EXPECT_LT(rel(m.dyn0.main().affine.bulk, m.dyn1.main().affine.bulk), 1e-3);
+}
+
+}  // namespace
+}  // namespace granpack

@@ -1,0 +1,124 @@
+// granpack moduli (interface): the documented summary fields (DESIGN.md
+// "Command line"), traces.csv, alpha lists keyed by alpha, a packing out of
+// equilibrium refused with exit 2 unless --force, and a singular linear
+// response reported by its status with null moduli.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "io/state_file.h"
+#include "test_support.h"
+
+namespace granpack {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct ModuliCli : ::testing::Test {
+  static fs::path dir;
+  static fs::path packing;
+  static void SetUpTestSuite() {
+    dir = testing::scratch_dir("moduli_cli");
+    const auto r = testing::run_granpack("prepare --N 120 --p 1e6 --relaxer fire --force-tolerance 1e-8 --seed 3 --out '" +
+                                             (dir / "prep").string() + "'",
+                                         dir);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    packing = dir / "prep" / "packing.h5";
+  }
+  static json summary(const fs::path& out) { return json::parse(std::ifstream(out / "summary.json")); }
+  static std::string read(const fs::path& file) {
+    std::ifstream in(file);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+};
+fs::path ModuliCli::dir, ModuliCli::packing;
+
+TEST_F(ModuliCli, BothMethodsWriteTheDocumentedFields) {
+  const fs::path out = dir / "both";
+  const auto r = testing::run_granpack("moduli --in '" + packing.string() + "' --alpha 0.5 --method both --strain 1e-6 --out '" +
+                                           out.string() + "'",
+                                       dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json s = summary(out);
+  for (const char* method : {"dynamic", "linear"}) {
+    ASSERT_TRUE(s.contains(method)) << s.dump(1);
+    for (const char* key : {"K", "mu", "K_affine", "mu_affine", "K_over_mu", "poisson", "v_p", "v_s"})
+      EXPECT_TRUE(s[method][key].is_number()) << method << "." << key << " in " << s[method].dump(1);
+  }
+  EXPECT_EQ(s["linear"]["C"].size(), 6u);
+  EXPECT_EQ(s["linear"]["status"], "ok");
+  EXPECT_EQ(s["dynamic"]["tests"].size(), 7u);  // 3 uniaxial, 3 simple shears, 1 pure shear
+  EXPECT_TRUE(s["dynamic"]["converged"].get<bool>());
+  ASSERT_TRUE(s.contains("relative_difference"));
+  // Same packing, same definitions: loose here (a 120-grain packing), tight in test_moduli.
+  EXPECT_LT(std::abs(s["relative_difference"]["K"].get<double>()), 0.02);
+  EXPECT_LT(std::abs(s["relative_difference"]["K_affine"].get<double>()), 1e-6);
+  const std::string traces = read(out / "traces.csv");
+  EXPECT_EQ(traces.rfind("alpha,strain,test,sign,step,time_s,dsigma_xx", 0), 0u) << traces.substr(0, 200);
+  EXPECT_NE(traces.find(",simple xy,-1,"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "log.jsonl"));
+}
+
+TEST_F(ModuliCli, SeveralAlphasAreKeyedByAlpha) {
+  const fs::path out = dir / "alphas";
+  const auto r = testing::run_granpack(
+      "moduli --in '" + packing.string() + "' --alpha 0,1 --method linear --out '" + out.string() + "'", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json s = summary(out);
+  ASSERT_TRUE(s["linear"].contains("0") && s["linear"].contains("1")) << s["linear"].dump(1);
+  EXPECT_LT(s["linear"]["0"]["mu"].get<double>(), s["linear"]["1"]["mu"].get<double>());
+  EXPECT_FALSE(s.contains("dynamic"));
+  EXPECT_FALSE(fs::exists(out / "traces.csv"));
+}
+
+TEST_F(ModuliCli, UnbalancedPackingIsRefusedWithoutForce) {
+  io::LoadedState state = io::read_state_file(packing);
+  auto& x = state.system.particles().position;
+  for (std::size_t i = 0; i < x.size(); i += 7) x[i] += 0.02 * state.system.particles().radius[i] * Vec3(1.0, -0.5, 0.3);
+  state.system.compute_forces(StepIncrement{});
+  const fs::path bad = dir / "unbalanced.h5";
+  io::write_state_file(bad, state.system, state.record);
+
+  const fs::path refused = dir / "refused";
+  const auto r = testing::run_granpack("moduli --in '" + bad.string() + "' --out '" + refused.string() + "'", dir);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("not in equilibrium"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--force"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(refused));
+
+  const fs::path forced = dir / "forced";
+  const auto f = testing::run_granpack("moduli --in '" + bad.string() + "' --method linear --force --out '" + forced.string() + "'", dir);
+  ASSERT_EQ(f.exit_code, 0) << f.output;
+  EXPECT_TRUE(summary(forced)["forced"].get<bool>());
+}
+
+TEST_F(ModuliCli, SingularResponseIsReportedNotANumber) {
+  // A dilute gas: no rigid network. --force lets it past the equilibrium check.
+  System gas = testing::gas_system(60, 3, 0.1, 2, ContactLaw::frictionless(Material{}));
+  gas.compute_forces(StepIncrement{});
+  io::RunRecord record;
+  record.time_step = 1e-9;
+  const fs::path file = dir / "gas.h5";
+  io::write_state_file(file, gas, record);
+  const fs::path out = dir / "gas";
+  const auto r = testing::run_granpack("moduli --in '" + file.string() + "' --method linear --force --out '" + out.string() + "'", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json s = summary(out);
+  EXPECT_EQ(s["linear"]["status"], "no_rigid_network");
+  EXPECT_TRUE(s["linear"]["K"].is_null());
+  EXPECT_TRUE(s["linear"]["mu"].is_null());
+}
+
+TEST_F(ModuliCli, BadOptionsAreRefused) {
+  for (const std::string& args : {std::string("--alpha 1.5"), std::string("--strain -1e-6"), std::string("--method fast")}) {
+    const fs::path out = dir / "bad";
+    const auto r = testing::run_granpack("moduli --in '" + packing.string() + "' " + args + " --out '" + out.string() + "'", dir);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+}
+
+}  // namespace
+}  // namespace granpack
