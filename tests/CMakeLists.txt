@@ -22,6 +22,8 @@ granpack_test(test_state_file unit)
 granpack_test(test_bad_input interface)
 granpack_test(test_moduli physics)
 granpack_test(test_moduli_cli interface)
+granpack_test(test_sweep_table unit)
+granpack_test(test_sweep_cli interface)
 granpack_test(test_prepare physics)
 
 find_program(GRANPACK_LAMMPS_EXECUTABLE NAMES lmp lmp_serial)

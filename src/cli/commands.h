@@ -14,5 +14,6 @@ void add_convert_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_theory_command(CLI::App& app);
 void add_moduli_command(CLI::App& app);
+void add_sweep_command(CLI::App& app);
 
 }  // namespace granpack::cli
