@@ -146,10 +146,14 @@ ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& s, con
     out.amplitudes.push_back(std::move(a));
   }
   const AmplitudeResult& h = out.main();
-  for (const auto& a : out.amplitudes)
-    if (relative(a.relaxed.bulk, h.relaxed.bulk) <= s.window_tolerance &&
-        relative(a.relaxed.shear, h.relaxed.shear) <= s.window_tolerance)
-      out.linear_window.push_back(a.strain);
+  // In the window, each sign on its own gives the moduli of the smallest d.
+  for (const auto& a : out.amplitudes) {
+    bool inside = true;
+    for (const Moduli* m : {&a.plus, &a.minus})
+      inside = inside && relative(m->bulk, h.relaxed.bulk) <= s.window_tolerance &&
+               relative(m->shear, h.relaxed.shear) <= s.window_tolerance;
+    if (inside) out.linear_window.push_back(a.strain);
+  }
   return out;
 }
 

@@ -35,7 +35,8 @@ struct ModuliSettings {
   double alpha = 1.0;
   std::vector<double> strains{1e-6};  // amplitudes d > 0
   StrainStepSettings step;
-  // Amplitudes whose K and mu are within this of those at the smallest d form the linear window.
+  // Amplitudes whose K and mu, from +d and from -d alone, are within this
+  // of the mean at the smallest d form the linear window.
   double window_tolerance = 0.01;
 };
 
@@ -72,7 +73,7 @@ struct ElasticModuli {
   double settle_tolerance = 0.0;
   std::vector<AmplitudeResult> amplitudes;  // in the order given
   std::size_t headline = 0;                 // the smallest amplitude
-  std::vector<double> linear_window;        // amplitudes agreeing with it (window_tolerance)
+  std::vector<double> linear_window;        // amplitudes agreeing with it, each sign (window_tolerance)
   bool converged = false;                   // every relaxation reached its tolerance
   bool has_negative = false;                // a relaxed or affine modulus is negative (flagged, not clipped)
   const AmplitudeResult& main() const { return amplitudes.at(headline); }
