@@ -18,6 +18,8 @@ constexpr double kMinIncrement = 1e-8;        // smallest compression increment 
 // compression simply goes on, so the relaxation need not wait for p -> 0.
 constexpr double kUnjammedPressure = 0.1;
 constexpr std::uint64_t kServoCheck = 100;    // steps between servo convergence checks
+constexpr double kServoUnjammed = 1e-3;       // FIRE servo: relaxed p below this fraction of p_t has unjammed
+constexpr int kMaxCellCorrections = 200;      // FIRE servo
 
 Mat3 isotropic(int dim) {
   Mat3 unit = Mat3::Identity();
@@ -76,14 +78,16 @@ class Preparation {
     if (observer_) observer_(p);
   }
 
-  RelaxResult relax_here(System& sys, double tolerance, bool allow_unjammed,
+  // unjammed_fraction: a relaxed p below this fraction of p_t ends the
+  // relaxation as unjammed (0: never).
+  RelaxResult relax_here(System& sys, double tolerance, double unjammed_fraction,
                          std::uint64_t max_steps = std::numeric_limits<std::uint64_t>::max()) {
     RelaxSettings rs;
     rs.method = s_.relaxer;
     rs.time_step = s_.time_step;
     rs.damping = s_.damping;
     rs.force_tolerance = tolerance;
-    rs.pressure_floor = allow_unjammed ? kUnjammedPressure * s_.target_pressure : 0.0;
+    rs.pressure_floor = unjammed_fraction * s_.target_pressure;
     rs.max_steps = std::min(budget_left(), max_steps);
     const RelaxResult rr = relax(sys, rs);
     r_.steps += rr.steps;
@@ -110,7 +114,7 @@ class Preparation {
       record(trial, "compress");
       // A relaxation cut short by stage_max_steps still tells whether the
       // increment overshot; slow compression only needs the trend.
-      const RelaxResult rr = relax_here(trial, s_.stage_force_tolerance, true, s_.stage_max_steps);
+      const RelaxResult rr = relax_here(trial, s_.stage_force_tolerance, kUnjammedPressure, s_.stage_max_steps);
       record(trial, "relaxed");
       const double p = rr.unjammed ? 0.0 : rr.pressure;
       if (p > s_.overshoot_factor * s_.target_pressure && increment > kMinIncrement) {
@@ -160,7 +164,7 @@ class Preparation {
   }
 
   bool relax_at_fixed_cell() {
-    const RelaxResult rr = relax_here(system_, s_.force_tolerance, false);
+    const RelaxResult rr = relax_here(system_, s_.force_tolerance, 0.0);
     if (!rr.converged)
       return fail(fmt::format("relaxation at fixed cell did not reach the force tolerance {:.3g} (ratio {:.3g}) within the budget",
                               s_.force_tolerance, rr.unbalanced_force_ratio));
@@ -196,27 +200,40 @@ class Preparation {
     }
   }
 
-  // FIRE has no physical time: relax at fixed cell, correct the cell by the
-  // secant estimate of the bulk stiffness, repeat.
+  // FIRE has no physical time: relax at fixed cell, then correct the cell.
+  // The correction is Hertz-consistent: with K = dp/d(eps_vol) the packing
+  // is eps_x = (3/2) p / K (volumetric) past jamming, and p_t needs
+  // eps_x (p_t / p)^(2/3), so the step can never expand the packing past
+  // jamming. Should the packing still unjam (p below kServoUnjammed p_t;
+  // stage 1 may end on a state that was still relaxing), half of the last
+  // expansion is undone, or, without one, it is compressed by the Hertz
+  // excess that p_t needs.
   bool fire_servo() {
     const Mat3 unit = isotropic(dim_);
-    double last_p = 0.0, last_strain = 0.0, strain = 0.0;
-    for (int iteration = 0; iteration < 100; ++iteration) {
-      const RelaxResult rr = relax_here(system_, s_.force_tolerance, false);
+    double last_p = 0.0, strain = 0.0, last_strain = 0.0, last_de = 0.0;
+    for (int iteration = 0; iteration < kMaxCellCorrections; ++iteration) {
+      const RelaxResult rr = relax_here(system_, s_.force_tolerance, kServoUnjammed);
       record(system_, "servo");
       if (!rr.converged) return fail(fmt::format("FIRE did not reach the force tolerance {:.3g} within the budget", s_.force_tolerance));
-      const double p = rr.pressure;
-      if (within_tolerance(p, rr.unbalanced_force_ratio)) return true;
-      if (iteration > 0 && std::abs(strain - last_strain) > 0.0 && (p - last_p) / (last_strain - strain) > 0.0)
-        bulk_stiffness_ = (p - last_p) / (dim_ * (last_strain - strain));
-      last_p = p;
-      last_strain = strain;
-      const double de = (p - s_.target_pressure) / (dim_ * bulk_stiffness_);  // tension positive: expand when p > p_t
+      double de;
+      if (rr.unjammed) {  // recompress: undo half the last expansion, or go the Hertz excess for p_t
+        de = -(last_de > 0.0 ? 0.5 * last_de : 1.5 * s_.target_pressure / bulk_stiffness_ / dim_);
+      } else {
+        const double p = rr.pressure;
+        if (within_tolerance(p, rr.unbalanced_force_ratio)) return true;
+        if (iteration > 0 && last_p > 0.0 && strain != last_strain && (p - last_p) / (last_strain - strain) > 0.0)
+          bulk_stiffness_ = (p - last_p) / (dim_ * (last_strain - strain));
+        last_p = p;
+        last_strain = strain;
+        const double excess = 1.5 * p / bulk_stiffness_;  // volumetric strain past jamming
+        de = excess * (1.0 - std::cbrt(s_.target_pressure * s_.target_pressure / (p * p))) / dim_;
+      }
       strain += de;
+      last_de = de;
       velocity_verlet_step(system_, s_.time_step, de * unit, GlobalDamping{});
       ++r_.steps;
     }
-    return fail("FIRE servo: the pressure did not settle within 100 cell corrections");
+    return fail(fmt::format("FIRE servo: the pressure did not settle within {} cell corrections", kMaxCellCorrections));
   }
 
   System& system_;
