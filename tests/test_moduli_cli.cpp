@@ -54,7 +54,11 @@ TEST_F(ModuliCli, BothMethodsWriteTheDocumentedFields) {
   ASSERT_TRUE(s.contains("relative_difference"));
   // Same packing, same definitions: loose here (a 120-grain packing), tight in test_moduli.
   EXPECT_LT(std::abs(s["relative_difference"]["K"].get<double>()), 0.02);
-  EXPECT_LT(std::abs(s["relative_difference"]["K_affine"].get<double>()), 1e-6);
+  // Affine: 1e-6 in test_moduli; here a 120-grain packing can hold a contact
+  // whose overlap is comparable to d r, where the central difference of
+  // Hertz (xi^(3/2)) is not yet linear: measured 2.7e-5 at d = 1e-6 (8e-6 at
+  // 1e-7, 2e-6 at 1e-8) on one such packing. Bound 1e-4.
+  EXPECT_LT(std::abs(s["relative_difference"]["K_affine"].get<double>()), 1e-4);
   const std::string traces = read(out / "traces.csv");
   EXPECT_EQ(traces.rfind("alpha,strain,test,sign,step,time_s,dsigma_xx", 0), 0u) << traces.substr(0, 200);
   EXPECT_NE(traces.find(",simple xy,-1,"), std::string::npos);
