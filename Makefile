@@ -22,8 +22,8 @@ test: build
 	@cd $(BUILD) && ctest -j$(JOBS) --output-on-failure
 
 sanitize: deps
-	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRANPACK_SANITIZE=ON > /dev/null
-	@cmake --build $(ASAN_BUILD) -j$(JOBS)
+	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1" -DGRANPACK_SANITIZE=ON > /dev/null
+	@cmake --build $(ASAN_BUILD) -j$(JOBS) --target unit_tests
 	@cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest -j$(JOBS) -L unit --output-on-failure
 

@@ -11,6 +11,9 @@ function(granpack_test name label)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS ${label}
     ENVIRONMENT "GRANPACK_BIN=$<TARGET_FILE:granpack>;GRANPACK_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  if(label STREQUAL "unit")
+    set_property(GLOBAL APPEND PROPERTY GRANPACK_UNIT_TESTS ${name})
+  endif()
 endfunction()
 
 granpack_test(test_cell unit)
@@ -36,3 +39,7 @@ endif()
 # Theory (pure functions) and linear response tests.
 add_subdirectory(theory)
 add_subdirectory(response)
+
+# `make sanitize` builds only these (the unit tests) under ASan + UBSan.
+get_property(granpack_unit_tests GLOBAL PROPERTY GRANPACK_UNIT_TESTS)
+add_custom_target(unit_tests DEPENDS ${granpack_unit_tests})

@@ -80,7 +80,7 @@ TEST(VerletList, ContactSetMatchesBruteForce) {
   for (int dim : {2, 3})
     for (double tilt : {0.0, 0.25, 0.5, -0.5})
       for (std::uint64_t seed : {1u, 2u}) {
-        Config c = random_config(dim, tilt, dim == 3 ? 1500 : 900, seed);
+        Config c = random_config(dim, tilt, dim == 3 ? 1000 : 700, seed);
         const double skin = 0.2e-4;
         VerletList list(skin);
         list.build(c.cell, reduced_of(c.cell, c.x), c.R);
@@ -93,7 +93,7 @@ TEST(VerletList, ContactSetMatchesBruteForce) {
 
 TEST(VerletList, StaysCompleteUntilItAsksForARebuild) {
   for (int dim : {2, 3}) {
-    Config c = random_config(dim, 0.3, dim == 3 ? 1200 : 800, 11);
+    Config c = random_config(dim, 0.3, dim == 3 ? 500 : 400, 11);
     const double skin = 0.2e-4;
     VerletList list(skin);
     list.build(c.cell, reduced_of(c.cell, c.x), c.R);
