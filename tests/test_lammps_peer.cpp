@@ -27,14 +27,8 @@ constexpr double kFriction = 0.3;
 // A bidisperse glass packing compressed (frictionless) towards 1 MPa, phi
 // about 0.59, Z about 5: overlaps xi/R of 1e-4 to 1e-2, as in dense states.
 System compressed_packing(double& dt) {
-  GasSpec spec;
-  spec.n = 400;
-  spec.packing_fraction = 0.3;
-  spec.non_overlapping = true;
-  Random rng(7);
-  Gas g = random_gas(spec, Material{}, rng);
-  dt = paper_time_step(0.1, g.particles.min_radius(), Material{});
-  System s(g.cell, std::move(g.particles), ContactLaw::frictionless(Material{}), 0.1 * 0.095e-3);
+  System s = testing::dilute_gas_system(400, 3, 7, ContactLaw::frictionless(Material{}));
+  dt = paper_time_step(0.1, s.particles().min_radius(), Material{});
   CompressionSettings c;
   c.target_pressure = 1e6;
   c.time_step = dt;

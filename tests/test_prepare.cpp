@@ -6,23 +6,16 @@
 
 #include <cmath>
 
-#include "core/random_gas.h"
 #include "dynamics/time_step.h"
 #include "measure/packing_measures.h"
 #include "protocol/preparation.h"
+#include "test_support.h"
 
 namespace granpack {
 namespace {
 
 System gas(std::size_t n, int dim, std::uint64_t seed, const ContactLaw& law) {
-  GasSpec spec;
-  spec.n = n;
-  spec.dim = dim;
-  spec.packing_fraction = dim == 3 ? 0.3 : 0.5;
-  spec.non_overlapping = true;
-  Random rng(seed);
-  Gas g = random_gas(spec, Material{}, rng);
-  return System(g.cell, std::move(g.particles), law, 0.1 * g.particles.min_radius());
+  return testing::dilute_gas_system(n, dim, seed, law);
 }
 
 PreparationSettings settings(const System& s, double p, Relaxer relaxer) {

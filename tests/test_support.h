@@ -11,17 +11,33 @@
 
 namespace granpack::testing {
 
-// A random gas of n glass grains (bidisperse, SPEC defaults) at packing fraction phi.
+// A System of n glass grains (bidisperse, SPEC defaults) placed by `spec`'s
+// random gas, with neighbour skin skin_fraction R_min.
+inline System system_from_gas(GasSpec spec, std::uint64_t seed, const ContactLaw& law, double skin_fraction = 0.1) {
+  Random rng(seed);
+  Gas gas = random_gas(spec, Material{}, rng);
+  const double skin = skin_fraction * gas.particles.min_radius();
+  return System(gas.cell, std::move(gas.particles), law, skin);
+}
+
+// A random gas of n glass grains at packing fraction phi (overlaps allowed).
 inline System gas_system(std::size_t n, int dim, double phi, std::uint64_t seed, const ContactLaw& law,
                          double skin_fraction = 0.1) {
   GasSpec spec;
   spec.n = n;
   spec.dim = dim;
   spec.packing_fraction = phi;
-  Random rng(seed);
-  Gas gas = random_gas(spec, Material{}, rng);
-  const double skin = skin_fraction * gas.particles.min_radius();
-  return System(gas.cell, std::move(gas.particles), law, skin);
+  return system_from_gas(spec, seed, law, skin_fraction);
+}
+
+// The starting gas of a preparation: no overlaps, phi = 0.3 (3D) or 0.5 (2D).
+inline System dilute_gas_system(std::size_t n, int dim, std::uint64_t seed, const ContactLaw& law) {
+  GasSpec spec;
+  spec.n = n;
+  spec.dim = dim;
+  spec.packing_fraction = dim == 3 ? 0.3 : 0.5;
+  spec.non_overlapping = true;
+  return system_from_gas(spec, seed, law);
 }
 
 // Random velocities and spins of the given scale with zero total momentum.

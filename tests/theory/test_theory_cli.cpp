@@ -9,7 +9,6 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/random_gas.h"
 #include "dynamics/integrator.h"
 #include "io/state_file.h"
 #include "measure/packing_measures.h"
@@ -69,13 +68,7 @@ TEST(TheoryCli, BadInputExitsTwoNamingTheParameter) {
 TEST(TheoryCli, InTakesTheStateFromAPacking) {
   if (!have_binary()) GTEST_SKIP() << "GRANPACK_BIN not built";
   using namespace granpack;
-  GasSpec spec;
-  spec.n = 200;
-  spec.packing_fraction = 0.3;
-  spec.non_overlapping = true;
-  Random rng(4);
-  Gas g = random_gas(spec, Material{}, rng);
-  System s(g.cell, std::move(g.particles), ContactLaw::frictionless(Material{}), 1e-5);
+  System s = granpack::testing::dilute_gas_system(200, 3, 4, ContactLaw::frictionless(Material{}));
   PreparationSettings ps;
   ps.target_pressure = 1e6;
   ps.relaxer = Relaxer::Fire;
