@@ -18,6 +18,7 @@ endfunction()
 
 granpack_test(test_cell unit)
 granpack_test(test_contact_law unit)
+granpack_test(test_microslip unit)
 granpack_test(test_neighbor unit)
 granpack_test(test_dynamics unit)
 granpack_test(test_lammps_peer physics)

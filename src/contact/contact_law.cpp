@@ -36,12 +36,31 @@ void ContactLaw::validate() const {
     throw InputError("contact damping coefficients (beta_n, beta_t, brilliantov_A) must be >= 0");
 }
 
+const char* to_string(TangentialLaw law) {
+  switch (law) {
+    case TangentialLaw::None: return "none";
+    case TangentialLaw::Mindlin: return "mindlin";
+    case TangentialLaw::Microslip: return "microslip";
+  }
+  return "unknown";
+}
+
+TangentialLaw tangential_law_from_string(const std::string& name, const std::string& key) {
+  for (TangentialLaw law : {TangentialLaw::None, TangentialLaw::Mindlin, TangentialLaw::Microslip})
+    if (name == to_string(law)) return law;
+  throw InputError(fmt::format("{} = '{}': allowed 'mindlin', 'microslip', 'none'", key, name));
+}
+
 std::string ContactLaw::describe() const {
   std::string normal_part = normal.kind == NormalLaw::Kind::Hertz
                                 ? "Hertz (Eq. fn)"
                                 : fmt::format("power law c xi^{} (Appendix C)", normal.exponent);
   std::string tangential_part =
-      has_tangential() ? fmt::format("Mindlin no-slip, alpha = {}, mu_f = {}", alpha, friction) : "none (frictionless)";
+      has_tangential() ? fmt::format("{}, alpha = {}, mu_f = {}",
+                                      tangential == TangentialLaw::Microslip ? "Mindlin-Deresiewicz microslip (Appendix A)"
+                                                                              : "Mindlin no-slip",
+                                      alpha, friction)
+                        : "none (frictionless)";
   return normal_part + "; tangential: " + tangential_part;
 }
 

@@ -5,7 +5,9 @@
 //   3. normal elastic    Hertz, Eq. fn (or the power law of Appendix C)
 //   4. normal damping    linear beta_n dxi/dt or Brilliantov, Eq. dissip
 //   5. tangential        Mindlin incremental spring, Eq. newft, history
-//                        rotated into the current tangent plane
+//                        rotated into the current tangent plane; or the
+//                        Mindlin–Deresiewicz microslip law (Appendix A,
+//                        contact/microslip.h)
 //   6. Coulomb cap       |F_t| <= mu_f F_n (elastic F_n)
 //   7. tangential damping beta_t ds/dt (not stored in the history)
 //   8. torques           tau = R_own n_out x F_t
@@ -26,7 +28,12 @@ struct NormalLaw {
   double exponent = 1.5;     // b in [1, 3/2] (power law only)
 };
 
-enum class TangentialLaw { None, Mindlin };
+// Mindlin: the no-slip spring of Eq. newft, sliding only at the Coulomb cap.
+// Microslip: Mindlin–Deresiewicz / Thornton–Randall (Appendix A).
+enum class TangentialLaw { None, Mindlin, Microslip };
+const char* to_string(TangentialLaw law);
+// "none", "mindlin", "microslip"; throws InputError naming `key` otherwise.
+TangentialLaw tangential_law_from_string(const std::string& name, const std::string& key);
 
 struct ContactDamping {
   double beta_n = 0.0;         // linear normal damping, F = beta_n dxi/dt [N s/m]

@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "contact/contact_law.h"
+#include "contact/microslip.h"
 #include "core/types.h"
 
 namespace granpack {
@@ -75,9 +76,11 @@ struct PairGeometry {
 };
 
 // One contact, parts in the order of contact_law.h. n = d / r is the unit
-// branch vector. ft is the pair's history (updated).
+// branch vector. ft is the pair's history (updated); slip is the pair's
+// microslip state, used when the law is TangentialLaw::Microslip (without
+// one, that law falls back to the no-slip spring: a static evaluation).
 inline PairForce contact_force(const ContactLaw& law, const PairGeometry& g, const Vec3& n, const PairMotion& motion,
-                               Vec3& ft) {
+                               Vec3& ft, MicroslipState* slip = nullptr) {
   PairForce out;
   const double xi = g.xi;
   const double sqrt_R_xi = std::sqrt(g.reduced_radius * xi);
@@ -106,7 +109,12 @@ inline PairForce contact_force(const ContactLaw& law, const PairGeometry& g, con
   const double k_s = law.alpha * law.k_t * sqrt_R_xi;
   out.tangential_stiffness = 0.5 * k_s;
   ft = rotate_into_tangent_plane(ft, n);
-  ft += (0.5 * k_s) * rel_t;
+  if (slip && law.tangential == TangentialLaw::Microslip) {  // Appendix A
+    slip->direction = rotate_into_tangent_plane(slip->direction, n);
+    microslip_increment(k_s, 0.5 * rel_t, elastic.force, law.friction, ft, *slip);
+  } else {
+    ft += (0.5 * k_s) * rel_t;
+  }
   // 6. Coulomb cap on the stored spring
   out.sliding = coulomb_cap(ft, law.friction * elastic.force);
   // 7. tangential damping (acts now, not stored)
@@ -120,8 +128,8 @@ inline PairForce contact_force(const ContactLaw& law, const PairGeometry& g, con
 
 // The same for grains of radii R_i, R_j at distance r < R_i + R_j.
 inline PairForce contact_force(const ContactLaw& law, double Ri, double Rj, const Vec3& n, double r,
-                               const PairMotion& motion, Vec3& ft) {
-  return contact_force(law, PairGeometry{half_overlap(Ri, Rj, r), reduced_radius(Ri, Rj)}, n, motion, ft);
+                               const PairMotion& motion, Vec3& ft, MicroslipState* slip = nullptr) {
+  return contact_force(law, PairGeometry{half_overlap(Ri, Rj, r), reduced_radius(Ri, Rj)}, n, motion, ft, slip);
 }
 
 }  // namespace granpack

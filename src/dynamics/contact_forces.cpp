@@ -35,6 +35,7 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   const std::size_t n = size();
   const std::size_t pairs = pl.size();
   if (history_.size() != pairs) history_.assign(pairs, Vec3::Zero());
+  if (uses_microslip() && slip_.size() != pairs) slip_.assign(pairs, MicroslipState{});
   pair_force_.resize(pairs);
   pair_torque_.resize(pairs);
 
@@ -52,6 +53,7 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   const std::uint32_t* partner = pl.partner.data();
   const std::uint8_t* image = pl.image.data();
   Vec3* hist = history_.data();
+  MicroslipState* slip = uses_microslip() ? slip_.data() : nullptr;
   Vec3* pf = pair_force_.data();
   Vec3* pt = pair_torque_.data();
   const ContactLaw law = law_;
@@ -79,6 +81,7 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
         const double contact = Ri + Rj;
         if (r2 >= contact * contact) {
           hist[p].setZero();
+          if (slip) slip[p] = MicroslipState{};
           pf[p].setZero();
           pt[p].setZero();
           continue;
@@ -91,7 +94,7 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
         if (strained) motion.translation += de * d;
         motion.rotation = (Rwi + Rj * w[j]) * dt;
         const double overlap = 0.5 * (contact - r);
-        const PairForce f = contact_force(law, PairGeometry{overlap, pair_R[p]}, nrm, motion, hist[p]);
+        const PairForce f = contact_force(law, PairGeometry{overlap, pair_R[p]}, nrm, motion, hist[p], slip ? slip + p : nullptr);
         pf[p] = f.on_i;
         pt[p] = f.n_cross_ft;
         // Love–Weber (Eq. stress): d (x) f_j with f_j = -f_i, compressive positive.

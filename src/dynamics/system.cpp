@@ -35,10 +35,12 @@ System::System(Cell cell, Particles particles, ContactLaw law, double skin)
 void System::set_law(const ContactLaw& law) {
   law.validate();
   law_ = law;
+  if (!uses_microslip()) slip_.clear();
 }
 
 void System::clear_history() {
   for (auto& f : history_) f.setZero();
+  for (auto& m : slip_) m = MicroslipState{};
 }
 
 bool System::update_neighbors() {
@@ -51,9 +53,11 @@ std::vector<System::StoredContact> System::stored_history() const {
   std::vector<StoredContact> out;
   const PairList& pl = list_.pairs();
   if (history_.size() != pl.size()) return out;
+  const bool slip = slip_.size() == pl.size();
   for (std::uint32_t i = 0; i + 1 < pl.row_begin.size(); ++i)
     for (std::uint32_t p = pl.row_begin[i]; p < pl.row_begin[i + 1]; ++p)
-      if (history_[p].squaredNorm() > 0.0) out.push_back({i, pl.partner[p], history_[p]});
+      if (history_[p].squaredNorm() > 0.0 || (slip && slip_[p].normal_previous > 0.0))
+        out.push_back({i, pl.partner[p], history_[p], slip ? slip_[p] : MicroslipState{}});
   return out;
 }
 
@@ -82,6 +86,7 @@ void System::rebuild_neighbors() {
       if (c.i > c.j) {  // the history is the force on the row grain: swapping flips it
         std::swap(c.i, c.j);
         c.ft = -c.ft;
+        c.slip = c.slip.swapped();
       }
     }
   }
@@ -97,6 +102,7 @@ void System::restore_neighbors(const Mat3& reference_matrix, const std::vector<V
   list_.build(Cell(dim(), reference_matrix), reference_reduced, particles_.radius);
   refresh_pair_constants();
   history_.assign(list_.pairs().size(), Vec3::Zero());
+  slip_.clear();
   builds_ = builds;
 }
 
@@ -104,6 +110,10 @@ std::size_t System::restore_history(const std::vector<StoredContact>& contacts) 
   const PairList& pl = list_.pairs();
   const std::size_t n = size();
   history_.assign(pl.size(), Vec3::Zero());
+  if (uses_microslip())
+    slip_.assign(pl.size(), MicroslipState{});
+  else
+    slip_.clear();
   std::vector<std::uint32_t> begin(n + 1, 0);
   for (const auto& c : contacts) {
     if (c.i >= n || c.j >= n) throw InputError(fmt::format("contact history refers to grain index {} of {}", std::max(c.i, c.j), n));
@@ -119,6 +129,7 @@ std::size_t System::restore_history(const std::vector<StoredContact>& contacts) 
       for (std::uint32_t k = begin[i]; k < begin[i + 1]; ++k)
         if (by_row[k]->j == pl.partner[p]) {
           history_[p] = by_row[k]->ft;
+          if (!slip_.empty()) slip_[p] = by_row[k]->slip;
           ++matched;
           break;
         }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "contact/contact_law.h"
+#include "contact/microslip.h"
 #include "core/cell.h"
 #include "core/particles.h"
 #include "neighbor/verlet_list.h"
@@ -48,7 +49,9 @@ class System {
   const VerletList& neighbors() const { return list_; }
   // Tangential spring force of each listed pair (force on the row grain i).
   const std::vector<Vec3>& history() const { return history_; }
-  void clear_history();
+  // Microslip state of each listed pair (Appendix A law only; else empty).
+  const std::vector<MicroslipState>& microslip() const { return slip_; }
+  void clear_history();  // fresh springs: F_t = 0 and no microslip history
 
   // Rebuilds the list if any pair could have come into contact unseen.
   // Returns true if it rebuilt.
@@ -65,6 +68,7 @@ class System {
   struct StoredContact {
     std::uint32_t i, j;
     Vec3 ft;
+    MicroslipState slip{};  // seen from the row grain i, like ft
   };
   std::size_t restore_history(const std::vector<StoredContact>& contacts);
   std::vector<StoredContact> stored_history() const;
@@ -92,6 +96,8 @@ class System {
   ContactLaw law_;
   VerletList list_;
   std::vector<Vec3> history_;
+  std::vector<MicroslipState> slip_;
+  bool uses_microslip() const { return law_.tangential == TangentialLaw::Microslip; }
   std::vector<Vec3> pair_force_, pair_torque_;
   // Per-pair and per-grain constants of the hot loop, refreshed at every
   // list build (grains are reordered then): reduced radius, 1/m, 1/R.

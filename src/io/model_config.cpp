@@ -24,11 +24,7 @@ ContactLaw read_contact_law(ConfigReader& c, const Material& material) {
     throw InputError(fmt::format("contact.normal = '{}': allowed 'hertz', 'power'", normal));
   law.normal.coefficient = c.number("contact.normal_coefficient", law.normal.coefficient);
   law.normal.exponent = c.number("contact.normal_exponent", law.normal.exponent);
-  const std::string tangential = c.text("contact.tangential", "mindlin");
-  if (tangential == "none")
-    law.tangential = TangentialLaw::None;
-  else if (tangential != "mindlin")
-    throw InputError(fmt::format("contact.tangential = '{}': allowed 'mindlin', 'none'", tangential));
+  law.tangential = tangential_law_from_string(c.text("contact.tangential", "mindlin"), "contact.tangential");
   law.alpha = c.number("contact.alpha", law.alpha);
   law.friction = c.number("contact.friction", law.friction);
   law.damping.beta_n = c.number("contact.beta_n", 0.0);

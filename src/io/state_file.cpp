@@ -50,7 +50,7 @@ void write_law(Hdf5File& f, const ContactLaw& law) {
   f.set_attribute(g, "normal", std::string(law.normal.kind == NormalLaw::Kind::Hertz ? "hertz" : "power"));
   f.set_attribute(g, "normal_coefficient", law.normal.coefficient);
   f.set_attribute(g, "normal_exponent", law.normal.exponent);
-  f.set_attribute(g, "tangential", std::string(law.tangential == TangentialLaw::Mindlin ? "mindlin" : "none"));
+  f.set_attribute(g, "tangential", std::string(to_string(law.tangential)));
   f.set_attribute(g, "alpha", law.alpha);
   f.set_attribute(g, "friction", law.friction);
   f.set_attribute(g, "beta_n", law.damping.beta_n);
@@ -69,10 +69,7 @@ ContactLaw read_law(const Hdf5File& f) {
   law.normal.kind = normal == "hertz" ? NormalLaw::Kind::Hertz : NormalLaw::Kind::PowerLaw;
   law.normal.coefficient = f.double_attribute(g, "normal_coefficient");
   law.normal.exponent = f.double_attribute(g, "normal_exponent");
-  const std::string tangential = f.string_attribute(g, "tangential");
-  if (tangential != "mindlin" && tangential != "none")
-    throw InputError(fmt::format("{}: contact_law@tangential = '{}': allowed mindlin, none", f.path(), tangential));
-  law.tangential = tangential == "mindlin" ? TangentialLaw::Mindlin : TangentialLaw::None;
+  law.tangential = tangential_law_from_string(f.string_attribute(g, "tangential"), f.path() + ": contact_law@tangential");
   law.alpha = f.double_attribute(g, "alpha");
   law.friction = f.double_attribute(g, "friction");
   law.damping.beta_n = f.double_attribute(g, "beta_n");

@@ -11,6 +11,8 @@
 #include <cmath>
 
 #include "core/random_gas.h"
+#include "dynamics/time_step.h"
+#include "protocol/elastic_moduli.h"
 #include "response/linear_response.h"
 #include "response_support.h"
 
@@ -213,5 +215,39 @@ TEST(Floppy, DiluteGasHasNoNetwork) {
     EXPECT_EQ(r.status, ResponseStatus::no_rigid_network) << r.message;
     EXPECT_TRUE(std::isnan(r.B_moduli.bulk));
     std::printf("dilute gas alpha %.0f: %s (%zu contacts)\n", alpha, r.message.c_str(), r.contacts);
+  }
+}
+
+TEST(FccCrystal, DynamicMethodRelaxesNothingAndMatchesTheClosedForm) {
+  // The paper's strain steps (protocol/elastic_moduli.h) on FCC: the affine
+  // forces cancel on every grain, so the relaxation has nothing to do
+  // (relaxed = affine), and the measured B is the closed form's
+  // (B11 = C11, B12 = C12 + p, B44 = C44 - p/2). d = 1e-7 << xi/R = 1e-3:
+  // the central difference is off by O((d R / xi)^2) = 1e-8, so 1e-7 of C11.
+  const ContactLaw law = ContactLaw::from_material(Material{});
+  for (double alpha : {0.0, 1.0}) {
+    const System s = fcc_crystal(2, kR, kOverlapRatio, law);
+    ModuliSettings settings;
+    settings.alpha = alpha;
+    settings.strains = {1e-7};
+    settings.step.time_step = paper_time_step(0.1, kR, Material{});
+    settings.step.damping = default_moduli_damping(alpha, settings.step.time_step);
+    const ElasticModuli e = elastic_moduli(s, settings);
+    ASSERT_TRUE(e.converged);
+    const AmplitudeResult& m = e.main();
+    const FccClosedForm cf = fcc_closed_form(law, alpha);
+    const double tol = 1e-7 * cf.C11;
+    EXPECT_LT((m.B - m.B_affine).cwiseAbs().maxCoeff(), tol) << "alpha " << alpha;
+    for (int I = 0; I < 3; ++I) {
+      EXPECT_NEAR(m.B(I, I), cf.C11, tol);
+      EXPECT_NEAR(m.B(I + 3, I + 3), cf.C44 - cf.p / 2, tol);
+      for (int J = 0; J < 3; ++J) {
+        if (J != I) {
+          EXPECT_NEAR(m.B(I, J), cf.C12 + cf.p, tol);
+        }
+      }
+    }
+    std::printf("FCC dynamic alpha %.0f: max |B - B_affine| / C11 = %.2e, B11 %.6g B44 %.6g Pa\n", alpha,
+                (m.B - m.B_affine).cwiseAbs().maxCoeff() / cf.C11, m.B(0, 0), m.B(3, 3));
   }
 }
