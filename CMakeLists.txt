@@ -12,6 +12,9 @@ endif()
 option(GRANPACK_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(GRANPACK_NATIVE "Optimise for the build machine (-march=native)" ON)
 option(GRANPACK_TESTS "Build the tests" ON)
+# Fuzz build (clang only, `make fuzz`): the input readers and what they need,
+# instrumented for libFuzzer + ASan + UBSan, and the fuzz/ targets; nothing else.
+option(GRANPACK_FUZZ "Build the libFuzzer targets of the input readers (clang)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 
@@ -40,9 +43,16 @@ if(GRANPACK_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-file(GLOB_RECURSE GRANPACK_LIB_SOURCES CONFIGURE_DEPENDS
-  src/core/*.cpp src/contact/*.cpp src/neighbor/*.cpp src/dynamics/*.cpp
-  src/measure/*.cpp src/response/*.cpp src/protocol/*.cpp src/theory/*.cpp src/io/*.cpp)
+if(GRANPACK_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  file(GLOB_RECURSE GRANPACK_LIB_SOURCES CONFIGURE_DEPENDS
+    src/core/*.cpp src/contact/*.cpp src/neighbor/*.cpp src/dynamics/*.cpp src/io/*.cpp)
+else()
+  file(GLOB_RECURSE GRANPACK_LIB_SOURCES CONFIGURE_DEPENDS
+    src/core/*.cpp src/contact/*.cpp src/neighbor/*.cpp src/dynamics/*.cpp
+    src/measure/*.cpp src/response/*.cpp src/protocol/*.cpp src/theory/*.cpp src/io/*.cpp)
+endif()
 add_library(granpack_lib STATIC ${GRANPACK_LIB_SOURCES})
 target_include_directories(granpack_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_options(granpack_lib PRIVATE ${GRANPACK_WARNINGS})
@@ -54,6 +64,11 @@ target_link_libraries(granpack_lib PUBLIC
   OpenMP::OpenMP_CXX Eigen3::Eigen GSL::gsl fmt::fmt nlohmann_json::nlohmann_json
   tomlplusplus::tomlplusplus CLI11::CLI11 CHOLMOD::CHOLMOD ${HDF5_C_LIBRARIES})
 target_include_directories(granpack_lib SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
+
+if(GRANPACK_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 file(GLOB GRANPACK_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(granpack ${GRANPACK_CLI_SOURCES})

@@ -20,6 +20,7 @@
 #include "cli/commands.h"
 #include "cli/run_output.h"
 #include "core/error.h"
+#include "core/memory_estimate.h"
 #include "dynamics/time_step.h"
 #include "io/atomic_write.h"
 #include "io/state_file.h"
@@ -43,6 +44,20 @@ struct ModuliOptions {
   double max_unbalanced = 1e-4, damping = 0.0, relative_tolerance = 1e-5;
   std::uint64_t max_steps = 2000000;
 };
+
+// The strain steps work on a few copies of the packing; the linear response
+// factorises a stiffness matrix with dim translations (+ rotations, alpha >
+// 0: assume them) per grain and one block per contact.
+MemoryEstimate moduli_memory(const System& fresh, bool dynamic, bool linear) {
+  const double n = static_cast<double>(fresh.size());
+  MemoryEstimate e = 3.0 * system_memory(n, fresh.dim());
+  if (!linear) return e;
+  const double per_grain = fresh.dim() == 3 ? 6.0 : 3.0;
+  const double contacts = static_cast<double>(fresh.last_forces().contacts);
+  const double nnz = n * per_grain * (per_grain + 1.0) / 2.0 + contacts * per_grain * per_grain;
+  const MemoryEstimate factor = factor_memory(n * per_grain, nnz, fresh.dim());
+  return dynamic ? e + factor : system_memory(n, fresh.dim()) + factor;
+}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -160,6 +175,8 @@ void run_moduli(const ModuliOptions& o) {
                                  "--max-unbalanced {:.3g}; relax it further, or give --force to measure it anyway",
                                  o.in, unbalanced, o.max_unbalanced));
   const bool dynamic = o.method != "linear", linear = o.method != "dynamic";
+  require_memory(fmt::format("--in {} (N = {}, --method {})", o.in, packing.size(), o.method),
+                 moduli_memory(fresh, dynamic, linear));
   const double dt = loaded.record.time_step > 0.0 ? loaded.record.time_step
                                                   : paper_time_step(0.1, packing.particles().min_radius(), material);
   const double phi = packing_fraction(packing), rho_g = material.density;

@@ -24,6 +24,7 @@
 #include "cli/run_output.h"
 #include "cli/sweep_output.h"
 #include "core/error.h"
+#include "core/memory_estimate.h"
 #include "io/atomic_write.h"
 #include "protocol/sweep_table.h"
 
@@ -130,6 +131,9 @@ SweepPlan plan_sweep(const SweepOptions& o) {
           plan.runs.push_back(r);
         }
   plan.jobs = o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : available_cores();
+  const double at_once = static_cast<double>(std::min(plan.jobs, plan.runs.size()));
+  require_memory(fmt::format("--N {} with {} prepare runs at once", o.n, at_once),
+                 at_once * system_memory(static_cast<double>(o.n), 3));
   return plan;
 }
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/memory_estimate.h"
 #include "core/random_gas.h"
 #include "dynamics/time_step.h"
 
@@ -20,10 +21,14 @@ void ModelOptions::add_to(CLI::App& cmd) {
 Model build_model(const ModelOptions& options) {
   Model m;
   if (!options.config_path.empty()) m.config = io::ConfigReader::from_file(options.config_path);
-  m.material = io::read_material(m.config);
-  m.law = io::read_contact_law(m.config, m.material);
-  m.radii = io::read_size_distribution(m.config);
-  m.dynamics = io::read_dynamics(m.config);
+  try {  // range checks (Material::validate, ...) name the key; this adds the file
+    m.material = io::read_material(m.config);
+    m.law = io::read_contact_law(m.config, m.material);
+    m.radii = io::read_size_distribution(m.config);
+    m.dynamics = io::read_dynamics(m.config);
+  } catch (const InputError& e) {
+    throw InputError(in_file(m.config.source_name(), e.what()));
+  }
   if (options.alpha) m.law.alpha = *options.alpha;
   if (options.friction) m.law.friction = *options.friction;
   if (options.tangential) m.law.tangential = *options.tangential == "on" ? TangentialLaw::Mindlin : TangentialLaw::None;
@@ -41,6 +46,7 @@ Model build_model(const ModelOptions& options) {
 namespace granpack::cli {
 
 System make_gas_system(const Model& model, std::size_t n, int dim, double phi, std::uint64_t seed, const ContactLaw& law) {
+  require_memory(fmt::format("--N {}", n), system_memory(static_cast<double>(n), dim, model.dynamics.skin_fraction));
   GasSpec gas;
   gas.n = n;
   gas.dim = dim;

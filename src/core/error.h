@@ -19,4 +19,10 @@ class PhysicsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// "<file>: <message>", unless the message already starts with the file: for
+// readers passing on a check that does not know which file it is checking.
+inline std::string in_file(const std::string& file, const std::string& message) {
+  return message.rfind(file, 0) == 0 ? message : file + ": " + message;
+}
+
 }  // namespace granpack

@@ -12,7 +12,7 @@ SizeDistribution::Kind SizeDistribution::parse_kind(const std::string& name) {
   if (name == "monodisperse") return Kind::Monodisperse;
   if (name == "uniform") return Kind::Uniform;
   if (name == "lognormal") return Kind::Lognormal;
-  throw InputError(fmt::format("radii.distribution = \"{}\": allowed are bidisperse, monodisperse, uniform, lognormal", name));
+  throw InputError(fmt::format("grains.distribution = \"{}\": allowed are bidisperse, monodisperse, uniform, lognormal", name));
 }
 
 std::string SizeDistribution::kind_name(Kind kind) {
@@ -27,15 +27,15 @@ std::string SizeDistribution::kind_name(Kind kind) {
 
 void SizeDistribution::validate() const {
   auto positive = [](const char* key, double v) {
-    if (!(v > 0.0) || !std::isfinite(v)) throw InputError(fmt::format("radii.{} = {}: must be a radius > 0 [m]", key, v));
+    if (!(v > 0.0) || !std::isfinite(v)) throw InputError(fmt::format("grains.{} = {}: must be a radius > 0 [m]", key, v));
   };
   positive("r1", r1);
   if (kind == Kind::Bidisperse || kind == Kind::Uniform) positive("r2", r2);
   if (kind == Kind::Bidisperse && !(fraction_r1 >= 0.0 && fraction_r1 <= 1.0))
-    throw InputError(fmt::format("radii.fraction_r1 = {}: must lie in [0, 1]", fraction_r1));
-  if (kind == Kind::Uniform && !(r2 >= r1)) throw InputError(fmt::format("radii.r2 = {}: must be >= r1 = {} for a uniform distribution", r2, r1));
+    throw InputError(fmt::format("grains.fraction_r1 = {}: must lie in [0, 1]", fraction_r1));
+  if (kind == Kind::Uniform && !(r2 >= r1)) throw InputError(fmt::format("grains.r2 = {}: must be >= r1 = {} for a uniform distribution", r2, r1));
   if (kind == Kind::Lognormal && !(lognormal_sigma >= 0.0 && lognormal_sigma < 1.0))
-    throw InputError(fmt::format("radii.lognormal_sigma = {}: must lie in [0, 1)", lognormal_sigma));
+    throw InputError(fmt::format("grains.lognormal_sigma = {}: must lie in [0, 1)", lognormal_sigma));
 }
 
 std::vector<double> SizeDistribution::sample(std::size_t n, Random& rng) const {

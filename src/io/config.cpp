@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -37,14 +38,26 @@ toml::node_view<const toml::node> ConfigReader::lookup(const std::string& key) {
 
 bool ConfigReader::has(const std::string& key) const { return static_cast<bool>(table_.at_path(key)); }
 
+std::string ConfigReader::place(const std::string& key) const {
+  const auto node = table_.at_path(key);
+  if (!node) return name_;
+  const toml::source_region& where = node.node()->source();
+  return fmt::format("{}:{}:{}", name_, where.begin.line, where.begin.column);
+}
+
 void ConfigReader::wrong_type(const std::string& key, const char* expected) const {
-  throw InputError(fmt::format("{}: key '{}' must be {}", name_, key, expected));
+  std::ostringstream got;
+  got << table_.at_path(key).type();  // "string", "integer", "floating-point", ...
+  throw InputError(fmt::format("{}: key '{}' must be {}, not a {}", place(key), key, expected, got.str()));
 }
 
 double ConfigReader::number(const std::string& key, double fallback) {
   const auto node = lookup(key);
   if (!node) return fallback;
-  if (auto v = node.value_exact<double>()) return *v;
+  if (auto v = node.value_exact<double>()) {
+    if (!std::isfinite(*v)) throw InputError(fmt::format("{}: key '{}' = {}: must be a finite number", place(key), key, *v));
+    return *v;
+  }
   if (auto v = node.value_exact<std::int64_t>()) return static_cast<double>(*v);
   wrong_type(key, "a number");
 }
@@ -86,7 +99,7 @@ void ConfigReader::finish() const {
   if (unknown.empty()) return;
   std::string allowed;
   for (const auto& k : read_) allowed += (allowed.empty() ? "" : ", ") + k;
-  throw InputError(fmt::format("{}: unknown key '{}' (allowed keys: {})", name_, unknown.front(), allowed));
+  throw InputError(fmt::format("{}: unknown key '{}' (allowed keys: {})", place(unknown.front()), unknown.front(), allowed));
 }
 
 }  // namespace granpack::io

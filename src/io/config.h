@@ -35,6 +35,8 @@ class ConfigReader {
  private:
   toml::node_view<const toml::node> lookup(const std::string& key);
   [[noreturn]] void wrong_type(const std::string& key, const char* expected) const;
+  // "file:line:column" of the key's value, or the file when it is absent.
+  std::string place(const std::string& key) const;
 
   toml::table table_;
   std::string text_;

@@ -10,6 +10,15 @@ namespace granpack::io {
 
 namespace {
 
+const char* class_name(H5T_class_t c) {
+  switch (c) {
+    case H5T_INTEGER: return "integers";
+    case H5T_FLOAT: return "floating-point numbers";
+    case H5T_STRING: return "strings";
+    default: return "a non-numeric type";
+  }
+}
+
 // Closes an HDF5 identifier with the matching H5?close when it leaves scope.
 class Handle {
  public:
@@ -38,7 +47,9 @@ Hdf5File::Hdf5File(const std::string& path, Mode mode) : path_(path) {
   } else {
     file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   }
-  if (file_ < 0) throw InputError(fmt::format("{}: cannot {} HDF5 file", path, mode == Mode::Read ? "open" : "create"));
+  if (file_ < 0)
+    throw InputError(fmt::format("{}: cannot {} HDF5 file{}", path, mode == Mode::Read ? "open" : "create",
+                                 mode == Mode::Read ? " (truncated or corrupt?)" : ""));
 }
 
 Hdf5File::~Hdf5File() {
@@ -95,6 +106,11 @@ void Hdf5File::read_raw(const std::string& name, hid_t type, void* data, std::si
     fail("dataset " + name + " has an unexpected rank");
   if (dims[0] != rows || dims[1] != columns)
     fail(fmt::format("dataset {} has shape {}x{}, expected {}x{}", name, dims[0], dims[1], rows, columns));
+  Handle stored(H5Dget_type(set.get()), H5Tclose);
+  const H5T_class_t c = H5Tget_class(stored.get());
+  const bool want_integer = H5Tget_class(type) == H5T_INTEGER;
+  if (want_integer ? c != H5T_INTEGER : (c != H5T_FLOAT && c != H5T_INTEGER))
+    fail(fmt::format("dataset {} holds {}, expected {}", name, class_name(c), want_integer ? "integers" : "numbers"));
   if (rows * columns > 0 && H5Dread(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     fail("cannot read dataset " + name + " (truncated file?)");
 }
@@ -147,8 +163,18 @@ hid_t Hdf5File::open_attribute(const std::string& object, const std::string& key
   return attr;
 }
 
+void Hdf5File::require_scalar(hid_t attr, const std::string& object, const std::string& key, bool integer) const {
+  Handle space(H5Aget_space(attr), H5Sclose);
+  if (H5Sget_simple_extent_npoints(space.get()) != 1) fail("attribute " + object + "@" + key + " is not a single value");
+  Handle type(H5Aget_type(attr), H5Tclose);
+  const H5T_class_t c = H5Tget_class(type.get());
+  if (integer ? c != H5T_INTEGER : (c != H5T_FLOAT && c != H5T_INTEGER))
+    fail(fmt::format("attribute {}@{} holds {}, expected {}", object, key, class_name(c), integer ? "an integer" : "a number"));
+}
+
 double Hdf5File::double_attribute(const std::string& object, const std::string& key) const {
   Handle attr(open_attribute(object, key), H5Aclose);
+  require_scalar(attr.get(), object, key, false);
   double value = std::numeric_limits<double>::quiet_NaN();
   if (H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &value) < 0) fail("cannot read attribute " + object + "@" + key);
   return value;
@@ -156,6 +182,7 @@ double Hdf5File::double_attribute(const std::string& object, const std::string& 
 
 std::int64_t Hdf5File::integer_attribute(const std::string& object, const std::string& key) const {
   Handle attr(open_attribute(object, key), H5Aclose);
+  require_scalar(attr.get(), object, key, true);
   std::int64_t value = 0;
   if (H5Aread(attr.get(), H5T_NATIVE_INT64, &value) < 0) fail("cannot read attribute " + object + "@" + key);
   return value;

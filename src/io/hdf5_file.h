@@ -44,6 +44,8 @@ class Hdf5File {
  private:
   [[noreturn]] void fail(const std::string& what) const;
   hid_t open_attribute(const std::string& object, const std::string& key) const;
+  // Fails unless the attribute is one number (an integer if `integer`).
+  void require_scalar(hid_t attr, const std::string& object, const std::string& key, bool integer) const;
   void write_raw(const std::string& name, hid_t type, const void* data, std::size_t size, std::size_t columns);
   void read_raw(const std::string& name, hid_t type, void* data, std::size_t rows, std::size_t columns) const;
   void write_attribute(const std::string& object, const std::string& key, hid_t type, const void* value);

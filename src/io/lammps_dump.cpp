@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -10,7 +12,9 @@
 #include <unordered_set>
 
 #include "core/error.h"
+#include "core/memory_estimate.h"
 #include "io/atomic_write.h"
+#include "io/packing_checks.h"
 
 namespace granpack::io {
 
@@ -20,7 +24,11 @@ class LineReader {
  public:
   explicit LineReader(const std::filesystem::path& path) : path_(path.string()), in_(path) {
     if (!in_) throw InputError(fmt::format("{}: cannot open LAMMPS dump (missing or unreadable)", path_));
+    std::error_code ec;
+    size_ = std::filesystem::file_size(path, ec);
+    if (ec) size_ = 0;
   }
+  std::uintmax_t file_size() const { return size_; }
   std::string next(const std::string& expecting) {
     std::string line;
     if (!std::getline(in_, line))
@@ -31,21 +39,36 @@ class LineReader {
   [[noreturn]] void fail(const std::string& what) const {
     throw InputError(fmt::format("{}:{}: {}", path_, number_, what));
   }
-  template <class T>
-  std::vector<T> numbers(const std::string& expecting, std::size_t count) {
+  // The next line as exactly `count` whitespace-separated words.
+  std::vector<std::string> words(const std::string& expecting, std::size_t count) {
     const std::string line = next(expecting);
     std::istringstream s(line);
-    std::vector<T> out;
-    T v;
-    while (s >> v) out.push_back(v);
-    if (out.size() < count || !s.eof()) fail(fmt::format("expected {} ({} numbers), got '{}'", expecting, count, line));
+    std::vector<std::string> out;
+    for (std::string w; s >> w;) out.push_back(w);
+    if (out.size() != count) fail(fmt::format("expected {} ({} numbers), got '{}'", expecting, count, line));
     return out;
+  }
+  // A whole word as a number; `what` names the value for the message.
+  double real(const std::string& word, const std::string& what) const {
+    char* end = nullptr;
+    const double v = std::strtod(word.c_str(), &end);
+    if (word.empty() || *end != '\0') fail(fmt::format("{}: '{}' is not a number", what, word));
+    if (!std::isfinite(v)) fail(fmt::format("{}: '{}' is not a finite number", what, word));
+    return v;
+  }
+  long long integer(const std::string& word, const std::string& what) const {
+    char* end = nullptr;
+    errno = 0;
+    const long long v = std::strtoll(word.c_str(), &end, 10);
+    if (word.empty() || *end != '\0' || errno == ERANGE) fail(fmt::format("{}: '{}' is not an integer", what, word));
+    return v;
   }
 
  private:
   std::string path_;
   std::ifstream in_;
   std::size_t number_ = 0;
+  std::uintmax_t size_ = 0;
 };
 
 bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
@@ -71,9 +94,9 @@ DumpFrame read_lammps_dump(const std::filesystem::path& path, int dim) {
   LineReader in(path);
   if (!starts_with(in.next("ITEM: TIMESTEP"), "ITEM: TIMESTEP")) in.fail("expected 'ITEM: TIMESTEP' (not a LAMMPS dump?)");
   DumpFrame frame;
-  frame.timestep = in.numbers<std::int64_t>("the timestep", 1)[0];
+  frame.timestep = in.integer(in.words("the timestep", 1)[0], "timestep");
   if (!starts_with(in.next("ITEM: NUMBER OF ATOMS"), "ITEM: NUMBER OF ATOMS")) in.fail("expected 'ITEM: NUMBER OF ATOMS'");
-  const auto count = in.numbers<long long>("the number of atoms", 1)[0];
+  const long long count = in.integer(in.words("the number of atoms", 1)[0], "number of atoms");
   if (count <= 0) in.fail(fmt::format("number of atoms = {}: need at least one grain", count));
   const std::string box = in.next("ITEM: BOX BOUNDS");
   if (!starts_with(box, "ITEM: BOX BOUNDS")) in.fail("expected 'ITEM: BOX BOUNDS'");
@@ -81,10 +104,11 @@ DumpFrame read_lammps_dump(const std::filesystem::path& path, int dim) {
   const bool triclinic = box.find("xy") != std::string::npos;
   double lo[3], hi[3], tilt[3] = {0, 0, 0};
   for (int k = 0; k < 3; ++k) {
-    const auto v = in.numbers<double>(triclinic ? "lo hi tilt" : "lo hi", triclinic ? 3 : 2);
-    lo[k] = v[0];
-    hi[k] = v[1];
-    if (triclinic) tilt[k] = v[2];
+    const auto w = in.words(triclinic ? "lo hi tilt" : "lo hi", triclinic ? 3 : 2);
+    const char* axis[] = {"x", "y", "z"};
+    lo[k] = in.real(w[0], fmt::format("box {}lo", axis[k]));
+    hi[k] = in.real(w[1], fmt::format("box {}hi", axis[k]));
+    if (triclinic) tilt[k] = in.real(w[2], fmt::format("box tilt {}", k == 0 ? "xy" : k == 1 ? "xz" : "yz"));
   }
   const double xy = tilt[0], xz = tilt[1], yz = tilt[2];
   if (triclinic) {  // bounds -> box edges (LAMMPS Howto triclinic)
@@ -101,51 +125,56 @@ DumpFrame read_lammps_dump(const std::filesystem::path& path, int dim) {
   }
   for (int k = 0; k < dim; ++k)
     if (!(H(k, k) > 0.0) || !std::isfinite(H(k, k))) in.fail(fmt::format("box length {} along axis {} must be > 0", H(k, k), k));
+  if (const std::string problem = cell_problem(dim, H); !problem.empty()) in.fail("box bounds: " + problem);
   frame.cell = Cell(dim, H);
   const Vec3 origin(lo[0], lo[1], dim == 3 ? lo[2] : 0.0);
 
   const std::string header = in.next("ITEM: ATOMS");
   if (!starts_with(header, "ITEM: ATOMS")) in.fail("expected 'ITEM: ATOMS ...'");
   std::map<std::string, std::size_t> column;
+  std::vector<std::string> names;
   {
     std::istringstream s(header.substr(11));
-    std::string name;
-    for (std::size_t k = 0; s >> name; ++k) column[name] = k;
+    for (std::string name; s >> name; names.push_back(name))
+      if (!column.emplace(name, names.size()).second) in.fail(fmt::format("column '{}' appears twice", name));
   }
   auto has = [&](const char* c) { return column.count(c) > 0; };
   for (const char* required : {"id", "x", "y", "z"})
     if (!has(required)) in.fail(fmt::format("column '{}' is required (columns: id x y z radius|diameter ...)", required));
   if (!has("radius") && !has("diameter")) in.fail("column 'radius' or 'diameter' is required");
   frame.has_velocities = has("vx") && has("vy") && has("vz");
-
+  // Each atom line holds at least one character and a separator per column:
+  // a count the file cannot hold is refused before anything is allocated.
   const auto n = static_cast<std::size_t>(count);
+  if (n > in.file_size() / (2 * names.size()))
+    in.fail(fmt::format("number of atoms = {}, but the file ({} bytes) can hold at most {} atom lines of {} columns "
+                        "(truncated dump?)",
+                        count, in.file_size(), in.file_size() / (2 * names.size()), names.size()));
+
+  require_memory(fmt::format("{}: {} atoms", path.string(), n), system_memory(static_cast<double>(n), dim));
   Particles& p = frame.particles;
   p.resize(n);
   std::unordered_set<Index> seen;
-  auto vec = [&](const std::vector<double>& v, const char* a, const char* b, const char* c) {
+  std::vector<double> v(names.size());
+  auto vec = [&](const char* a, const char* b, const char* c) {
     return has(a) ? Vec3(v[column[a]], v[column[b]], v[column[c]]) : Vec3::Zero();
   };
   for (std::size_t i = 0; i < n; ++i) {
-    const auto v = in.numbers<double>(fmt::format("atom {} of {} ({} columns)", i + 1, n, column.size()), column.size());
-    for (double x : v)
-      if (!std::isfinite(x)) in.fail("non-finite value");
+    const auto w = in.words(fmt::format("atom {} of {} ({} columns)", i + 1, n, names.size()), names.size());
+    for (std::size_t k = 0; k < w.size(); ++k) v[k] = in.real(w[k], fmt::format("column '{}'", names[k]));
     const double id = v[column["id"]];
+    // Ids are integers that a double holds exactly (|id| < 2^53).
+    if (!(std::abs(id) < 9007199254740992.0) || std::floor(id) != id) in.fail(fmt::format("id {} is not an integer", id));
     p.id[i] = static_cast<Index>(id);
-    if (static_cast<double>(p.id[i]) != id) in.fail(fmt::format("id {} is not an integer", id));
     if (!seen.insert(p.id[i]).second) in.fail(fmt::format("duplicate atom id {}", p.id[i]));
     p.radius[i] = has("radius") ? v[column["radius"]] : 0.5 * v[column["diameter"]];
-    if (!(p.radius[i] > 0.0)) in.fail(fmt::format("atom id {}: radius {} must be > 0 [m]", p.id[i], p.radius[i]));
-    Vec3 x = vec(v, "x", "y", "z") - origin;
-    if (dim == 2) {
-      if (x.z() != 0.0) in.fail(fmt::format("atom id {}: z = {} but a 2D packing lies in the plane z = 0", p.id[i], x.z()));
-    }
-    const Vec3 s = frame.cell.reduced(x);
-    for (int k = 0; k < dim; ++k)
-      if (s[k] < -0.5 || s[k] > 1.5) in.fail(fmt::format("atom id {} lies far outside the box", p.id[i]));
+    const Vec3 x = vec("x", "y", "z") - origin;
+    if (const std::string problem = grain_problem(frame.cell, p.radius[i], x); !problem.empty())
+      in.fail(fmt::format("atom id {}: {}", p.id[i], problem));
     p.position[i] = frame.cell.wrap(x);
-    p.velocity[i] = vec(v, "vx", "vy", "vz");
-    p.omega[i] = vec(v, "omegax", "omegay", "omegaz");
-    p.force[i] = vec(v, "fx", "fy", "fz");
+    p.velocity[i] = vec("vx", "vy", "vz");
+    p.omega[i] = vec("omegax", "omegay", "omegaz");
+    p.force[i] = vec("fx", "fy", "fz");
   }
   return frame;
 }

@@ -18,7 +18,11 @@ LoadedState load_packing(const std::filesystem::path& path, const PackingModel& 
   RunRecord record;
   record.material = model.material;
   record.protocol = nlohmann::json{{"source", "LAMMPS dump"}, {"file", path.string()}, {"timestep", frame.timestep}}.dump();
-  return LoadedState{System(frame.cell, std::move(frame.particles), model.law, skin), record};
+  try {  // the System's own checks (e.g. a cell too small for the grains) name the file too
+    return LoadedState{System(frame.cell, std::move(frame.particles), model.law, skin), record};
+  } catch (const InputError& e) {
+    throw InputError(in_file(path.string(), e.what()));
+  }
 }
 
 }  // namespace granpack::io

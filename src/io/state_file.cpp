@@ -4,10 +4,13 @@
 
 #include <cmath>
 #include <fstream>
+#include <unordered_set>
 
 #include "core/error.h"
+#include "core/memory_estimate.h"
 #include "io/atomic_write.h"
 #include "io/hdf5_file.h"
+#include "io/packing_checks.h"
 
 namespace granpack::io {
 
@@ -133,8 +136,9 @@ void write_file(const std::string& path, const System& system, const RunRecord& 
 }
 
 void require_finite(const std::string& path, const std::string& name, const std::vector<double>& v) {
-  for (double x : v)
-    if (!std::isfinite(x)) throw InputError(fmt::format("{}: {} holds a non-finite value", path, name));
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (!std::isfinite(v[k]))
+      throw InputError(fmt::format("{}: {} holds a non-finite value ({} at flat index {})", path, name, v[k], k));
 }
 
 }  // namespace
@@ -150,15 +154,27 @@ void write_state_file(const std::filesystem::path& path, const System& system, c
   write_atomically(path, [&](const std::string& temporary) { write_file(temporary, system, record); });
 }
 
-LoadedState read_state_file(const std::filesystem::path& path) {
+// read_state_file without the file name on messages from the checks of
+// Material, ContactLaw, Cell and System, which do not know the file.
+static LoadedState read_state(const std::filesystem::path& path) {
   const Hdf5File f(path.string(), Hdf5File::Mode::Read);
   const std::string name = path.string();
   if (!f.exists("/particles") || f.string_attribute("/", "format") != kFormat)
     throw InputError(fmt::format("{}: not a granpack state file (format attribute '{}' expected)", name, kFormat));
   const std::int64_t version = f.integer_attribute("/", "format_version");
+  if (version > kStateFormatVersion) {
+    std::string writer = "(unknown)";
+    try {
+      writer = f.string_attribute("/", "program_version");
+    } catch (const InputError&) {  // the version message matters more than this attribute
+    }
+    throw InputError(fmt::format("{}: @format_version = {} is newer than this program: written by granpack {}, this is granpack "
+                                 "{}, which reads format_version {}; use a newer granpack",
+                                 name, version, writer, GRANPACK_VERSION, kStateFormatVersion));
+  }
   if (version != kStateFormatVersion)
-    throw InputError(fmt::format("{}: format_version {} is not supported (this granpack reads {})", name, version,
-                                 kStateFormatVersion));
+    throw InputError(fmt::format("{}: @format_version = {} is not a granpack state format (this granpack reads {})", name,
+                                 version, kStateFormatVersion));
   const std::int64_t dim = f.integer_attribute("/", "dim");
   if (dim != 2 && dim != 3) throw InputError(fmt::format("{}: dim = {}: allowed 2 or 3", name, dim));
 
@@ -173,6 +189,9 @@ LoadedState read_state_file(const std::filesystem::path& path) {
   record.protocol = f.string_attribute("/", "protocol");
 
   const std::size_t n = f.rows("/particles/radius");
+  if (n == 0) throw InputError(fmt::format("{}: /particles/radius is empty: need at least one grain", name));
+  require_memory(fmt::format("{}: /particles/radius holds {} grains", name, n),
+                 system_memory(static_cast<double>(n), static_cast<int>(dim)));
   Particles p;
   p.resize(n);
   const auto ids = f.read_integers("/particles/id", n);
@@ -184,23 +203,39 @@ LoadedState read_state_file(const std::filesystem::path& path) {
   std::vector<std::vector<double>> flat;
   for (const char* v : vectors) {
     flat.push_back(f.read_doubles(fmt::format("/particles/{}", v), n, 3));
-    require_finite(name, v, flat.back());
+    require_finite(name, fmt::format("/particles/{}", v), flat.back());
   }
   p.position = unflatten(flat[0]);
   p.velocity = unflatten(flat[1]);
   p.omega = unflatten(flat[2]);
   p.force = unflatten(flat[3]);
   p.torque = unflatten(flat[4]);
-  for (std::size_t i = 0; i < n; ++i)
-    if (!(p.mass[i] > 0.0) || !(p.inertia[i] > 0.0))
-      throw InputError(fmt::format("{}: grain {} has mass {} and inertia {}: both must be > 0", name, i, p.mass[i], p.inertia[i]));
 
   const auto H = f.read_doubles("/cell/H", 3, 3);
   const auto H0 = f.read_doubles("/cell/reference_H", 3, 3);
-  require_finite(name, "cell/H", H);
-  require_finite(name, "cell/reference_H", H0);
+  for (const auto& [dataset, matrix] : {std::pair{"/cell/H", &H}, std::pair{"/cell/reference_H", &H0}})
+    if (const std::string problem = cell_problem(static_cast<int>(dim), matrix_from_rows(*matrix)); !problem.empty())
+      throw InputError(fmt::format("{}: {}: {}", name, dataset, problem));
+  const Cell cell(static_cast<int>(dim), matrix_from_rows(H));
+  std::unordered_set<Index> ids_seen;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!ids_seen.insert(p.id[i]).second)
+      throw InputError(fmt::format("{}: /particles/id[{}] = {}: duplicate grain id", name, i, p.id[i]));
+    if (const std::string problem = grain_problem(cell, p.radius[i], p.position[i]); !problem.empty())
+      throw InputError(fmt::format("{}: grain {} (id {}): {} (/particles/radius, /particles/position)", name, i, p.id[i], problem));
+    if (!(p.mass[i] > 0.0) || !(p.inertia[i] > 0.0) || !std::isfinite(p.mass[i]) || !std::isfinite(p.inertia[i]))
+      throw InputError(fmt::format("{}: grain {} (id {}) has mass {} and inertia {}: both must be finite and > 0 "
+                                   "(/particles/mass, /particles/inertia)",
+                                   name, i, p.id[i], p.mass[i], p.inertia[i]));
+  }
+  for (const char* key : {"step", "neighbor_builds"})
+    if (const std::int64_t v = f.integer_attribute("/", key); v < 0)
+      throw InputError(fmt::format("{}: @{} = {}: must be >= 0", name, key, v));
+  for (const char* key : {"time", "time_step"})
+    if (const double v = f.double_attribute("/", key); !(v >= 0.0) || !std::isfinite(v))
+      throw InputError(fmt::format("{}: @{} = {}: must be a finite number >= 0 [s]", name, key, v));
   const double skin = f.double_attribute("/", "skin");
-  System system(Cell(static_cast<int>(dim), matrix_from_rows(H)), std::move(p), read_law(f), skin);
+  System system(cell, std::move(p), read_law(f), skin);
   system.step = static_cast<std::uint64_t>(f.integer_attribute("/", "step"));
   system.time = f.double_attribute("/", "time");
   const auto builds = static_cast<std::uint64_t>(f.integer_attribute("/", "neighbor_builds"));
@@ -222,6 +257,14 @@ LoadedState read_state_file(const std::filesystem::path& path) {
   if (const std::size_t lost = system.restore_history(contacts); lost > 0)
     throw InputError(fmt::format("{}: {} stored contacts are not pairs of the neighbour list (corrupt file)", name, lost));
   return LoadedState{std::move(system), std::move(record)};
+}
+
+LoadedState read_state_file(const std::filesystem::path& path) {
+  try {
+    return read_state(path);
+  } catch (const InputError& e) {
+    throw InputError(in_file(path.string(), e.what()));
+  }
 }
 
 }  // namespace granpack::io

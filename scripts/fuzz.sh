@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Runs each libFuzzer target of the input readers (fuzz/, built by
+# `make fuzz-build`) for a bounded time, starting from the corpus kept in
+# the repository (fuzz/corpus/<reader>/, read only: new inputs go to
+# BUILD/fuzz-corpus/<reader>/). A crash, leak, hang (> 10 s on one input)
+# or any exception other than InputError fails the script; the input that
+# did it is left in BUILD/fuzz-artifacts/ (add it to fuzz/corpus/<reader>/
+# and a regression test, see docs/robustness-input.md).
+#   scripts/fuzz.sh BUILD SECONDS_PER_READER [READER...]
+set -euo pipefail
+build=${1:?usage: scripts/fuzz.sh BUILD SECONDS_PER_READER [READER...]}
+seconds=${2:?seconds per reader}
+shift 2
+readers=("$@")
+[ ${#readers[@]} -gt 0 ] || readers=(config lammps_dump state_file)
+root=$(cd "$(dirname "$0")/.." && pwd)
+mkdir -p "$build/fuzz-artifacts"
+for reader in "${readers[@]}"; do
+  fuzzer="$build/fuzz/${reader}_fuzzer"
+  corpus="$build/fuzz-corpus/$reader"
+  mkdir -p "$corpus"
+  log="$build/fuzz-artifacts/$reader.log"
+  if ! ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+      "$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+      -artifact_prefix="$build/fuzz-artifacts/$reader-" "$corpus" "$root/fuzz/corpus/$reader" > "$log" 2>&1; then
+    tail -n 40 "$log"
+    echo "fuzz: $reader FAILED after at most $seconds s (input in $build/fuzz-artifacts/, log $log)" >&2
+    exit 1
+  fi
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
+  echo "fuzz: $reader: ${runs:-?} inputs in $seconds s, no failure"
+done
