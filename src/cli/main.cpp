@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   granpack::cli::add_theory_command(app);
   granpack::cli::add_moduli_command(app);
   granpack::cli::add_sweep_command(app);
+  granpack::cli::add_reproduce_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

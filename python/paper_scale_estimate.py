@@ -1,0 +1,77 @@
+"""An ESTIMATE of the wall time of `granpack reproduce --scale paper`,
+extrapolated from the per-run wall times this run measured (nothing at
+N = 10000 is run). Cost per run is taken to grow as N^x, with x measured
+from the finite-size runs (N_finite_size against N at the reference
+pressure) where both exist.
+"""
+import math
+
+from reproduce_data import mean_se, read_json
+
+PAPER_N = 10000
+PAPER_PRESSURES = 8
+PAPER_SEEDS = 3
+PAPER_ALPHAS = 6
+PAPER_DYNAMIC_ALPHAS = 3
+
+
+def _exponent(run, t_of):
+    """x in t ~ N^x from the reference-pressure runs of sweep3d and finite_size, or None."""
+    a = run.at_reference(t_of("sweep3d"), "sweep3d")[0]
+    b = run.at_reference(t_of("finite_size"), "finite_size")[0]
+    n_a, n_b = run.scale["N"], run.scale["N_finite_size"]
+    if not a or not b or n_a == n_b or a <= 0 or b <= 0:
+        return None
+    return math.log(a / b) / math.log(n_a / n_b)
+
+
+def paper_estimate(run):
+    sc = run.scale
+    if sc["name"] == "paper":
+        return "This run is the paper scale: its wall times are in the stage table above."
+    s3 = run.sweeps.get("sweep3d")
+    if not s3 or not run.runs("sweep3d"):
+        return "No estimate: this run has no finished 3D sweep to extrapolate from."
+    cores = s3["settings"]["jobs"]
+    prep_x = _exponent(run, lambda sw: lambda r: r["wall_s"])
+    x_prep = prep_x if prep_x is not None else 1.5
+    t_prep, _, _ = mean_se([r["wall_s"] for r in run.runs("sweep3d")])
+    ratio = PAPER_N / sc["N"]
+    prep = PAPER_PRESSURES * PAPER_SEEDS * t_prep * ratio ** x_prep / cores
+    t2d = mean_se([r["wall_s"] for r in run.runs("sweep2d")])[0] or 0.0
+    prep2d = PAPER_PRESSURES * PAPER_SEEDS * t2d * (PAPER_N / max(sc["N_2d"], 1)) ** x_prep / cores
+
+    def linear_wall(sweep):
+        def f(r):
+            s = read_json(run.path("moduli", sweep, r["name"], "summary.json"))
+            if not s or "linear" not in s:
+                return None
+            lin = s["linear"]
+            vals = [lin["wall_s"]] if "wall_s" in lin else [v["wall_s"] for v in lin.values()]
+            return sum(vals) / len(vals)
+        return f
+    lin_x = _exponent(run, linear_wall)
+    x_lin = lin_x if lin_x is not None else 2.0
+    t_lin = mean_se([linear_wall("sweep3d")(r) for r in run.runs("sweep3d")])[0] or 0.0
+    lin = 2 * PAPER_PRESSURES * PAPER_SEEDS * PAPER_ALPHAS * t_lin * ratio ** x_lin / cores
+    dyn = read_json(run.path("moduli_dynamic", "summary.json"))
+    t_dyn = 0.0
+    if dyn and "dynamic" in dyn:
+        d = dyn["dynamic"]
+        vals = [d["wall_s"]] if "wall_s" in d else [v["wall_s"] for v in d.values()]
+        t_dyn = sum(vals) / len(vals)
+    dynamic = PAPER_DYNAMIC_ALPHAS * t_dyn * ratio ** x_prep
+    total = prep + prep2d + lin + dynamic
+    how = lambda x, measured: f"x = {x:.2f} ({'measured from N = %d vs %d' % (sc['N_finite_size'], sc['N']) if measured else 'assumed'})"
+    return (f"**Estimate** (extrapolated, not run): --scale paper prepares {PAPER_PRESSURES} pressures x {PAPER_SEEDS} seeds "
+            f"at N = {PAPER_N} in 3D and in 2D, {PAPER_ALPHAS} alphas of linear response per packing, strain steps at "
+            f"{PAPER_DYNAMIC_ALPHAS} alphas, and a frictional sweep. From this run's mean wall times per run "
+            f"(3D prepare {t_prep:.1f} s at N = {sc['N']}, 2D {t2d:.1f} s, linear response {t_lin:.2f} s per alpha, "
+            f"strain steps {t_dyn:.0f} s per alpha) scaled as N^x, prepare {how(x_prep, prep_x is not None)}, linear "
+            f"response {how(x_lin, lin_x is not None)}, on {cores} cores: 3D preparation {prep / 3600:.1f} h, 2D "
+            f"{prep2d / 3600:.1f} h, linear response {lin / 3600:.1f} h, strain steps {dynamic / 3600:.1f} h (alpha = 0 "
+            f"relaxes about 10x slower than alpha = 1, docs/performance.md, so this part is a lower bound); total about "
+            f"{total / 3600:.1f} h without the frictional sweep. The damped frictional preparation (Fig. coord b) is not "
+            "measured at this scale and is not included: docs/preparation.md measured 154-421 s per damped packing at "
+            "N = 300, and the damped relaxation time grows with N, so expect many hours more. The same caveats as for "
+            "any extrapolation over a factor of ten in N apply: treat this as an order of magnitude.")

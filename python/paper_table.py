@@ -1,0 +1,263 @@
+"""The table "paper vs granpack" of the report.
+
+PAPER below holds the numbers the paper reports (Makse, Gland, Johnson,
+Schwartz, PRE 70, 061302 (2004); SPEC §4, §6, §8), with where in the paper
+each stands. These are the only typed-in numbers of the report; every
+granpack value is read from the run's own JSON by the functions further down.
+
+kind:
+  value   paper value +- sigma (sigma None: the paper quotes none; the
+          comparison then uses granpack's uncertainty alone)
+  range   the paper gives an interval
+  greater the paper says "larger than" the value
+"""
+import math
+
+from reproduce_data import mean_se
+
+# ---------------------------------------------------------------------------
+# THE PAPER'S REPORTED NUMBERS (SPEC §8). key: (quantity, value, sigma, kind, where)
+# ---------------------------------------------------------------------------
+PAPER = {
+    "Z_c_3d": ("Z_c of Z(p) = Z_c + (p/p0)^a, 3D frictionless", 6.0, None, "value", "Eq. Z, Fig. coord a"),
+    "p0_3d": ("p0 of Z(p), 3D [Pa]", 10e6, None, "value", "Eq. Z"),
+    "a_3d": ("exponent a of Z(p), 3D", 0.30, 0.05, "value", "Eq. Z"),
+    "phi_c_3d": ("phi_c of phi(p) = phi_c + (p/p1)^b, 3D", (0.63, 0.64), None, "range", "Eq. phi-p; SPEC §8"),
+    "p1_3d": ("p1 of phi(p), 3D [Pa]", 14e9, None, "value", "Eq. phi-p"),
+    "b_3d": ("exponent b of phi(p), 3D", 0.62, 0.06, "value", "Eq. phi-p"),
+    "Z_c_2d": ("Z_c of Z(p), 2D frictionless", 4.0, None, "value", "Eq. z2d, Fig. coord c"),
+    "p0_2d": ("p0 of Z(p), 2D [N/m]", 18e3, None, "value", "Eq. z2d (18 kPa m)"),
+    "a_2d": ("exponent a of Z(p), 2D", 0.28, 0.07, "value", "Eq. z2d"),
+    "phi_c_2d": ("phi_c of phi(p), 2D", 0.835, None, "value", "Eq. phi2d"),
+    "p1_2d": ("p1 of phi(p), 2D [N/m]", 32e6, None, "value", "Eq. phi2d (32 MPa m)"),
+    "b_2d": ("exponent b of phi(p), 2D", 0.4, 0.1, "value", "Eq. phi2d"),
+    "Z_100kPa": ("Z (without rattlers) at 100 kPa", 6.14, None, "value", "Sec. sc-ema"),
+    "Z_min_100kPa": ("fewest contacts of a grain with contacts at 100 kPa (rattlers included)", 3, None, "value", "Sec. sc-ema"),
+    "Z_max_100kPa": ("most contacts of a grain at 100 kPa", 10, None, "value", "Sec. sc-ema"),
+    "mu_alpha1_100kPa": ("mu(alpha = 1) at 100 kPa [Pa]", 200e6, 10e6, "value", "Sec. theory, Fig. alpha"),
+    "mu_alpha0_100kPa": ("mu(alpha = 0) at 100 kPa [Pa]", 8e6, 3e6, "value", "Sec. theory, Fig. alpha"),
+    "K_alpha_ratio": ("K(alpha = 0) / K(alpha = 1) at 100 kPa ('K nearly independent of alpha')", 1.0, None, "value",
+                      "Fig. alpha"),
+    "K_over_mu_md": ("K/mu of the simulations (alpha = 1)", 1.05, 0.05, "value", "Fig. kovermu"),
+    "K_over_mu_emt": ("K/mu of EMT (alpha = 1)", 0.714, None, "value", "Eq. kovermu (0.714 for nu_g = 0.2)"),
+    "poisson_md_standard": ("Poisson ratio of the simulations, nu = (3K - 2mu)/(2(3K + mu))", 0.27, None, "value",
+                            "Sec. kovermu text; SPEC §6"),
+    "poisson_md_printed": ("Poisson ratio of the simulations, the paper's printed formula (K - mu/3 in the denominator)",
+                           0.27, None, "value", "Sec. kovermu text; SPEC §6 misprint"),
+    "nu_e": ("EMT Poisson ratio nu_e = nu_g / (2(5 - 3 nu_g))", 0.0227, None, "value", "Eq. nu_e (0.02 in the text)"),
+    "affine_vs_emt": ("|mu_affine - mu_EMT| / mu_EMT at alpha = 1, 100 kPa ('MD AM' vs EMT)", 0.10, None, "value",
+                      "Sec. nonaffine"),
+    "single_particle_mu0": ("single-particle relaxation, mu(alpha = 0) at 100 kPa [Pa]", 100e6, None, "value",
+                            "Sec. theory, Fig. theory"),
+    "emt_K_prefactor_alpha0": ("EMT K / (-eps*)^(1/2) at alpha = 0, 100 kPa [Pa]", 16.2e9, None, "value",
+                               "Eq. old (SPEC §6: ^(1/2), not ^(3/2))"),
+    "emt_mu_prefactor_alpha0": ("EMT mu / (-eps*)^(1/2) at alpha = 0, 100 kPa [Pa]", 9.7e9, None, "value", "Eq. old"),
+    "scema_K_change": ("sc-EMA K* / K_EMT - 1 at alpha = 0, same strain", 15.8 / 16.2 - 1, None, "value",
+                       "Eqs. old, new (15.8 vs 16.2)"),
+    "scema_mu_change": ("sc-EMA mu* / mu_EMT - 1 at alpha = 0, same strain", 9.5 / 9.7 - 1, None, "value",
+                        "Eqs. old, new (9.5 vs 9.7)"),
+    "mu_exponent_alpha0": ("low-pressure exponent of mu(p) at alpha = 0", 2.0 / 3.0, None, "value", "Fig. gamma"),
+    "K_exponent": ("exponent of K(p) at alpha = 1 over the run's pressures ('rising faster than p^(1/3)')", 1.0 / 3.0,
+                   None, "greater", "Eq. scaling, Fig. mu_1/3"),
+    "emt_over_md_mu_low_p": ("mu_EMT / mu_MD at the lowest pressure, alpha = 1 ('EMT overestimates mu at low p')", 1.0,
+                             None, "greater", "Fig. mu_1/3 b"),
+    "K_over_corrected_emt": ("K_MD / K_corrected-EMT at 100 kPa, alpha = 1 ('corrected EMT matches K')", 1.0, None,
+                             "value", "Fig. mu_1/3 a"),
+}
+
+
+def verdict(kind, paper, paper_sigma, ours, ours_sigma):
+    """(agree/disagree text, deviation in units of the combined uncertainty or None)."""
+    if ours is None:
+        return "not measured", None
+    if kind == "range":
+        lo, hi = paper
+        if lo <= ours <= hi:
+            return "agree (inside the range)", 0.0
+        gap = lo - ours if ours < lo else ours - hi
+        if not ours_sigma:
+            return f"disagree (outside the range by {gap:.3g}; no uncertainty)", None
+        dev = gap / ours_sigma
+        return ("agree" if dev <= 2 else "disagree") + f" ({dev:.1f} sigma outside)", dev
+    if kind == "greater":
+        if ours_sigma:
+            dev = (ours - paper) / ours_sigma
+            return ("agree" if dev > -2 else "disagree") + f" ({dev:+.1f} sigma above {paper:.3g})", dev
+        return ("agree" if ours > paper else "disagree") + f" (no uncertainty; {ours - paper:+.3g})", None
+    combined = math.hypot(paper_sigma or 0.0, ours_sigma or 0.0)
+    if combined == 0:
+        rel = (ours - paper) / abs(paper) if paper else float("nan")
+        return f"no uncertainty: differs by {100 * rel:+.1f} %", None
+    dev = (ours - paper) / combined
+    return ("agree" if abs(dev) <= 2 else "disagree") + f" ({dev:+.1f} sigma)", dev
+
+
+def log_slope(rows):
+    """Weighted least-squares slope of ln y vs ln p over rows (p, y, se); (slope, se) or (None, None)."""
+    pts = [(math.log(p), math.log(y), (se / y if se else None)) for p, y, se in rows if p and y and y > 0]
+    if len(pts) < 2:
+        return None, None
+    have_se = all(s for _, _, s in pts)
+    w = [1.0 / s ** 2 if have_se else 1.0 for _, _, s in pts]
+    sw = sum(w)
+    xm = sum(wi * x for wi, (x, _, _) in zip(w, pts)) / sw
+    ym = sum(wi * y for wi, (_, y, _) in zip(w, pts)) / sw
+    sxx = sum(wi * (x - xm) ** 2 for wi, (x, _, _) in zip(w, pts))
+    if sxx == 0:
+        return None, None
+    slope = sum(wi * (x - xm) * (y - ym) for wi, (x, y, _) in zip(w, pts)) / sxx
+    if have_se:
+        return slope, math.sqrt(1.0 / sxx)
+    if len(pts) > 2:  # unweighted: the residual scatter
+        res = sum((y - ym - slope * (x - xm)) ** 2 for x, y, _ in pts) / (len(pts) - 2)
+        return slope, math.sqrt(res / sxx)
+    return slope, None
+
+
+def granpack_values(run):
+    """key -> (value, sigma, where it comes from, note) for every key of PAPER."""
+    out = {}
+
+    def put(key, value, sigma, source, note=""):
+        out[key] = (value, sigma, source, note)
+
+    # Fits of Z(p), phi(p) (granpack sweep, GSL, weighted by the seeds' SEs).
+    for dim, sweep in ((3, "sweep3d"), (2, "sweep2d")):
+        s = run.sweeps.get(sweep)
+        fit = next((f for f in (s or {}).get("fits", []) if f["friction"] == "off"), None)
+        for curve, names in (("Z_nonrattler", ("Z_c", "p0", "a")), ("phi", ("phi_c", "p1", "b"))):
+            c = fit[curve] if fit else None
+            for n in names:
+                key = f"{n}_{dim}d"
+                if c and c.get("fitted"):
+                    put(key, c[n], c.get("sigma_" + n), f"{sweep}/sweep.json fits.{curve}")
+                else:
+                    why = c["note"] if c else "sweep not run"
+                    put(key, None, None, f"{sweep}/sweep.json", f"no fit: {why}")
+
+    ref = run.reference_runs()
+    src = "sweep3d runs at the reference pressure"
+    m, se, n = run.at_reference(lambda r: r["Z_nonrattler"])
+    put("Z_100kPa", m, se, src + " (Z_nonrattler)")
+    lo, hi = [], []
+    for r in ref:
+        ps = run.prepare_summary("sweep3d", r["name"])
+        if ps:
+            h = ps["contacts_per_grain_histogram"]
+            ks = [k for k, c in enumerate(h) if c > 0 and k > 0]
+            if ks:
+                lo.append(min(ks))
+                hi.append(max(ks))
+    put("Z_min_100kPa", *mean_se(lo)[:2], "prepare summary.json contacts_per_grain_histogram (k > 0, all grains)")
+    put("Z_max_100kPa", *mean_se(hi)[:2], "prepare summary.json contacts_per_grain_histogram")
+
+    def lin(alpha, field):
+        def f(r):
+            mm = run.linear_moduli("sweep3d", r["name"], alpha)
+            v = mm.get(field) if mm else None
+            return v if isinstance(v, (int, float)) else None
+        return f
+
+    msrc = "moduli/sweep3d/*/summary.json (linear response, B moduli)"
+    put("mu_alpha1_100kPa", *run.at_reference(lin(1.0, "mu"))[:2], msrc)
+    put("mu_alpha0_100kPa", *run.at_reference(lin(0.0, "mu"))[:2], msrc)
+    k0, k1 = run.at_reference(lin(0.0, "K")), run.at_reference(lin(1.0, "K"))
+    ratio = [a / b for a, b in zip([lin(0.0, "K")(r) for r in ref], [lin(1.0, "K")(r) for r in ref]) if a and b]
+    put("K_alpha_ratio", *mean_se(ratio)[:2], msrc)
+    put("K_over_mu_md", *run.at_reference(lin(1.0, "K_over_mu"))[:2], msrc + " at 100 kPa")
+
+    def nu_printed(r):
+        mm = run.linear_moduli("sweep3d", r["name"], 1.0)
+        if not mm or not isinstance(mm.get("K"), (int, float)):
+            return None
+        K, mu = mm["K"], mm["mu"]
+        return (K - 2 * mu / 3) / (2 * (K - mu / 3))
+
+    put("poisson_md_standard", *run.at_reference(lin(1.0, "poisson"))[:2], msrc + " field poisson")
+    put("poisson_md_printed", *run.at_reference(nu_printed)[:2], msrc + " K, mu in the printed formula")
+
+    r1 = run.reference_run()
+    e1 = run.emt("sweep3d", r1["name"], 1.0) if r1 else None
+    if e1:
+        put("K_over_mu_emt", e1["closed_form"]["K_over_mu"], None, "theory emt closed_form.K_over_mu")
+        put("nu_e", e1["closed_form"]["poisson_alpha_1"], None, "theory emt closed_form.poisson_alpha_1")
+    else:
+        put("K_over_mu_emt", None, None, "theory emt", "no EMT result")
+        put("nu_e", None, None, "theory emt", "no EMT result")
+
+    def affine_gap(r):
+        mm = run.linear_moduli("sweep3d", r["name"], 1.0)
+        e = run.emt("sweep3d", r["name"], 1.0)
+        return abs(mm["mu_affine"] - e["moduli"]["mu"]) / e["moduli"]["mu"] if mm and e else None
+    put("affine_vs_emt", *run.at_reference(affine_gap)[:2], "linear mu_affine vs theory emt --in (same packing)")
+
+    def single(r):
+        j = run.theory("sweep3d", r["name"], "single_particle.json")
+        row = next((x for x in (j or {}).get("results", []) if x["alpha"] == 0), None)
+        return row["mu"] if row else None
+    put("single_particle_mu0", *run.at_reference(single)[:2], "theory single-particle --in (reference packings)")
+
+    def scema(field, emt_field=None):
+        def f(r):
+            j = run.theory("sweep3d", r["name"], "scema_alpha0.json")
+            if not j:
+                return None
+            pre = j["prefactors_of_sqrt_strain"]
+            return pre[field] / pre[emt_field] - 1 if emt_field else pre[field]
+        return f
+    ssrc = "theory scema --in --alpha 0 prefactors_of_sqrt_strain"
+    put("emt_K_prefactor_alpha0", *run.at_reference(scema("K_emt"))[:2], ssrc)
+    put("emt_mu_prefactor_alpha0", *run.at_reference(scema("mu_emt"))[:2], ssrc)
+    put("scema_K_change", *run.at_reference(scema("K", "K_emt"))[:2], ssrc)
+    put("scema_mu_change", *run.at_reference(scema("mu", "mu_emt"))[:2], ssrc)
+
+    # Exponents from the seed-averaged moduli (weighted by the SEs where there are seeds).
+    mu0 = [(pm, m_, se_) for _, pm, _, m_, se_, _ in run.moduli_by_pressure("sweep3d", 0.0, "mu")]
+    low = [x for x in mu0 if x[0] <= 1.01e6] if len([x for x in mu0 if x[0] <= 1.01e6]) >= 2 else mu0
+    slope, sslope = log_slope(low)
+    put("mu_exponent_alpha0", slope, sslope, "slope of ln mu(alpha=0) vs ln p, p <= 1 MPa (moduli, linear)",
+        "" if slope is not None else "needs two pressures with mu > 0")
+    K1 = [(pm, m_, se_) for _, pm, _, m_, se_, _ in run.moduli_by_pressure("sweep3d", 1.0, "K")]
+    slope, sslope = log_slope(K1)
+    put("K_exponent", slope, sslope, "slope of ln K(alpha=1) vs ln p over all pressures")
+    mu1 = run.moduli_by_pressure("sweep3d", 1.0, "mu")
+    emt_mu1 = run.emt_by_pressure("sweep3d", 1.0, "mu")
+    if mu1 and emt_mu1:
+        (_, _, _, m_md, se_md, _), (_, _, _, m_e, _, _) = mu1[0], emt_mu1[0]
+        put("emt_over_md_mu_low_p", m_e / m_md, (m_e * se_md / m_md ** 2) if se_md else None,
+            f"theory emt / moduli at p_t = {mu1[0][0]:g} Pa")
+    else:
+        put("emt_over_md_mu_low_p", None, None, "moduli, theory emt", "no moduli")
+    corr = run.corrected_curve(3, "own_fit", 1.0)
+    if corr:
+        k_md = run.at_reference(lin(1.0, "K"))
+        p_md = run.at_reference(lambda r: r["p"])[0]
+        # the corrected-EMT curve at the measured reference pressure (log interpolation)
+        kc = interpolate_log(corr, p_md)
+        put("K_over_corrected_emt", k_md[0] / kc if k_md[0] and kc else None,
+            k_md[1] / kc if k_md[1] and kc else None, "moduli vs theory emt --corrected with the run's fits")
+    else:
+        put("K_over_corrected_emt", None, None, "theory emt --corrected", "no own fit of Z(p), phi(p)")
+    return out
+
+
+def interpolate_log(curve, p):
+    """K of a corrected-EMT curve [(p, K, mu)] at p, by linear interpolation in ln p, ln K."""
+    for (pa, ka, _), (pb, kb, _) in zip(curve, curve[1:]):
+        if pa <= p <= pb:
+            t = math.log(p / pa) / math.log(pb / pa)
+            return math.exp(math.log(ka) + t * math.log(kb / ka))
+    return None
+
+
+def table_rows(run):
+    """Every row of the table: quantity, paper, granpack, verdict."""
+    values = granpack_values(run)
+    rows = []
+    for key, (quantity, paper, psig, kind, where) in PAPER.items():
+        ours, osig, source, note = values[key]
+        text, dev = verdict(kind, paper, psig, ours, osig)
+        rows.append({"key": key, "quantity": quantity, "where": where, "kind": kind, "paper": paper,
+                     "paper_sigma": psig, "granpack": ours, "granpack_sigma": osig, "source": source,
+                     "note": note, "verdict": text, "deviation_sigma": dev})
+    return rows

@@ -1,0 +1,161 @@
+"""Reads what `granpack reproduce` wrote into DIR (docs/reproduce.md lists the
+files) and aggregates it over seeds. Nothing here computes physics: the
+values come from the stages' JSON and CSV; this module only groups them by
+pressure and alpha and takes means and standard errors over the seeds.
+"""
+import csv
+import json
+import math
+import os
+
+
+def read_json(path):
+    """The parsed file, or None when it does not exist."""
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
+def read_csv(path):
+    """Rows of a CSV file as dicts of strings, or None when it does not exist."""
+    if not os.path.exists(path):
+        return None
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def alpha_key(alpha):
+    """The key granpack moduli uses for an alpha ("0", "0.2", "1")."""
+    return "%g" % alpha
+
+
+def mean_se(values):
+    """(mean, standard error s/sqrt(n), n) over the finite values; SE is None for n < 2."""
+    v = [x for x in values if x is not None and math.isfinite(x)]
+    n = len(v)
+    if n == 0:
+        return None, None, 0
+    m = sum(v) / n
+    if n < 2:
+        return m, None, n
+    s2 = sum((x - m) ** 2 for x in v) / (n - 1)
+    return m, math.sqrt(s2 / n), n
+
+
+class Run:
+    """One reproduction directory."""
+
+    def __init__(self, root):
+        self.root = root
+        self.plan = read_json(self.path("plan.json"))
+        if self.plan is None:
+            raise SystemExit(f"figures.py: {root}/plan.json is missing: not a granpack reproduce directory")
+        self.scale = self.plan["scale"]
+        self.sweeps = {s: read_json(self.path(s, "sweep.json")) for s in ("sweep3d", "sweep2d", "finite_size", "sweep_friction")}
+        self.stages = {s: read_json(self.path("stages", s + ".json")) for s in self.plan["stages"]}
+
+    def path(self, *parts):
+        return os.path.join(self.root, *parts)
+
+    # --- packings -----------------------------------------------------------
+    def runs(self, sweep):
+        """The converged runs of a sweep (dicts from sweep.json)."""
+        s = self.sweeps.get(sweep)
+        return [r for r in s["runs"] if r["converged"]] if s else []
+
+    def prepare_summary(self, sweep, name):
+        return read_json(self.path(sweep, "runs", name, "summary.json"))
+
+    def reference_runs(self, sweep="sweep3d"):
+        p_ref = self.scale["reference_pressure_Pa"]
+        return [r for r in self.runs(sweep) if math.isclose(r["p_target"], p_ref, rel_tol=1e-9)]
+
+    def reference_run(self, sweep="sweep3d", p_ref=None):
+        """The seed-1 run at the reference pressure (the packing of Figs. alpha, nonaffine, zeta)."""
+        p_ref = self.scale["reference_pressure_Pa"] if p_ref is None else p_ref
+        for r in self.runs(sweep):
+            if r["seed"] == 1 and math.isclose(r["p_target"], p_ref, rel_tol=1e-9):
+                return r
+        return None
+
+    # --- per-packing results ------------------------------------------------
+    def linear_moduli(self, sweep, name, alpha):
+        """The linear-response moduli of one packing at alpha (dict), or None."""
+        s = read_json(self.path("moduli", sweep, name, "summary.json"))
+        if s is None or "linear" not in s:
+            return None
+        lin = s["linear"]
+        if "K" in lin:  # a single alpha: not keyed
+            return lin if math.isclose(s["alphas"][0], alpha) else None
+        return lin.get(alpha_key(alpha))
+
+    def theory(self, sweep, name, file):
+        return read_json(self.path("theory", sweep, name, file))
+
+    def emt(self, sweep, name, alpha):
+        return self.theory(sweep, name, "emt_alpha%s.json" % alpha_key(alpha))
+
+    def corrected_curve(self, dim, source, alpha):
+        """[(p, K, mu)] of the corrected EMT with the run's own fits (source "own_fit") or the paper's ("paper_fit")."""
+        folder = self.path("theory", "corrected_%dd" % dim, source)
+        if not os.path.isdir(folder):
+            return []
+        pts = []
+        for f in sorted(os.listdir(folder)):
+            if f.startswith("alpha%s_p" % alpha_key(alpha)) and f.endswith(".json"):
+                j = read_json(os.path.join(folder, f))
+                pts.append((j["inputs"]["p"], j["moduli"]["K"], j["moduli"]["mu"]))
+        return sorted(pts)
+
+    # --- aggregation over seeds ---------------------------------------------
+    def by_pressure(self, sweep, value_of):
+        """[(p_target, p_mean, p_se, mean, se, n)] of value_of(run) over the seeds, by target pressure.
+        value_of returns a number or None (missing)."""
+        groups = {}
+        for r in self.runs(sweep):
+            groups.setdefault(r["p_target"], []).append(r)
+        rows = []
+        for pt in sorted(groups):
+            rs = groups[pt]
+            pm, pse, _ = mean_se([r["p"] for r in rs])
+            m, se, n = mean_se([value_of(r) for r in rs])
+            if n > 0:
+                rows.append((pt, pm, pse, m, se, n))
+        return rows
+
+    def moduli_by_pressure(self, sweep, alpha, field):
+        def value(r):
+            m = self.linear_moduli(sweep, r["name"], alpha)
+            v = m.get(field) if m else None
+            return v if isinstance(v, (int, float)) else None
+        return self.by_pressure(sweep, value)
+
+    def emt_by_pressure(self, sweep, alpha, field):
+        def value(r):
+            e = self.emt(sweep, r["name"], alpha)
+            return e["moduli"].get(field) if e else None
+        return self.by_pressure(sweep, value)
+
+    def at_reference(self, value_of, sweep="sweep3d"):
+        """(mean, se, n) of value_of(run) over the seeds at the reference pressure."""
+        return mean_se([value_of(r) for r in self.reference_runs(sweep)])
+
+    # --- settings for captions ----------------------------------------------
+    def sweep_caption(self, sweep):
+        s = self.sweeps.get(sweep)
+        if not s:
+            return "not run"
+        st = s["settings"]
+        unit = "N/m" if st["dims"] == [2] else "Pa"
+        first = next((r for r in s["runs"]), None)
+        tol = ""
+        if first:
+            ps = self.prepare_summary(sweep, first["name"])
+            if ps:
+                tol = (f"; equilibrium: |p - p_t|/p_t < {ps['pressure_tolerance']:g}, unbalanced-force ratio "
+                       f"< {ps['force_tolerance']:g}")
+        conv = sum(1 for r in s["runs"] if r["converged"])
+        return (f"N = {st['N']}, {st['dims'][0]}D, friction {','.join(st['friction'])}, seeds 1..{st['seeds']}, "
+                f"p_t = {', '.join('%g' % p for p in st['pressures'])} {unit}, protocol {st['protocol']} with the "
+                f"{st['relaxer']} relaxer{tol}; {conv} of {len(s['runs'])} packings converged")

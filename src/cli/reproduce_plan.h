@@ -1,0 +1,69 @@
+// The plan of `granpack reproduce` (issue 7, SPEC §8): what each --scale
+// simulates, and the stages that turn it into the paper's figures. A stage
+// is a list of granpack (or python) invocations run as child processes;
+// the jobs of the later stages are built from the files the earlier ones
+// wrote (the moduli run on the packings the sweeps converged).
+// Every job says which file marks it finished, so a rerun into the same
+// DIR skips finished jobs (and whole stages, cli/reproduce_stages.h).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace granpack::cli {
+
+// What one scale simulates. Pressures in Pa (3D) and N/m (2D).
+struct ReproduceScale {
+  std::string name;
+  std::size_t N = 0, N_2d = 0, N_friction = 0, N_finite_size = 0;
+  std::vector<double> pressures, pressures_2d, pressures_friction;  // friction empty: not run
+  long long seeds = 1;
+  std::vector<double> alphas;            // linear-response moduli of every packing
+  std::vector<double> reference_alphas;  // ... and of the packings at the reference pressure (Fig. alpha)
+  std::vector<double> dynamic_alphas;  // the paper's strain steps on the 100 kPa packing (seed 1)
+  double dynamic_strain = 1e-6;
+  double dynamic_tolerance = 1e-5;     // moduli --relative-tolerance of the strain steps
+  int curve_points = 25;               // pressures of the corrected-EMT curves
+  double reference_pressure = 1e5;     // the paper's 100 kPa: Fig. alpha, nonaffine, zeta, chains, theory
+  double reference_pressure_2d = 20.0; // N/m: the 2D packing for the chains of Fig. chains c
+  std::string note;                    // what this scale leaves out and why
+};
+
+// "tiny" (the test), "quick" (make demo), "paper" (SPEC §8); InputError otherwise.
+ReproduceScale reproduce_scale(const std::string& name);
+nlohmann::json scale_json(const ReproduceScale& s);
+
+struct StageJob {
+  std::vector<std::string> arguments;  // argv[1...]
+  std::filesystem::path log;           // stdout + stderr
+  std::filesystem::path done;          // exists once the job finished (skip it then)
+  // When set, the job's stdout is a JSON document (granpack theory): it is
+  // checked and moved to `done` atomically when the job succeeds.
+  bool stdout_is_result = false;
+};
+
+struct Stage {
+  std::string id, title;
+  bool python = false;   // run by the figures interpreter instead of granpack
+  bool parallel = true;  // jobs share the cores (each OMP_NUM_THREADS=1); false: one job, all cores
+  // Builds the jobs from the run directory (called when the stage starts).
+  std::function<std::vector<StageJob>(const std::filesystem::path& dir)> jobs;
+  // Sweeps: (prepare runs finished, runs) from the sweep's folder, for the
+  // progress line; unset for the others (their jobs are counted).
+  std::function<std::pair<std::size_t, std::size_t>(const std::filesystem::path& dir)> sub_progress;
+  // Why the stage cannot run here (empty: it can). Such a stage is
+  // recorded as unavailable and tried again by the next rerun.
+  std::function<std::string()> unavailable;
+};
+
+// The stages of a scale, in order. `has_analyze`: whether this granpack
+// has the analyze command (Fig. zeta and chains); `python`: the figures
+// interpreter, `script`: python/figures.py.
+std::vector<Stage> reproduce_stages(const ReproduceScale& s, bool has_analyze, const std::string& python,
+                                    const std::filesystem::path& script);
+
+}  // namespace granpack::cli

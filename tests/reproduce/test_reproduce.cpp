@@ -1,0 +1,184 @@
+// granpack reproduce (interface, issue 7) at --scale tiny (N of a few
+// hundred, two pressures, one seed): the run goes end to end and writes
+// every figure its stages can make and a table row for every number of
+// python/paper_table.py; the report is redrawn from the run's JSON (edit a
+// result, rerun python/figures.py, the report changes); an interrupted run
+// resumes without redoing its finished stages and, with the same seeds,
+// ends with the same numbers.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "test_support.h"
+
+namespace granpack {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+json read_json(const fs::path& path) { return json::parse(read_text(path)); }
+
+// `python3 python/figures.py DIR` (the interpreter CMake found); its exit code.
+int run_figures(const fs::path& dir) {
+  const std::string cmd = std::string("'") + GRANPACK_PYTHON + "' '" + GRANPACK_SOURCE_DIR + "/python/figures.py' '" +
+                          dir.string() + "' > '" + (dir / "figures_rerun.log").string() + "' 2>&1";
+  return std::system(cmd.c_str());
+}
+
+// The keys of the paper's table (python/paper_table.py PAPER), in order.
+std::vector<std::string> paper_keys(const fs::path& scratch) {
+  const fs::path out = scratch / "keys.txt";
+  const std::string cmd = std::string("'") + GRANPACK_PYTHON + "' -c \"import sys; sys.path.insert(0, '" + GRANPACK_SOURCE_DIR +
+                          "/python'); import paper_table; print('\\n'.join(paper_table.PAPER))\" > '" + out.string() + "'";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  std::vector<std::string> keys;
+  std::stringstream in(read_text(out));
+  for (std::string k; std::getline(in, k);)
+    if (!k.empty()) keys.push_back(k);
+  return keys;
+}
+
+// key -> the row of figures/paper_vs_granpack.csv (its text after the key).
+std::map<std::string, std::string> table(const fs::path& dir) {
+  std::map<std::string, std::string> rows;
+  std::stringstream in(read_text(dir / "figures" / "paper_vs_granpack.csv"));
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) rows[line.substr(0, line.find(','))] = line;
+  return rows;
+}
+
+class ReproduceTiny : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scratch_ = testing::scratch_dir("reproduce_tiny");
+    dir_ = scratch_ / "run";
+    result_ = testing::run_granpack("reproduce --scale tiny --out '" + dir_.string() + "'", scratch_);
+  }
+  static fs::path scratch_, dir_;
+  static testing::CommandResult result_;
+};
+fs::path ReproduceTiny::scratch_, ReproduceTiny::dir_;
+testing::CommandResult ReproduceTiny::result_;
+
+TEST_F(ReproduceTiny, WritesEveryFigureAndATableRowPerPaperNumber) {
+  ASSERT_EQ(result_.exit_code, 0) << result_.output;
+  for (const char* f : {"report.html", "report.md", "summary.json", "plan.json"}) EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+  // The figures of the stages this scale runs, each with the CSV behind it.
+  std::vector<std::string> figures{"coord_a", "coord_c",  "exp_a",   "exp_b",   "mu13_a",   "mu13_b",    "kovermu",
+                                   "alpha",   "nonaffine", "gamma",  "theory",  "fig2d_K",  "fig2d_mu",  "velocities",
+                                   "distributions"};
+  const json analyze = read_json(dir_ / "stages" / "analyze.json");
+  if (analyze.value("completed", false)) figures.insert(figures.end(), {"zeta", "chains_b", "chains_c"});
+  const std::string md = read_text(dir_ / "report.md");
+  const std::string html = read_text(dir_ / "report.html");
+  for (const auto& f : figures) {
+    EXPECT_TRUE(fs::exists(dir_ / "figures" / (f + ".png"))) << f;
+    if (f.rfind("chains", 0) != 0) {
+      EXPECT_TRUE(fs::exists(dir_ / "figures" / (f + ".csv"))) << f;
+    }
+    EXPECT_NE(html.find("figures/" + f + ".png"), std::string::npos) << f << " not embedded in report.html";
+  }
+  if (!analyze.value("completed", false)) {  // the report says why Figs. zeta and chains are missing
+    EXPECT_NE(md.find("zeta: the analyze stage is not available"), std::string::npos);
+  }
+  // Coord b is not planned at this scale: absent, with the reason.
+  EXPECT_FALSE(fs::exists(dir_ / "figures" / "coord_b.png"));
+  EXPECT_NE(md.find("- coord_b: sweep_friction was not run"), std::string::npos);
+
+  // A row for every number the paper reports, in the CSV and in the report.
+  const auto rows = table(dir_);
+  for (const auto& key : paper_keys(scratch_)) EXPECT_TRUE(rows.count(key)) << key;
+  EXPECT_NE(md.find("| Z (without rattlers) at 100 kPa | 6.14 |"), std::string::npos);
+  EXPECT_NE(md.find("Poisson ratio of the simulations, the paper's printed formula"), std::string::npos);
+
+  // The Z at 100 kPa in the table is the packing's own (sweep.json), and it
+  // is a jammed frictionless packing: Z near isostatic 6 (tests/test_prepare
+  // bounds N = 500: [6.0, 6.6]; N = 250 scatters more, hence 5.9).
+  double Z = 0.0;
+  const json sweep = read_json(dir_ / "sweep3d" / "sweep.json");
+  for (const auto& r : sweep.at("runs"))
+    if (r.at("p_target") == 1e5) Z = r.at("Z_nonrattler");
+  EXPECT_GT(Z, 5.9);
+  EXPECT_LT(Z, 6.6);
+  EXPECT_NE(rows.at("Z_100kPa").find(fmt::format(",{},", Z)), std::string::npos) << rows.at("Z_100kPa") << " vs " << Z;
+}
+
+TEST_F(ReproduceTiny, ReportIsRedrawnFromTheRunsJson) {
+  ASSERT_EQ(result_.exit_code, 0) << result_.output;
+  const fs::path copy = scratch_ / "edited";
+  fs::remove_all(copy);
+  fs::copy(dir_, copy, fs::copy_options::recursive);
+  // Change one result: the Z of the 100 kPa packing in the sweep's JSON.
+  json sweep = read_json(copy / "sweep3d" / "sweep.json");
+  for (auto& r : sweep["runs"])
+    if (r["p_target"] == 1e5) r["Z_nonrattler"] = 7.25;
+  std::ofstream(copy / "sweep3d" / "sweep.json") << sweep.dump(2);
+  ASSERT_EQ(run_figures(copy), 0) << read_text(copy / "figures_rerun.log");
+  const std::string md = read_text(copy / "report.md");
+  EXPECT_NE(md.find("| Z (without rattlers) at 100 kPa | 6.14 | Sec. sc-ema | 7.25 |"), std::string::npos);
+  EXPECT_NE(table(copy).at("Z_100kPa"), table(dir_).at("Z_100kPa"));
+  EXPECT_EQ(read_text(dir_ / "report.md").find("| 7.25 |"), std::string::npos);
+}
+
+TEST_F(ReproduceTiny, InterruptedRunResumesAndGivesTheSameNumbers) {
+  ASSERT_EQ(result_.exit_code, 0) << result_.output;
+  const fs::path dir = scratch_ / "interrupted";
+  fs::remove_all(dir);
+  const fs::path pid_file = scratch_ / "pid";
+  const std::string start = std::string("'") + std::getenv("GRANPACK_BIN") + "' reproduce --scale tiny --out '" + dir.string() +
+                            "' > '" + (scratch_ / "interrupted.log").string() + "' 2>&1 & echo $! > '" + pid_file.string() + "'";
+  ASSERT_EQ(std::system(start.c_str()), 0);
+  const pid_t pid = std::stoi(read_text(pid_file));
+  // Kill it (SIGTERM, passed on to its children) once the first stage has finished.
+  const fs::path first = dir / "stages" / "sweep3d.json";
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(first) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(fs::exists(first)) << read_text(scratch_ / "interrupted.log");
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  while (kill(pid, 0) == 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_FALSE(fs::exists(dir / "report.md")) << "killed too late to test the resume";
+  const auto sweep_time = fs::last_write_time(dir / "sweep3d" / "sweep.json");
+  const std::string marker = read_text(first);
+
+  const auto r = testing::run_granpack("reproduce --resume '" + dir.string() + "'", scratch_);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("sweep3d: finished earlier, skipped"), std::string::npos) << r.output;
+  EXPECT_EQ(fs::last_write_time(dir / "sweep3d" / "sweep.json"), sweep_time) << "the finished sweep was redone";
+  EXPECT_EQ(read_text(first), marker);
+  // Same seeds, same numbers: every row of the table equals the first run's.
+  EXPECT_EQ(table(dir), table(dir_));
+}
+
+TEST(Reproduce, BadInputExits2AndNamesTheKey) {
+  const fs::path scratch = testing::scratch_dir("reproduce_bad");
+  auto r = testing::run_granpack("reproduce --scale huge --out '" + (scratch / "x").string() + "'", scratch);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--scale"), std::string::npos) << r.output;
+  r = testing::run_granpack("reproduce --resume '" + (scratch / "nothing").string() + "'", scratch);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no plan.json"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(scratch / "x"));
+  EXPECT_FALSE(fs::exists(scratch / "nothing"));
+}
+
+}  // namespace
+}  // namespace granpack
