@@ -7,10 +7,14 @@ set -euo pipefail
 # CMake find_package names they provide: GTest, benchmark, OpenMP (g++),
 # Eigen3, CHOLMOD (libsuitesparse-dev), GSL, CLI11, tomlplusplus,
 # nlohmann_json, fmt, HDF5; Python: matplotlib, numpy, h5py.
+# libopenblas0-openmp: takes over libblas.so.3 / liblapack.so.3 (Debian
+# alternatives), so CHOLMOD's supernodal factorisation runs on OpenBLAS
+# instead of the reference BLAS (the linear response, docs/performance.md).
 packages=(
   cmake g++ make pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev
   libeigen3-dev libsuitesparse-dev libgsl-dev
+  libopenblas0-openmp
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libhdf5-dev hdf5-tools
   python3 python3-matplotlib python3-numpy python3-h5py
