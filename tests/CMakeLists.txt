@@ -41,6 +41,7 @@ endif()
 # Theory (pure functions) and linear response tests.
 add_subdirectory(theory)
 add_subdirectory(response)
+add_subdirectory(analysis)
 add_subdirectory(reproduce)
 
 # `make sanitize` builds only these (the unit tests) under ASan + UBSan.

@@ -17,6 +17,7 @@
 #include "io/state_file.h"
 #include "measure/force_distribution.h"
 #include "protocol/preparation.h"
+#include "protocol/uniaxial_compression.h"
 
 namespace granpack::cli {
 
@@ -66,9 +67,43 @@ std::string trajectory_csv(const std::vector<TrajectoryPoint>& points) {
   return out;
 }
 
+// --protocol uniaxial (Fig. chains a): the gas compressed along the last
+// axis only, in relaxed increments, until the relaxed axial stress reaches
+// --p (within a factor 3), then balanced (protocol/uniaxial_compression.h).
+PreparationResult prepare_uniaxially(System& system, const PreparationSettings& s, RunOutput& out) {
+  UniaxialSettings u;
+  u.axis = system.dim() - 1;
+  u.target_stress = s.target_pressure;
+  u.strain_per_step = s.compression_rate * s.time_step;
+  u.time_step = s.time_step;
+  u.damping = s.damping;
+  u.force_tolerance = s.force_tolerance;
+  u.max_steps = s.max_steps;
+  const UniaxialResult ur = compress_uniaxially(system, u, [&](std::uint64_t step, double axial, bool accepted) {
+    out.log({{"step", step}, {"stage", "uniaxial"}, {"relaxed_axial_stress", axial}, {"accepted", accepted}});
+    out.progress(fmt::format("prepare: step {} [uniaxial] relaxed axial stress = {:.4g} (target {:.4g}){}", step, axial,
+                             s.target_pressure, accepted ? "" : " undone"));
+  });
+  PreparationResult r;
+  r.converged = ur.converged;
+  r.steps = ur.steps;
+  r.unbalanced_force_ratio = ur.unbalanced_force_ratio;
+  r.pressure = ur.stress.trace() / system.dim();
+  if (!ur.converged)
+    r.diagnosis = fmt::format("uniaxial compression: step budget {} spent with axial stress {:.4g} (target {:.4g}) and "
+                              "unbalanced-force ratio {:.3g} (tolerance {:.3g})",
+                              s.max_steps, ur.stress(u.axis, u.axis), s.target_pressure, ur.unbalanced_force_ratio,
+                              s.force_tolerance);
+  r.compression_increments = ur.increments;
+  r.rejected_increments = ur.rejected_increments;
+  return r;
+}
+
 void run_prepare(PrepareOptions o) {
   if (!(o.pressure > 0.0)) throw InputError(fmt::format("--p {}: the target pressure must be > 0 [Pa] (2D: [N/m])", o.pressure));
   if (o.n == 0) throw InputError("--N 0: need at least one grain");
+  if (o.protocol == "uniaxial" && o.relaxer == "fire")
+    throw InputError("--protocol uniaxial --relaxer fire: the uniaxial compression runs the damped dynamics only");
   if (o.initial_phi == 0.0) o.initial_phi = o.dim == 3 ? 0.3 : 0.5;
   if (!(o.initial_phi > 0.0 && o.initial_phi <= (o.dim == 3 ? 0.35 : 0.55)))
     throw InputError(fmt::format("--initial-phi {}: must lie in (0, {}] (random sequential addition of the gas)", o.initial_phi,
@@ -99,7 +134,8 @@ void run_prepare(PrepareOptions o) {
 
   RunOutput out(o.out, "prepare");
   const auto t0 = std::chrono::steady_clock::now();
-  const PreparationResult r = prepare_packing(system, s, [&](const TrajectoryPoint& t) {
+  const PreparationResult r = o.protocol == "uniaxial" ? prepare_uniaxially(system, s, out)
+                                                       : prepare_packing(system, s, [&](const TrajectoryPoint& t) {
     out.log({{"step", t.step}, {"stage", t.stage}, {"p", t.pressure}, {"phi", t.phi}, {"Z", t.Z}, {"Z_nonrattler", t.Z_nonrattler},
              {"unbalanced_force_ratio", t.unbalanced_force_ratio}});
     out.progress(fmt::format("prepare: step {} [{}] p = {:.4g} (target {:.4g}), phi = {:.4f}, Z = {:.3f}, unbalanced {:.2e}",
@@ -160,8 +196,10 @@ void add_prepare_command(CLI::App& app) {
   cmd->add_option("--N", o->n, "number of grains");
   cmd->add_option("--dim", o->dim, "2 or 3")->check(CLI::IsMember({2, 3}));
   cmd->add_option("--p", o->pressure, "target pressure p_t [Pa] (2D: [N/m])");
-  cmd->add_option("--protocol", o->protocol, "servo (hold p_t until equilibrium) or relax (relax at fixed cell)")
-      ->check(CLI::IsMember({"servo", "relax"}));
+  cmd->add_option("--protocol", o->protocol,
+                  "servo (hold p_t until equilibrium), relax (relax at fixed cell) or uniaxial (compress along the last "
+                  "axis in relaxed increments until its relaxed stress reaches --p, damped dynamics: force chains, Fig. chains a)")
+      ->check(CLI::IsMember({"servo", "relax", "uniaxial"}));
   cmd->add_option("--friction", o->friction, "tangential forces and friction during preparation: off or on")
       ->check(CLI::IsMember({"off", "on"}));
   cmd->add_option("--relaxer", o->relaxer, "damped (the paper's dynamics) or fire (accelerated, frictionless only)")

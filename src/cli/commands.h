@@ -16,5 +16,6 @@ void add_theory_command(CLI::App& app);
 void add_moduli_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_reproduce_command(CLI::App& app);
+void add_analyze_command(CLI::App& app);
 
 }  // namespace granpack::cli

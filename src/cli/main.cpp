@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   granpack::cli::add_moduli_command(app);
   granpack::cli::add_sweep_command(app);
   granpack::cli::add_reproduce_command(app);
+  granpack::cli::add_analyze_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -257,6 +257,10 @@ LinearResponse linear_response(const System& system, const LinearResponseOptions
   out.B_moduli = moduli_of(out.B, dim);
   out.has_negative_modulus = out.B_moduli.has_negative;
   out.message = "ok";
+  if (options.keep_relaxation) {
+    out.relaxation = q;
+    out.relaxation_dofs = dofs;
+  }
   return out;
 }
 

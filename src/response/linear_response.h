@@ -24,6 +24,7 @@
 #include <string>
 
 #include "dynamics/system.h"
+#include "response/stiffness.h"
 #include "response/voigt.h"
 
 namespace granpack {
@@ -37,6 +38,9 @@ struct LinearResponseOptions {
   double min_pivot_ratio = 1e-12;
   // Two contacts count as antiparallel (3D, rotations) when |n_1 + n_2| is below this.
   double antiparallel_tolerance = 1e-3;
+  // Keep the relaxation field q of each unit strain (`relaxation`, `relaxation_dofs`)
+  // for per-contact analyses (response/contact_moduli.h).
+  bool keep_relaxation = false;
 };
 
 enum class ResponseStatus {
@@ -87,6 +91,12 @@ struct LinearResponse {
   double relative_residual = 0.0;  // max over the strains of |H q - f| / |f|
   double factor_nonzeros = 0.0;
   double seconds_assemble = 0.0, seconds_factorize = 0.0, seconds_solve = 0.0;
+
+  // With keep_relaxation and ok(): q (dofs x Voigt size), the generalised
+  // displacements (u, phi = R theta) [m] of the non-affine relaxation under
+  // each unit Voigt strain, indexed by `relaxation_dofs` (inactive grains: removed).
+  Eigen::MatrixXd relaxation;
+  DofMap relaxation_dofs;
 };
 
 LinearResponse linear_response(const System& system, const LinearResponseOptions& options = {});
