@@ -159,5 +159,36 @@ TEST(Moduli, ShearCollapsesWithoutTangentialStiffness) {
   EXPECT_LT(rel(m.dyn0.main().affine.bulk, m.dyn1.main().affine.bulk), 1e-3);
 }
 
+TEST(Moduli, MicroslipBarelyChangesTheShearModulus) {
+  // Appendix A: the Mindlin–Deresiewicz law softens a contact by
+  // theta = (1 - T / (mu_f N))^(1/3) ~ 1 - T / (3 mu_f N). A simple shear
+  // d = 1e-6 loads fresh springs to T / N ~ (k_t / k_n) d R / xi ~ 1e-3 at
+  // 1 MPa (xi / R ~ 1e-3), so with mu_f = 0.3 the shear modulus should move
+  // by ~0.1 %: bound 1 %, and it must move (the law is really in use). The
+  // same packing and mu_f with the no-slip law is the reference.
+  const Measured& m = measured();
+  StrainStepSettings s;
+  s.time_step = paper_time_step(0.1, m.packing->particles().min_radius(), Material{});
+  s.damping = default_moduli_damping(1.0, s.time_step);
+  Mat3 shear = Mat3::Zero();
+  shear(0, 1) = shear(1, 0) = 1e-6;
+  double mu[2];
+  for (int k = 0; k < 2; ++k) {
+    const System state =
+        moduli_state(*m.packing, ModuliLaw{1.0, k == 0 ? TangentialLaw::Mindlin : TangentialLaw::Microslip, 0.3});
+    double sum = 0.0;
+    for (int sign : {1, -1}) {
+      const StrainStepResult r = strain_step(state, sign * shear, s);
+      ASSERT_TRUE(r.converged);
+      sum += sign * -(r.stress_relaxed - r.stress_before)(0, 1);  // tension positive
+    }
+    mu[k] = sum / (2.0 * 2e-6);
+  }
+  std::printf("simple xy, mu_f 0.3: no-slip mu %.6g, microslip mu %.6g Pa (%.3g relative)\n", mu[0], mu[1],
+              (mu[1] - mu[0]) / mu[0]);
+  EXPECT_LT(rel(mu[1], mu[0]), 0.01);
+  EXPECT_GT(rel(mu[1], mu[0]), 1e-6);
+}
+
 }  // namespace
 }  // namespace granpack

@@ -40,6 +40,8 @@ using nlohmann::json;
 struct ModuliOptions {
   std::string in, out, method = "dynamic";
   std::vector<double> alphas{1.0}, strains{1e-6};
+  std::string tangential = "mindlin";
+  double friction = kModuliFriction;
   bool force = false;
   double max_unbalanced = 1e-4, damping = 0.0, relative_tolerance = 1e-5;
   std::uint64_t max_steps = 2000000;
@@ -190,6 +192,8 @@ void run_moduli(const ModuliOptions& o) {
     if (dynamic) {
       ModuliSettings s;
       s.alpha = alpha;
+      s.tangential = tangential_law_from_string(o.tangential, "--tangential");
+      s.friction = o.friction;
       s.strains = o.strains;
       s.step.time_step = dt;
       s.step.damping = o.damping > 0.0 ? GlobalDamping{o.damping, o.damping} : default_moduli_damping(alpha, dt);
@@ -228,6 +232,7 @@ void run_moduli(const ModuliOptions& o) {
                {"p", fresh.last_forces().pressure(packing.dim())}, {"method", o.method}, {"alphas", o.alphas},
                {"strains", o.strains}, {"unbalanced_force_ratio", unbalanced}, {"forced", o.force && unbalanced > o.max_unbalanced},
                {"time_step_s", dt}, {"relative_tolerance", o.relative_tolerance},
+               {"tangential_law", o.tangential}, {"friction_coefficient", o.friction},
                {"units", {{"moduli", packing.dim() == 2 ? "N/m" : "Pa"}, {"v_p", "m/s"}, {"v_s", "m/s"},
                           {"convention", "tension-positive stress-strain (B) moduli; Voigt xx yy zz yz xz xy"}}}};
   if (dynamic) summary["dynamic"] = pick(dyn);
@@ -252,6 +257,12 @@ void add_moduli_command(CLI::App& app) {
   cmd->add_option("--method", o->method, "dynamic (strain steps), linear (exact static response) or both")
       ->check(CLI::IsMember({"dynamic", "linear", "both"}));
   cmd->add_option("--strain", o->strains, "strain amplitude(s) d of the steps, e.g. 1e-4,1e-5,1e-6")->delimiter(',');
+  cmd->add_option("--tangential", o->tangential,
+                  "tangential law of the strain steps (dynamic): mindlin (no slip, the paper's) or microslip "
+                  "(Mindlin-Deresiewicz, Appendix A)")
+      ->check(CLI::IsMember({"mindlin", "microslip"}));
+  cmd->add_option("--friction-coefficient", o->friction,
+                  "Coulomb mu_f during the strain steps (default 1e6: nothing slides; microslip needs a real one, e.g. 0.3)");
   cmd->add_flag("--force", o->force, "measure a packing that is not in equilibrium");
   cmd->add_option("--max-unbalanced", o->max_unbalanced, "equilibrium: largest unbalanced-force ratio accepted");
   cmd->add_option("--damping", o->damping, "global damping gamma of the relaxation [1/s] (default 2e-3 / dt, alpha = 0: 6e-4 / dt)");

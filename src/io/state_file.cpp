@@ -133,12 +133,38 @@ void write_file(const std::string& path, const System& system, const RunRecord& 
   f.write("/contacts/i", ci);
   f.write("/contacts/j", cj);
   f.write("/contacts/tangential_force", flatten(ft), 3);
+  if (system.law().tangential == TangentialLaw::Microslip) {
+    // Appendix A law: per contact e (3), T*, T**, previous F_n, stage.
+    std::vector<double> slip;
+    std::vector<std::int64_t> stage;
+    for (const auto& c : contacts) {
+      slip.insert(slip.end(), {c.slip.direction.x(), c.slip.direction.y(), c.slip.direction.z(), c.slip.reversal_unload,
+                               c.slip.reversal_reload, c.slip.normal_previous});
+      stage.push_back(c.slip.stage);
+    }
+    f.write("/contacts/microslip", slip, 6);
+    f.write("/contacts/microslip_stage", stage);
+  }
 }
 
 void require_finite(const std::string& path, const std::string& name, const std::vector<double>& v) {
   for (std::size_t k = 0; k < v.size(); ++k)
     if (!std::isfinite(v[k]))
       throw InputError(fmt::format("{}: {} holds a non-finite value ({} at flat index {})", path, name, v[k], k));
+}
+
+void read_microslip(const Hdf5File& f, const std::string& name, std::vector<System::StoredContact>& contacts) {
+  const std::size_t m = contacts.size();
+  const auto slip = f.read_doubles("/contacts/microslip", m, 6);
+  require_finite(name, "contacts/microslip", slip);
+  const auto stage = f.read_integers("/contacts/microslip_stage", m);
+  for (std::size_t k = 0; k < m; ++k) {
+    if (stage[k] < 0 || stage[k] > MicroslipState::Reloading)
+      throw InputError(fmt::format("{}: contacts/microslip_stage[{}] = {}: allowed 0 (loading), 1 (unloading), 2 (reloading)",
+                                   name, k, stage[k]));
+    const double* v = &slip[6 * k];
+    contacts[k].slip = {Vec3(v[0], v[1], v[2]), v[3], v[4], v[5], static_cast<MicroslipState::Stage>(stage[k])};
+  }
 }
 
 }  // namespace
@@ -252,6 +278,7 @@ static LoadedState read_state(const std::filesystem::path& path) {
       throw InputError(fmt::format("{}: contact {} refers to grain ({}, {}) of {}", name, k, ci[k], cj[k], n));
     contacts[k] = {static_cast<std::uint32_t>(ci[k]), static_cast<std::uint32_t>(cj[k]), Vec3(ft[3 * k], ft[3 * k + 1], ft[3 * k + 2])};
   }
+  if (system.law().tangential == TangentialLaw::Microslip) read_microslip(f, name, contacts);
   if (builds == 0 && m > 0) throw InputError(fmt::format("{}: contacts stored without a neighbour list", name));
   if (builds == 0) return LoadedState{std::move(system), std::move(record)};
   if (const std::size_t lost = system.restore_history(contacts); lost > 0)

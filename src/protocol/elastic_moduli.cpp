@@ -74,7 +74,7 @@ ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& s, con
   out.alpha = s.alpha;
   out.dim = dim;
   out.headline = static_cast<std::size_t>(std::min_element(s.strains.begin(), s.strains.end()) - s.strains.begin());
-  System state = moduli_state(packing, s.alpha);
+  System state = moduli_state(packing, {s.alpha, s.tangential, s.friction});
   out.settle_tolerance = std::max(s.step.relative_tolerance * ratio_after_step(state, s.strains[out.headline] * tests[0].strain),
                                   s.step.force_tolerance);
   out.settled = settle(state, s.step, out.settle_tolerance, &out.settle_steps);

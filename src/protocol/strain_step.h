@@ -28,7 +28,18 @@ inline constexpr double kModuliFriction = 1e6;
 
 // The equilibrium state with the moduli law of step 1 (fresh springs,
 // velocities and spins zeroed, forces primed).
-System moduli_state(const System& packing, double alpha);
+// The law of the strain steps: alpha k_t, the tangential law (no-slip
+// Mindlin, or Appendix A's microslip) and the Coulomb coefficient (large
+// by default, so that nothing slides; the microslip law needs a finite one
+// to differ from the no-slip spring: theta -> 1 as mu_f -> infinity).
+struct ModuliLaw {
+  double alpha = 1.0;
+  TangentialLaw tangential = TangentialLaw::Mindlin;  // used when alpha > 0
+  double friction = kModuliFriction;
+};
+
+System moduli_state(const System& packing, const ModuliLaw& law);
+inline System moduli_state(const System& packing, double alpha) { return moduli_state(packing, ModuliLaw{.alpha = alpha}); }
 
 // Global damping of the relaxation when none is given: gamma dt = 2e-3 with
 // tangential stiffness, 6e-4 without. Measured on N = 300 glass at 1 MPa
