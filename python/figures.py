@@ -108,7 +108,8 @@ def fig_coord(rep, name, sweep, paper_keys, unit):
     top = max((r for r in run.runs(sweep) if r["seed"] == 1), key=lambda r: r["p_target"], default=None)
     traj = read_csv(run.path(sweep, "runs", top["name"], "trajectory.csv")) if top else None
     if traj:
-        pts = [(float(t["p"]), float(t["Z_nonrattler"])) for t in traj if float(t["p"]) > 0]
+        lo = min(xs) / 10  # the gas end of the path (p -> 0) would squeeze the measured range
+        pts = [(float(t["p"]), float(t["Z_nonrattler"])) for t in traj if float(t["p"]) > lo]
         if pts:
             a1.plot([p for p, _ in pts], [q for _, q in pts], "-", lw=0.6, color="gray", alpha=0.6,
                     label=f"preparation path ({top['name']})")

@@ -2,7 +2,9 @@
 extrapolated from the per-run wall times this run measured (nothing at
 N = 10000 is run). Cost per run is taken to grow as N^x, with x measured
 from the finite-size runs (N_finite_size against N at the reference
-pressure) where both exist.
+pressure) where the sizes differ by at least 2x and x comes out in
+[0.5, 3]; otherwise x = 1.5 for preparation and 2 for the linear response
+(docs/performance.md: the factorisation grows about as dofs^2).
 """
 import math
 
@@ -20,9 +22,10 @@ def _exponent(run, t_of):
     a = run.at_reference(t_of("sweep3d"), "sweep3d")[0]
     b = run.at_reference(t_of("finite_size"), "finite_size")[0]
     n_a, n_b = run.scale["N"], run.scale["N_finite_size"]
-    if not a or not b or n_a == n_b or a <= 0 or b <= 0:
-        return None
-    return math.log(a / b) / math.log(n_a / n_b)
+    if not a or not b or a <= 0 or b <= 0 or n_a < 2 * n_b:
+        return None  # sizes too close: the exponent would be noise
+    x = math.log(a / b) / math.log(n_a / n_b)
+    return x if 0.5 <= x <= 3.0 else None  # outside: timing noise on a shared machine, not a scaling law
 
 
 def paper_estimate(run):
@@ -62,7 +65,9 @@ def paper_estimate(run):
         t_dyn = sum(vals) / len(vals)
     dynamic = PAPER_DYNAMIC_ALPHAS * t_dyn * ratio ** x_prep
     total = prep + prep2d + lin + dynamic
-    how = lambda x, measured: f"x = {x:.2f} ({'measured from N = %d vs %d' % (sc['N_finite_size'], sc['N']) if measured else 'assumed'})"
+    def how(x, measured):
+        source = f"measured from N = {sc['N_finite_size']} vs {sc['N']}" if measured else "assumed"
+        return f"x = {x:.2f} ({source})"
     return (f"**Estimate** (extrapolated, not run): --scale paper prepares {PAPER_PRESSURES} pressures x {PAPER_SEEDS} seeds "
             f"at N = {PAPER_N} in 3D and in 2D, {PAPER_ALPHAS} alphas of linear response per packing, strain steps at "
             f"{PAPER_DYNAMIC_ALPHAS} alphas, and a frictional sweep. From this run's mean wall times per run "

@@ -45,7 +45,7 @@ PAPER = {
     "poisson_md_printed": ("Poisson ratio of the simulations, the paper's printed formula (K - mu/3 in the denominator)",
                            0.27, None, "value", "Sec. kovermu text; SPEC §6 misprint"),
     "nu_e": ("EMT Poisson ratio nu_e = nu_g / (2(5 - 3 nu_g))", 0.0227, None, "value", "Eq. nu_e (0.02 in the text)"),
-    "affine_vs_emt": ("|mu_affine - mu_EMT| / mu_EMT at alpha = 1, 100 kPa ('MD AM' vs EMT)", 0.10, None, "value",
+    "affine_vs_emt": ("abs(mu_affine - mu_EMT) / mu_EMT at alpha = 1, 100 kPa ('MD AM' vs EMT)", 0.10, None, "value",
                       "Sec. nonaffine"),
     "single_particle_mu0": ("single-particle relaxation, mu(alpha = 0) at 100 kPa [Pa]", 100e6, None, "value",
                             "Sec. theory, Fig. theory"),
