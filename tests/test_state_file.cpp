@@ -1,6 +1,8 @@
 // packing.h5 restart (issue 2): 1000 steps straight versus 500 steps, write,
-// read, 500 more must give the same bits, with 1 and with 2 threads; and the
-// LAMMPS dump round trip keeps every coordinate.
+// read, 500 more must give the same bits, with 1 and with 2 threads, with the
+// no-slip and with the microslip law (Appendix A, whose per-contact state
+// the file must carry too); and the LAMMPS dump round trip keeps every
+// coordinate.
 #include <gtest/gtest.h>
 #include <fmt/format.h>
 #include <omp.h>
@@ -17,8 +19,9 @@ namespace {
 // A frictional, loaded, moving packing under a small shear rate, so that the
 // restart must carry contact history, neighbour list, cell deformation and
 // velocities; sort_interval 1 reorders grains at every rebuild.
-System moving_packing(double& dt) {
+System moving_packing(double& dt, TangentialLaw tangential) {
   ContactLaw law = ContactLaw::from_material(Material{});
+  law.tangential = tangential;
   System s = testing::gas_system(300, 3, 0.62, 3, law);
   s.set_sort_interval(1);
   testing::shake(s, 0.05, 5);
@@ -47,18 +50,25 @@ void expect_same_bits(const System& a, const System& b) {
   EXPECT_EQ(a.particles().force, b.particles().force);
   EXPECT_EQ(a.particles().torque, b.particles().torque);
   EXPECT_EQ(a.history(), b.history());
+  ASSERT_EQ(a.microslip().size(), b.microslip().size());
+  for (std::size_t p = 0; p < a.microslip().size(); ++p) {
+    const MicroslipState &x = a.microslip()[p], &y = b.microslip()[p];
+    EXPECT_TRUE(x.direction == y.direction && x.reversal_unload == y.reversal_unload &&
+                x.reversal_reload == y.reversal_reload && x.normal_previous == y.normal_previous && x.stage == y.stage)
+        << "microslip state of pair " << p;
+  }
   EXPECT_EQ(a.step, b.step);
   EXPECT_EQ(a.time, b.time);
 }
 
-class Restart : public ::testing::TestWithParam<int> {};
+class Restart : public ::testing::TestWithParam<std::pair<int, TangentialLaw>> {};
 
 TEST_P(Restart, ContinuingFromPackingH5GivesTheSameBits) {
-  const int threads = GetParam();
+  const auto [threads, tangential] = GetParam();
   const testing::ThreadSmallSystems thread_small_systems;
-  const auto dir = testing::scratch_dir(fmt::format("restart_{}", threads));
+  const auto dir = testing::scratch_dir(fmt::format("restart_{}_{}", threads, to_string(tangential)));
   double dt = 0.0;
-  System start = moving_packing(dt);
+  System start = moving_packing(dt, tangential);
   prime_forces(start);
 
   omp_set_num_threads(1);
@@ -79,15 +89,18 @@ TEST_P(Restart, ContinuingFromPackingH5GivesTheSameBits) {
   expect_same_bits(straight, loaded.system);
   EXPECT_GT(straight.neighbor_builds(), 1u) << "the run must rebuild (and reorder) to test the carried history";
   EXPECT_GT(straight.stored_history().size(), 100u) << "the run must carry tangential history";
+  EXPECT_EQ(straight.microslip().empty(), tangential != TangentialLaw::Microslip);
   omp_set_num_threads(2);
 }
 
-INSTANTIATE_TEST_SUITE_P(Threads, Restart, ::testing::Values(1, 2));
+INSTANTIATE_TEST_SUITE_P(ThreadsAndLaws, Restart,
+                         ::testing::Values(std::pair{1, TangentialLaw::Mindlin}, std::pair{2, TangentialLaw::Mindlin},
+                                           std::pair{2, TangentialLaw::Microslip}));
 
 TEST(LammpsDump, RoundTripKeepsEveryBit) {
   const auto dir = testing::scratch_dir("dump_round_trip");
   double dt = 0.0;
-  System s = moving_packing(dt);
+  System s = moving_packing(dt, TangentialLaw::Mindlin);
   prime_forces(s);
   for (auto& x : s.particles().position) x = s.cell().wrap(x);
   io::write_lammps_dump(dir / "a.dump", s.cell(), s.particles(), 7);
