@@ -262,9 +262,9 @@ TEST_F(MalformedInput, MemoryLimitFromTheEnvironment) {
   // 64 MB go to the program itself: 65 MB leave 1 MB, too little for 10^4 grains.
   setenv("GRANPACK_MEMORY_LIMIT", "65e6", 1);
   expect_refused("prepare --N 10000 --p 1e5", {"--N 10000", "would need about", "GRANPACK_MEMORY_LIMIT"});
-  // 100 kB left: enough to read the 50 grains (about 55 kB), not for the
-  // linear response's Cholesky factor on top (about 150 kB).
-  setenv("GRANPACK_MEMORY_LIMIT", "6.41e7", 1);
+  // 150 kB left: enough to read the 50 grains (estimate about 94 kB), not
+  // for the linear response's Cholesky factor on top (about 180 kB more).
+  setenv("GRANPACK_MEMORY_LIMIT", "6.415e7", 1);
   expect_refused("moduli --method linear --force --in '" + good_h5.string() + "'", {"Cholesky factor", "GRANPACK_MEMORY_LIMIT"});
   setenv("GRANPACK_MEMORY_LIMIT", "lots", 1);
   expect_refused("prepare --N 100 --p 1e5", {"GRANPACK_MEMORY_LIMIT = 'lots'"});

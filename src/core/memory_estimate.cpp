@@ -58,13 +58,15 @@ MemoryEstimate system_memory(double n, int dim, double skin_fraction) {
 MemoryEstimate factor_memory(double n_dof, double nnz, int dim) {
   // nnz(L) of a nested-dissection ordering: ~ n^(4/3) for a 3D network,
   // ~ n log2 n in 2D, times the nonzeros per column of the matrix; 8 B per
-  // value + 4 B per row index, plus the matrix and CHOLMOD's workspace.
+  // value + 4 B per row index + supernodal padding (16 B per nonzero:
+  // measured 1.45 GB peak for 96000 unknowns, docs/robustness-input.md),
+  // plus the matrix and CHOLMOD's workspace.
   const double per_column = nnz / std::max(n_dof, 1.0);
   const double fill = dim == 3 ? std::cbrt(n_dof) : std::log2(std::max(n_dof, 2.0));
   const double factor_nnz = per_column * n_dof * fill;
   MemoryEstimate e;
-  e.bytes = 12.0 * factor_nnz + 24.0 * nnz + 64.0 * n_dof;
-  e.breakdown = fmt::format("Cholesky factor of {:.4g} unknowns: about {:.3g} nonzeros x 12 B", n_dof, factor_nnz);
+  e.bytes = 16.0 * factor_nnz + 24.0 * nnz + 64.0 * n_dof;
+  e.breakdown = fmt::format("Cholesky factor of {:.4g} unknowns: about {:.3g} nonzeros x 16 B", n_dof, factor_nnz);
   return e;
 }
 

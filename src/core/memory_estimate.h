@@ -1,9 +1,12 @@
 // Resource limits (issue 8): a run that would need more memory than the
 // machine has is refused before it allocates anything (exit 2), with the
-// estimate. The estimates are upper-end figures for a jammed packing
-// (checked against measured peak RSS in docs/robustness-input.md):
+// estimate. The estimates are upper-end figures for a jammed packing,
+// calibrated on measured peak RSS (docs/robustness-input.md: `granpack
+// forces` on a jammed packing tiled to 54000 grains peaks 1730 B per grain
+// above the N = 2000 run; the estimate is 1875 B):
 //   grains          kBytesPerGrain per grain (SoA arrays, list reference,
-//                   per-grain constants, and the temporaries of a rebuild)
+//                   per-grain constants, the temporaries of a rebuild and
+//                   of the measurements)
 //   neighbour list  pairs per grain (3.5 in 3D and 2.2 in 2D at skin 0.1
 //                   R_min, measured on jammed packings, scaled with the
 //                   cut-off volume for other skins) x kBytesPerPair
@@ -19,13 +22,13 @@
 
 namespace granpack {
 
-inline constexpr double kBytesPerGrain = 400.0;
-inline constexpr double kBytesPerPair = 200.0;
+inline constexpr double kBytesPerGrain = 1000.0;
+inline constexpr double kBytesPerPair = 250.0;
 inline constexpr double kProgramBytes = 64e6;
 
 struct MemoryEstimate {
   double bytes = 0.0;
-  std::string breakdown;  // "N x 400 B (grains) + ..." for the message
+  std::string breakdown;  // "N grains x (1000 B + ...)" for the message
 };
 
 // A System of n grains with its neighbour list (skin as a fraction of R_min).
