@@ -89,11 +89,7 @@ PreparationResult prepare_uniaxially(System& system, const PreparationSettings& 
   r.steps = ur.steps;
   r.unbalanced_force_ratio = ur.unbalanced_force_ratio;
   r.pressure = ur.stress.trace() / system.dim();
-  if (!ur.converged)
-    r.diagnosis = fmt::format("uniaxial compression: step budget {} spent with axial stress {:.4g} (target {:.4g}) and "
-                              "unbalanced-force ratio {:.3g} (tolerance {:.3g})",
-                              s.max_steps, ur.stress(u.axis, u.axis), s.target_pressure, ur.unbalanced_force_ratio,
-                              s.force_tolerance);
+  if (!ur.converged) r.diagnosis = "uniaxial compression: " + ur.diagnosis;
   r.compression_increments = ur.increments;
   r.rejected_increments = ur.rejected_increments;
   return r;

@@ -45,35 +45,48 @@ UniaxialResult compress_uniaxially(System& system, const UniaxialSettings& s, co
     return rr;
   };
 
-  double increment = s.initial_increment, axial = 0.0;
-  while (axial < s.target_stress) {
-    if (budget() == 0) break;
-    System trial = system;
-    const auto n = static_cast<std::uint64_t>(std::ceil(increment / s.strain_per_step));
-    const Mat3 de = -(increment / static_cast<double>(n)) * unit;
-    for (std::uint64_t k = 0; k < n; ++k) velocity_verlet_step(trial, s.time_step, de, s.damping);
-    r.steps += n;
-    // A stage cut short still carries collisional stress: at the target it
-    // must relax to the stage tolerance before it counts.
-    if (!relax_here(trial, s.stage_force_tolerance, s.stage_max_steps).converged &&
-        trial.last_forces().stress(s.axis, s.axis) >= s.target_stress)
-      relax_here(trial, s.stage_force_tolerance, budget());
-    const double relaxed = trial.last_forces().stress(s.axis, s.axis);
-    const bool accept = !(relaxed > s.overshoot_factor * s.target_stress) || increment <= kMinIncrement;
-    if (observer) observer(r.steps, relaxed, accept);
-    if (!accept) {
-      increment = std::max(kMinIncrement, increment / 4.0);
-      ++r.rejected_increments;
-      continue;
+  double increment = s.initial_increment;
+  while (!r.converged) {
+    double axial = system.last_forces().stress(s.axis, s.axis);
+    while (axial < s.target_stress && budget() > 0) {
+      System trial = system;
+      const auto n = static_cast<std::uint64_t>(std::ceil(increment / s.strain_per_step));
+      const Mat3 de = -(increment / static_cast<double>(n)) * unit;
+      for (std::uint64_t k = 0; k < n; ++k) velocity_verlet_step(trial, s.time_step, de, s.damping);
+      r.steps += n;
+      // A stage cut short still carries collisional stress: at the target it
+      // must relax to the stage tolerance before it counts.
+      if (!relax_here(trial, s.stage_force_tolerance, s.stage_max_steps).converged &&
+          trial.last_forces().stress(s.axis, s.axis) >= s.target_stress)
+        relax_here(trial, s.stage_force_tolerance, budget());
+      const double relaxed = trial.last_forces().stress(s.axis, s.axis);
+      const bool accept = !(relaxed > s.overshoot_factor * s.target_stress) || increment <= kMinIncrement;
+      if (observer) observer(r.steps, relaxed, accept);
+      if (!accept) {
+        increment = std::max(kMinIncrement, increment / 4.0);
+        ++r.rejected_increments;
+        continue;
+      }
+      system = std::move(trial);
+      axial = relaxed;
+      r.axial_strain += increment;
+      ++r.increments;
     }
-    system = std::move(trial);
-    axial = relaxed;
-    r.axial_strain += increment;
-    ++r.increments;
-  }
-  if (axial >= s.target_stress) {
+    if (axial < s.target_stress) {
+      r.diagnosis = fmt::format("step budget {} spent during the compression (relaxed axial stress {:.4g}, target {:.4g})",
+                                s.max_steps, axial, s.target_stress);
+      break;
+    }
+    // Balance; a frictional packing just above jamming may still creep and
+    // unjam here: then the compression goes on.
     const RelaxResult rr = relax_here(system, s.force_tolerance, budget());
     r.converged = rr.converged && !rr.unjammed;
+    if (!r.converged && !rr.unjammed) {
+      r.diagnosis = fmt::format("step budget {} spent in the final relaxation (unbalanced-force ratio {:.3g}, tolerance {:.3g})",
+                                s.max_steps, rr.unbalanced_force_ratio, s.force_tolerance);
+      break;
+    }
+    if (rr.unjammed) ++r.unjammed;
   }
   r.stress = system.last_forces().stress;
   r.unbalanced_force_ratio = current_unbalanced_force_ratio(system);

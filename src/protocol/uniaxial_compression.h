@@ -9,13 +9,15 @@
 // overshoots the target by more than overshoot_factor is undone and
 // retried four times smaller, so the first relaxed state with
 // sigma_aa >= sigma_t lies within [sigma_t, overshoot_factor sigma_t]; it is
-// then relaxed to force_tolerance. A low target (1e3 - 1e4 Pa) leaves the
+// then relaxed to force_tolerance (if it unjams there, as frictional
+// packings just above jamming can, the compression resumes). A low target (1e3 - 1e4 Pa) leaves the
 // packing just above jamming: near phi_c. The lateral stresses are whatever
 // the packing carries: the anisotropy of stress and fabric is the point.
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <string>
 
 #include "dynamics/integrator.h"
 
@@ -42,6 +44,8 @@ struct UniaxialResult {
   double axial_strain = 0.0;          // accepted increments, compression positive
   Mat3 stress = Mat3::Zero();         // final, compressive positive
   double unbalanced_force_ratio = 0.0;
+  std::uint64_t unjammed = 0;         // final relaxations that unjammed (compression resumed)
+  std::string diagnosis;              // why it did not converge
 };
 
 // Called after each relaxed increment (steps so far, relaxed axial stress, accepted).

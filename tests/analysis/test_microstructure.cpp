@@ -18,11 +18,11 @@ namespace granpack {
 namespace {
 
 const System& isotropic3() {
-  static const System s = testing::frictionless_packing(300, 3, 1e5, 2, 1e-6);
+  static const System s = testing::frictionless_packing(200, 3, 1e5, 2, 1e-6);
   return s;
 }
 const System& isotropic2() {
-  static const System s = testing::frictionless_packing(300, 2, 10.0, 2, 1e-6);
+  static const System s = testing::frictionless_packing(200, 2, 10.0, 2, 1e-6);
   return s;
 }
 
@@ -61,7 +61,7 @@ TEST(Microstructure, IsotropicFabric) {
 }
 
 TEST(Microstructure, ContactsPerGrainAt100kPa) {
-  // The paper (100 kPa, N = 10000): 3 to 10 contacts, peak at 6. A 300-grain
+  // The paper (100 kPa, N = 10000): 3 to 10 contacts, peak at 6. A 200-grain
   // packing at Z_nr ~ 6.1: the most common count of the non-rattlers is
   // 5, 6 or 7 and nobody exceeds 12 (the kissing number).
   const System& s = isotropic3();
