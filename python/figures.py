@@ -416,7 +416,8 @@ def fig_chains(rep):
             found = True
         else:
             rep.skip(name, analyze_absent(run))
-    rep.skip("chains_a", "Fig. chains a (frictional packing under uniaxial compression) is not part of the reproduce plan yet")
+    rep.skip("chains_a", "Fig. chains a (frictional packing under uniaxial compression) is not in the reproduce plan: "
+                          "the damped frictional uniaxial preparation from a gas is too slow for these scales (docs/analysis.md)")
     return found
 
 
@@ -524,7 +525,13 @@ def write_report(rep, rows):
     r_ = PAPER["K_over_mu_md"][1]
     md += ["", "### Disagreements", ""]
     md += [f"- **{r['quantity']}**: paper {fmt_num(r['paper'], r['paper_sigma'])}, granpack "
-           f"{fmt_num(r['granpack'], r['granpack_sigma'])} -> {r['verdict']}." for r in dis] or ["- none at 2 sigma."]
+           f"{fmt_num(r['granpack'], r['granpack_sigma'])} -> {r['verdict']}."
+           + (f" {r['comment'][0].upper() + r['comment'][1:]}." if r["comment"] else "") for r in dis] or ["- none at 2 sigma."]
+    md += ["", f"How to read these: granpack's uncertainties are standard errors over {sc['seeds']} seed(s) (a two-seed "
+           "standard error is itself uncertain by about 70 %) or fit sigmas, at N = " + str(sc["N"]) + "; where the paper "
+           "quotes no uncertainty the deviation uses granpack's alone, so 'disagree' there means 'differs by more than "
+           "granpack's statistical error', and the relative difference is the better guide. Systematic differences "
+           "from the paper's runs (N = 10000, damped dynamics, its pressure range) are not in any sigma."]
     md += ["", "The Poisson ratio is shown with both formulas (SPEC §6): the standard isotropic relation "
            "nu = (3K - 2mu)/(2(3K + mu)) and the paper's printed form with K - mu/3 in the denominator. The paper's "
            f"nu ~ 0.27 at K/mu ~ 1.05 is consistent only with the printed (misprinted) form: at K/mu = {r_:g} the "

@@ -66,6 +66,26 @@ PAPER = {
 }
 
 
+# What the report says about a row when it disagrees (text only; the numbers are the run's).
+NOTES = {
+    "poisson_md_standard": "the paper's nu ~ 0.27 goes with K/mu ~ 1.05 only through its misprinted formula (SPEC §6); "
+                           "compare the printed-formula row",
+    "poisson_md_printed": "same formula as the paper; the gap follows the gap in K/mu",
+    "K_alpha_ratio": "the paper gives no number ('nearly independent'); at alpha = 0 the non-affine relaxation also "
+                     "lowers K here",
+    "Z_100kPa": "the paper quotes 6.14 without an uncertainty; sigma is granpack's seed-to-seed error only",
+    "p0_2d": "the 2D fit's scale and offset are strongly correlated and depend on the pressure range of the run",
+    "p1_2d": "the 2D fit's scale and offset are strongly correlated and depend on the pressure range of the run",
+    "phi_c_2d": "phi_c depends on the preparation (FIRE, compression protocol) and on N",
+    "affine_vs_emt": "the paper says 'about 10 %'; granpack's sigma alone is compared",
+    "single_particle_mu0": "the paper reads about 100 MPa off its Fig. theory",
+    "emt_K_prefactor_alpha0": "EMT prefactors depend on the packing's phi and Z, which differ slightly from the paper's",
+    "emt_mu_prefactor_alpha0": "EMT prefactors depend on the packing's phi and Z, which differ slightly from the paper's",
+    "scema_K_change": "depends on the measured contact-number distribution; the point (a few percent) holds",
+    "scema_mu_change": "depends on the measured contact-number distribution; the point (a few percent) holds",
+}
+
+
 def verdict(kind, paper, paper_sigma, ours, ours_sigma):
     """(agree/disagree text, deviation in units of the combined uncertainty or None)."""
     if ours is None:
@@ -85,11 +105,12 @@ def verdict(kind, paper, paper_sigma, ours, ours_sigma):
             return ("agree" if dev > -2 else "disagree") + f" ({dev:+.1f} sigma above {paper:.3g})", dev
         return ("agree" if ours > paper else "disagree") + f" (no uncertainty; {ours - paper:+.3g})", None
     combined = math.hypot(paper_sigma or 0.0, ours_sigma or 0.0)
+    rel = (ours - paper) / abs(paper) if paper else float("nan")
     if combined == 0:
-        rel = (ours - paper) / abs(paper) if paper else float("nan")
         return f"no uncertainty: differs by {100 * rel:+.1f} %", None
     dev = (ours - paper) / combined
-    return ("agree" if abs(dev) <= 2 else "disagree") + f" ({dev:+.1f} sigma)", dev
+    only = "" if paper_sigma else ", granpack's sigma only"
+    return ("agree" if abs(dev) <= 2 else "disagree") + f" ({dev:+.1f} sigma{only}; {100 * rel:+.1f} %)", dev
 
 
 def log_slope(rows):
@@ -243,8 +264,10 @@ def granpack_values(run):
 
 def interpolate_log(curve, p):
     """K of a corrected-EMT curve [(p, K, mu)] at p, by linear interpolation in ln p, ln K."""
-    for (pa, ka, _), (pb, kb, _) in zip(curve, curve[1:]):
-        if pa <= p <= pb:
+    for k, ((pa, ka, _), (pb, kb, _)) in enumerate(zip(curve, curve[1:])):
+        # inside a segment, or within 5 % beyond an end (the measured p scatters about p_t)
+        first, last = k == 0, k == len(curve) - 2
+        if (pa <= p or (first and p >= pa / 1.05)) and (p <= pb or (last and p <= pb * 1.05)):
             t = math.log(p / pa) / math.log(pb / pa)
             return math.exp(math.log(ka) + t * math.log(kb / ka))
     return None
@@ -259,5 +282,5 @@ def table_rows(run):
         text, dev = verdict(kind, paper, psig, ours, osig)
         rows.append({"key": key, "quantity": quantity, "where": where, "kind": kind, "paper": paper,
                      "paper_sigma": psig, "granpack": ours, "granpack_sigma": osig, "source": source,
-                     "note": note, "verdict": text, "deviation_sigma": dev})
+                     "note": note, "verdict": text, "deviation_sigma": dev, "comment": NOTES.get(key, "")})
     return rows
