@@ -1,7 +1,8 @@
-// libFuzzer target: packing.h5 as raw bytes into io::read_state_file.
-// Mostly exercises HDF5's own parser (not our code); crashes inside libhdf5
-// are reported to docs/robustness-input.md, not fixed here. The
-// structure-aware state_file_fuzzer is the one that tests our reader.
+// libFuzzer target: packing.h5 as raw bytes into io::read_state_file,
+// seeded with a 3-grain file. Most mutations die in HDF5's own checks (not
+// our code; a crash inside libhdf5 would be reported, not fixed here), but
+// bit flips in the stored values reach our reader too. The structure-aware
+// state_file_fuzzer is the one aimed at our checks.
 #include <cstdint>
 
 #include "core/error.h"

@@ -12,7 +12,7 @@ build=${1:?usage: scripts/fuzz.sh BUILD SECONDS_PER_READER [READER...]}
 seconds=${2:?seconds per reader}
 shift 2
 readers=("$@")
-[ ${#readers[@]} -gt 0 ] || readers=(config lammps_dump state_file)
+[ ${#readers[@]} -gt 0 ] || readers=(config lammps_dump state_file state_file_raw)
 root=$(cd "$(dirname "$0")/.." && pwd)
 mkdir -p "$build/fuzz-artifacts"
 for reader in "${readers[@]}"; do

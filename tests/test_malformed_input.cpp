@@ -189,6 +189,10 @@ TEST_F(MalformedInput, StateFileNewerVersion) {
 TEST_F(MalformedInput, StateFileDegenerateCell) {
   const fs::path file = edited_h5([](hid_t h5) { set_double(h5, "/cell/H", 3, -1e300); });  // H(1, 0): found by fuzzing
   expect_refused(forces_on(file), {"bad.h5", "/cell/H", "degenerate"});
+  const fs::path huge = edited_h5([](hid_t h5) {  // finite entries, infinite volume: found by fuzzing
+    for (hsize_t k : {0, 4, 8}) set_double(h5, "/cell/reference_H", k, 2e295);
+  });
+  expect_refused(forces_on(huge), {"bad.h5", "/cell/reference_H", "volume inf", "must be finite"});
 }
 
 TEST_F(MalformedInput, StateFileInvalidLawNamesTheFile) {

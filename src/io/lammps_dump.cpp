@@ -160,7 +160,7 @@ DumpFrame read_lammps_dump(const std::filesystem::path& path, int dim) {
     return has(a) ? Vec3(v[column[a]], v[column[b]], v[column[c]]) : Vec3::Zero();
   };
   for (std::size_t i = 0; i < n; ++i) {
-    const auto w = in.words(fmt::format("atom {} of {} ({} columns)", i + 1, n, names.size()), names.size());
+    const auto w = in.words(fmt::format("atom {} of {}", i + 1, n), names.size());
     for (std::size_t k = 0; k < w.size(); ++k) v[k] = in.real(w[k], fmt::format("column '{}'", names[k]));
     const double id = v[column["id"]];
     // Ids are integers that a double holds exactly (|id| < 2^53).

@@ -14,7 +14,10 @@ std::string cell_problem(int dim, const Mat3& H) {
     return "a 2D cell matrix must be block-diagonal with H_zz = 1";
   const Eigen::MatrixXd block = H.topLeftCorner(dim, dim);
   const double volume = block.determinant();
-  if (!(volume > 0.0)) return fmt::format("the cell has volume {} (must be > 0, cell vectors right-handed)", volume);
+  // A finite H can still have an infinite volume (entries near 1e300), and
+  // then an inverse of NaNs.
+  if (!(volume > 0.0) || !std::isfinite(volume))
+    return fmt::format("the cell has volume {} (must be finite and > 0, cell vectors right-handed)", volume);
   const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(block).singularValues();
   const double condition = sigma.maxCoeff() / sigma.minCoeff();
   if (!(condition < kMaxCellCondition))

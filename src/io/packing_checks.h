@@ -20,7 +20,8 @@ inline constexpr double kReducedMin = -0.5, kReducedMax = 1.5;
 // far below where the inverse cell loses all its digits.
 inline constexpr double kMaxCellCondition = 1e6;
 
-// H: finite, volume > 0, not degenerate; in 2D block-diagonal with H_zz = 1.
+// H: finite, volume finite and > 0, not degenerate; in 2D block-diagonal
+// with H_zz = 1.
 std::string cell_problem(int dim, const Mat3& H);
 // Radius finite and > 0, position finite, inside the cell as above, and in
 // 2D in the plane z = 0.
