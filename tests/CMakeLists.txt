@@ -43,6 +43,7 @@ add_subdirectory(theory)
 add_subdirectory(response)
 add_subdirectory(analysis)
 add_subdirectory(reproduce)
+add_subdirectory(robustness)
 
 # `make sanitize` builds only these (the unit tests) under ASan + UBSan.
 get_property(granpack_unit_tests GLOBAL PROPERTY GRANPACK_UNIT_TESTS)

@@ -17,6 +17,7 @@
 #include "cli/model_options.h"
 #include "cli/run_output.h"
 #include "core/error.h"
+#include "dynamics/step_monitor.h"
 #include "dynamics/time_step.h"
 #include "io/lammps_data.h"
 #include "io/packing_input.h"
@@ -70,8 +71,11 @@ struct Timing {
 };
 
 // Advances `system` (a copy of the start state) by `steps` undamped steps.
+// With the blow-up detection the commands run with (dynamics/step_monitor.h).
 Timing time_run(System& system, double dt, std::uint64_t steps, int threads) {
   omp_set_num_threads(threads);
+  StepMonitor monitor{BlowUpLimits{}};
+  const ScopedStepMonitor monitoring(monitor);
   const std::uint64_t builds0 = system.neighbor_builds();
   const auto t0 = std::chrono::steady_clock::now();
   for (std::uint64_t s = 0; s < steps; ++s) velocity_verlet_step(system, dt, Mat3::Zero(), GlobalDamping{});

@@ -17,8 +17,10 @@
 #include <cmath>
 #include <limits>
 
+#include "cli/checkpointer.h"
 #include "cli/commands.h"
 #include "cli/run_output.h"
+#include "cli/signals.h"
 #include "core/error.h"
 #include "core/memory_estimate.h"
 #include "dynamics/time_step.h"
@@ -45,7 +47,33 @@ struct ModuliOptions {
   bool force = false;
   double max_unbalanced = 1e-4, damping = 0.0, relative_tolerance = 1e-5;
   std::uint64_t max_steps = 2000000;
+  RobustnessOptions robustness;
 };
+
+// What a checkpoint must hold to finish the run as it was started.
+json options_json(const ModuliOptions& o) {
+  return {{"in", std::filesystem::absolute(o.in).string()}, {"method", o.method}, {"alphas", o.alphas}, {"strains", o.strains}, {"tangential", o.tangential},
+          {"friction", o.friction}, {"force", o.force}, {"max_unbalanced", o.max_unbalanced}, {"damping", o.damping},
+          {"relative_tolerance", o.relative_tolerance}, {"max_steps", o.max_steps}, {"robustness", o.robustness.to_json()}};
+}
+
+ModuliOptions options_from(const json& j, const std::string& dir) {
+  ModuliOptions o;
+  o.out = dir;
+  o.in = j.at("in");
+  o.method = j.at("method");
+  o.alphas = j.at("alphas").get<std::vector<double>>();
+  o.strains = j.at("strains").get<std::vector<double>>();
+  o.tangential = j.at("tangential");
+  o.friction = j.at("friction");
+  o.force = j.at("force");
+  o.max_unbalanced = j.at("max_unbalanced");
+  o.damping = j.at("damping");
+  o.relative_tolerance = j.at("relative_tolerance");
+  o.max_steps = j.at("max_steps");
+  o.robustness.from_json(j.at("robustness"));
+  return o;
+}
 
 // The strain steps work on a few copies of the packing; the linear response
 // factorises a stiffness matrix with dim translations (+ rotations, alpha >
@@ -159,7 +187,7 @@ std::string trace_rows(const std::string& test, double alpha, double d, int sign
   return out;
 }
 
-void run_moduli(const ModuliOptions& o) {
+void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
   for (double a : o.alphas)
     if (!(a >= 0.0 && a <= 1.0)) throw InputError(fmt::format("--alpha {}: must lie in [0, 1]", a));
   for (double d : o.strains)
@@ -183,48 +211,91 @@ void run_moduli(const ModuliOptions& o) {
                                                   : paper_time_step(0.1, packing.particles().min_radius(), material);
   const double phi = packing_fraction(packing), rho_g = material.density;
 
+  parse_cadence(o.robustness.checkpoint_every);
+  StepMonitor monitor(o.robustness.limits());
+
   RunOutput out(o.out, "moduli");
   std::string traces = "alpha,strain,test,sign,step,time_s,dsigma_xx,dsigma_yy,dsigma_zz,dsigma_yz,dsigma_xz,dsigma_xy,G\n";
   json dyn = json::object(), lin = json::object(), diff = json::object();
   bool all_converged = true;
-  for (double alpha : o.alphas) {
-    const std::string key = fmt::format("{}", alpha);
-    if (dynamic) {
-      ModuliSettings s;
-      s.alpha = alpha;
-      s.tangential = tangential_law_from_string(o.tangential, "--tangential");
-      s.friction = o.friction;
-      s.strains = o.strains;
-      s.step.time_step = dt;
-      s.step.damping = o.damping > 0.0 ? GlobalDamping{o.damping, o.damping} : default_moduli_damping(alpha, dt);
-      s.step.relative_tolerance = o.relative_tolerance;
-      s.step.max_steps = o.max_steps;
-      const auto t0 = std::chrono::steady_clock::now();
-      const ElasticModuli e = elastic_moduli(packing, s, [&](const std::string& test, double d, int sign, const StrainStepResult& r) {
-        traces += trace_rows(test, alpha, d, sign, r);
-        out.log({{"alpha", alpha}, {"test", test}, {"strain", d}, {"sign", sign}, {"steps", r.steps}, {"converged", r.converged},
-                 {"unbalanced_after_step", r.unbalanced_after_step}, {"unbalanced_final", r.unbalanced_final}});
-        out.progress(fmt::format("moduli: alpha {} d {:.1e} {} {}: {} steps{}", alpha, d, test, sign > 0 ? "+" : "-", r.steps,
-                                 r.converged ? "" : " (NOT converged)"));
-      });
-      out.end_progress();
-      dyn[key] = dynamic_json(e, phi, rho_g, seconds_since(t0));
-      dyn[key]["damping_per_s"] = s.step.damping.translational;
-      all_converged = all_converged && e.converged;
+  // Checkpoints (docs/robustness.md): the strain steps' own progress, and
+  // what this loop had at the start of the alpha under way.
+  const ScopedStepMonitor monitoring(monitor);
+  const StopSignals signals;
+  json options = options_json(o);
+  options["input_step"] = packing.step;
+  RunCheckpointer checkpoints(o.out, "moduli", parse_cadence(o.robustness.checkpoint_every), loaded.record, options, &monitor);
+  std::size_t first_alpha = 0;
+  ModuliResume resume;
+  json context;
+  const auto log_path = out.dir() / "log.jsonl";
+  if (resumed) {
+    context = resumed->progress.at("context");
+    if (resumed->options.at("input_step") != packing.step)
+      throw InputError(fmt::format("--resume {}: --in {} has changed since the run started", o.out, o.in));
+    first_alpha = context.at("alpha_index");
+    dyn = context.at("dynamic");
+    lin = context.at("linear");
+    diff = context.at("difference");
+    traces = context.at("traces");
+    all_converged = context.at("all_converged");
+    if (std::filesystem::exists(log_path)) std::filesystem::resize_file(log_path, context.at("log_size").get<std::uintmax_t>());
+    resume = {resumed->progress.at("protocol"), std::move(resumed->checkpoint.state.system), std::move(resumed->checkpoint.extras)};
+    checkpoints.resumed_at(*resume.live, resumed->checkpoint.generation);
+  }
+  ContextSink sink(checkpoints, [&] { return context; });
+  try {
+    for (std::size_t alpha_index = first_alpha; alpha_index < o.alphas.size(); ++alpha_index) {
+      const double alpha = o.alphas[alpha_index];
+      if (!resumed || alpha_index > first_alpha)
+        context = {{"alpha_index", alpha_index}, {"dynamic", dyn}, {"linear", lin}, {"difference", diff}, {"traces", traces},
+                   {"all_converged", all_converged},
+                   {"log_size", std::filesystem::exists(log_path) ? std::filesystem::file_size(log_path) : 0}};
+      const std::string key = fmt::format("{}", alpha);
+      if (dynamic) {
+        ModuliSettings s;
+        s.alpha = alpha;
+        s.tangential = tangential_law_from_string(o.tangential, "--tangential");
+        s.friction = o.friction;
+        s.strains = o.strains;
+        s.step.time_step = dt;
+        s.step.damping = o.damping > 0.0 ? GlobalDamping{o.damping, o.damping} : default_moduli_damping(alpha, dt);
+        s.step.relative_tolerance = o.relative_tolerance;
+        s.step.max_steps = o.max_steps;
+        const auto t0 = std::chrono::steady_clock::now();
+        const ElasticModuli e = elastic_moduli(packing, s, [&](const std::string& test, double d, int sign, const StrainStepResult& r) {
+          traces += trace_rows(test, alpha, d, sign, r);
+          out.log({{"alpha", alpha}, {"test", test}, {"strain", d}, {"sign", sign}, {"steps", r.steps}, {"converged", r.converged},
+                   {"unbalanced_after_step", r.unbalanced_after_step}, {"unbalanced_final", r.unbalanced_final}});
+          out.progress(fmt::format("moduli: alpha {} d {:.1e} {} {}: {} steps{}", alpha, d, test, sign > 0 ? "+" : "-", r.steps,
+                                   r.converged ? "" : " (NOT converged)"));
+        }, &sink, resumed && alpha_index == first_alpha ? &resume : nullptr);
+        out.end_progress();
+        dyn[key] = dynamic_json(e, phi, rho_g, seconds_since(t0));
+        dyn[key]["damping_per_s"] = s.step.damping.translational;
+        all_converged = all_converged && e.converged;
+      }
+      if (linear) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const LinearResponse r = linear_response(packing, {alpha});
+        lin[key] = linear_json(r, phi, rho_g, seconds_since(t0));
+        if (!r.ok()) fmt::print(stderr, "moduli: alpha {}: linear response {}: {}\n", alpha, to_string(r.status), r.message);
+      }
+      if (dynamic && linear) diff[key] = difference_json(dyn[key], lin[key]);
+      for (const auto& [name, j] : {std::pair{"dynamic", &dyn}, std::pair{"linear", &lin}})
+        if (j->contains(key))
+          fmt::print("moduli: alpha {} {}: K = {:.6g}, mu = {:.6g} (affine {:.6g}, {:.6g}){}\n", alpha, name,
+                     (*j)[key]["K"].is_number() ? (*j)[key]["K"].get<double>() : NAN,
+                     (*j)[key]["mu"].is_number() ? (*j)[key]["mu"].get<double>() : NAN, (*j)[key]["K_affine"].get<double>(),
+                     (*j)[key]["mu_affine"].get<double>(), (*j)[key]["has_negative_modulus"].get<bool>() ? " NEGATIVE modulus" : "");
     }
-    if (linear) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const LinearResponse r = linear_response(packing, {alpha});
-      lin[key] = linear_json(r, phi, rho_g, seconds_since(t0));
-      if (!r.ok()) fmt::print(stderr, "moduli: alpha {}: linear response {}: {}\n", alpha, to_string(r.status), r.message);
-    }
-    if (dynamic && linear) diff[key] = difference_json(dyn[key], lin[key]);
-    for (const auto& [name, j] : {std::pair{"dynamic", &dyn}, std::pair{"linear", &lin}})
-      if (j->contains(key))
-        fmt::print("moduli: alpha {} {}: K = {:.6g}, mu = {:.6g} (affine {:.6g}, {:.6g}){}\n", alpha, name,
-                   (*j)[key]["K"].is_number() ? (*j)[key]["K"].get<double>() : NAN,
-                   (*j)[key]["mu"].is_number() ? (*j)[key]["mu"].get<double>() : NAN, (*j)[key]["K_affine"].get<double>(),
-                   (*j)[key]["mu_affine"].get<double>(), (*j)[key]["has_negative_modulus"].get<bool>() ? " NEGATIVE modulus" : "");
+  } catch (const RunInterrupted& e) {
+    out.end_progress();
+    fmt::print("{}\n", e.what());
+    return;
+  } catch (const BlowUpError& e) {
+    out.end_progress();
+    throw BlowUpError(fmt::format("{}. The last good checkpoint is kept: {}", e.what(), checkpoints.store().state_path().string()));
   }
   const bool keyed = o.alphas.size() > 1;
   auto pick = [&](const json& j) { return keyed ? j : j.begin().value(); };
@@ -240,6 +311,7 @@ void run_moduli(const ModuliOptions& o) {
   if (dynamic && linear) summary["relative_difference"] = pick(diff);
   if (dynamic) io::write_text_atomically(out.file("traces.csv"), traces);
   out.write_summary(summary);
+  checkpoints.store().remove();  // the run has ended
   if (!all_converged)
     throw PhysicsError(fmt::format("a strain-step relaxation did not reach its tolerance within --max-steps {} (see {}/log.jsonl); "
                                    "raise --max-steps or --damping",
@@ -251,8 +323,8 @@ void run_moduli(const ModuliOptions& o) {
 void add_moduli_command(CLI::App& app) {
   auto o = std::make_shared<ModuliOptions>();
   auto* cmd = app.add_subcommand("moduli", "Elastic moduli of a packing: strain steps (paper) and/or exact linear response (SPEC §5)");
-  cmd->add_option("--in", o->in, "packing.h5 of an equilibrium state")->required();
-  cmd->add_option("--out", o->out, "output directory (summary.json, traces.csv, log.jsonl)")->required();
+  cmd->add_option("--in", o->in, "packing.h5 of an equilibrium state");
+  cmd->add_option("--out", o->out, "output directory (summary.json, traces.csv, log.jsonl)");
   cmd->add_option("--alpha", o->alphas, "tangential stiffness scale(s) in [0, 1], e.g. 0,0.5,1")->delimiter(',');
   cmd->add_option("--method", o->method, "dynamic (strain steps), linear (exact static response) or both")
       ->check(CLI::IsMember({"dynamic", "linear", "both"}));
@@ -269,7 +341,18 @@ void add_moduli_command(CLI::App& app) {
   cmd->add_option("--relative-tolerance", o->relative_tolerance,
                   "relaxed when the unbalanced-force ratio is below this times its value right after the step");
   cmd->add_option("--max-steps", o->max_steps, "step budget of each relaxation");
-  cmd->callback([o] { run_moduli(*o); });
+  o->robustness.add_to(*cmd, "moduli");
+  cmd->callback([o, cmd] {
+    if (!o->robustness.resume.empty()) {
+      RobustnessOptions::refuse_other_options(*cmd);
+      ResumedRun run = read_resumable(o->robustness.resume, "moduli");
+      run_moduli(options_from(run.options, o->robustness.resume), &run);
+    } else if (o->in.empty() || o->out.empty()) {
+      throw InputError("--in FILE and --out DIR are required (or --resume DIR to continue a stopped run)");
+    } else {
+      run_moduli(*o);
+    }
+  });
 }
 
 }  // namespace granpack::cli

@@ -9,14 +9,17 @@
 #include <cmath>
 
 #include "cli/commands.h"
+#include "cli/checkpointer.h"
 #include "cli/measures_json.h"
 #include "cli/model_options.h"
 #include "cli/run_output.h"
+#include "cli/signals.h"
 #include "core/error.h"
 #include "io/atomic_write.h"
 #include "io/state_file.h"
 #include "measure/force_distribution.h"
 #include "protocol/preparation.h"
+#include "protocol/preparation_progress.h"
 #include "protocol/uniaxial_compression.h"
 
 namespace granpack::cli {
@@ -34,8 +37,34 @@ struct PrepareOptions {
   double compression_rate = 0.0;  // 0: 1e-5 per time step
   double pressure_tolerance = 1e-3, force_tolerance = 1e-5;
   std::uint64_t max_steps = 20000000;
+  double time_step = 0.0;  // 0: the model's (Appendix D)
   ModelOptions model;
+  RobustnessOptions robustness;
 };
+
+// What a checkpoint must hold to finish the run as it was started.
+nlohmann::json options_json(const PrepareOptions& o, const PreparationSettings& s, double gamma) {
+  return {{"out", o.out}, {"N", o.n}, {"dim", o.dim}, {"p", o.pressure}, {"protocol", o.protocol}, {"friction", o.friction},
+          {"relaxer", o.relaxer}, {"seed", o.seed}, {"pressure_tolerance", o.pressure_tolerance},
+          {"force_tolerance", o.force_tolerance}, {"damping", gamma}, {"settings", settings_json(s)},
+          {"robustness", o.robustness.to_json()}};
+}
+
+PrepareOptions options_from(const nlohmann::json& j, const std::string& dir) {
+  PrepareOptions o;
+  o.out = dir;
+  o.n = j.at("N");
+  o.dim = j.at("dim");
+  o.pressure = j.at("p");
+  o.protocol = j.at("protocol");
+  o.friction = j.at("friction");
+  o.relaxer = j.at("relaxer");
+  o.seed = j.at("seed");
+  o.pressure_tolerance = j.at("pressure_tolerance");
+  o.force_tolerance = j.at("force_tolerance");
+  o.robustness.from_json(j.at("robustness"));
+  return o;
+}
 
 // Densest packing fraction the compression can pass through (crystal).
 double densest_phi(int dim) { return dim == 3 ? 0.74 : 0.91; }
@@ -95,6 +124,9 @@ PreparationResult prepare_uniaxially(System& system, const PreparationSettings& 
   return r;
 }
 
+void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, double gamma, io::RunRecord record, System& system,
+                    PreparationResume* resume, std::uint64_t generation);
+
 void run_prepare(PrepareOptions o) {
   if (!(o.pressure > 0.0)) throw InputError(fmt::format("--p {}: the target pressure must be > 0 [Pa] (2D: [N/m])", o.pressure));
   if (o.n == 0) throw InputError("--N 0: need at least one grain");
@@ -117,7 +149,9 @@ void run_prepare(PrepareOptions o) {
   s.target_pressure = o.pressure;
   s.protocol = o.protocol == "relax" ? PrepProtocol::Relax : PrepProtocol::Servo;
   s.relaxer = o.relaxer == "fire" ? Relaxer::Fire : Relaxer::Damped;
-  s.time_step = model_time_step(model, system);
+  if (o.time_step < 0.0 || !std::isfinite(o.time_step))
+    throw InputError(fmt::format("--time-step {}: must be > 0 [s] (or 0: the model's)", o.time_step));
+  s.time_step = o.time_step > 0.0 ? o.time_step : model_time_step(model, system);
   s.compression_rate = o.compression_rate > 0.0 ? o.compression_rate : 1e-5 / s.time_step;
   // Global damping: the configured one, or 2e-3 per time step (about a tenth
   // of the contact frequency of a dense packing at 100 kPa).
@@ -127,25 +161,71 @@ void run_prepare(PrepareOptions o) {
   s.force_tolerance = o.force_tolerance;
   s.max_steps = o.max_steps;
   check_feasible(o, system, s);
-
-  RunOutput out(o.out, "prepare");
-  const auto t0 = std::chrono::steady_clock::now();
-  const PreparationResult r = o.protocol == "uniaxial" ? prepare_uniaxially(system, s, out)
-                                                       : prepare_packing(system, s, [&](const TrajectoryPoint& t) {
-    out.log({{"step", t.step}, {"stage", t.stage}, {"p", t.pressure}, {"phi", t.phi}, {"Z", t.Z}, {"Z_nonrattler", t.Z_nonrattler},
-             {"unbalanced_force_ratio", t.unbalanced_force_ratio}});
-    out.progress(fmt::format("prepare: step {} [{}] p = {:.4g} (target {:.4g}), phi = {:.4f}, Z = {:.3f}, unbalanced {:.2e}",
-                             t.step, t.stage, t.pressure, o.pressure, t.phi, t.Z_nonrattler, t.unbalanced_force_ratio));
-  });
-  out.end_progress();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  parse_cadence(o.robustness.checkpoint_every);
+  StepMonitor(o.robustness.limits());  // validates --max-overlap before anything is written
 
   io::RunRecord record;
   record.material = model.material;
   record.time_step = s.time_step;
   record.config = model.config.source_text();
-  nlohmann::json protocol = {{"name", "prepare"}, {"protocol", o.protocol}, {"friction", o.friction}, {"relaxer", o.relaxer},
-                             {"p_target", o.pressure}, {"seed", o.seed}, {"converged", r.converged}};
+  finish_prepare(o, s, gamma, std::move(record), system, nullptr, 0);
+}
+
+void resume_prepare(const std::string& dir) {
+  ResumedRun run = read_resumable(dir, "prepare");
+  const PrepareOptions o = options_from(run.options, dir);
+  const PreparationSettings s = preparation_settings_from(run.options.at("settings"));
+  io::RunRecord record = run.checkpoint.state.record;
+  PreparationResume resume{std::move(run.progress), std::move(run.checkpoint.extras)};
+  finish_prepare(o, s, run.options.at("damping"), std::move(record), run.checkpoint.state.system, &resume,
+                 run.checkpoint.generation);
+}
+
+// Runs (or continues) the preparation with checkpoints and blow-up
+// detection, then writes the outputs.
+void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, double gamma, io::RunRecord record, System& system,
+                    PreparationResume* resume, std::uint64_t generation) {
+  RunOutput out(o.out, "prepare");
+  StepMonitor monitor(o.robustness.limits());
+  const ScopedStepMonitor monitoring(monitor);
+  const StopSignals signals;
+  record.protocol = nlohmann::json{{"name", "prepare"}, {"protocol", o.protocol}, {"friction", o.friction},
+                                   {"relaxer", o.relaxer}, {"p_target", o.pressure}, {"seed", o.seed}}
+                        .dump();
+  RunCheckpointer checkpoints(o.out, "prepare", parse_cadence(o.robustness.checkpoint_every), record, options_json(o, s, gamma),
+                              &monitor);
+  if (resume) {
+    checkpoints.resumed_at(system, generation);
+    std::filesystem::remove(out.dir() / "log.jsonl");  // the resumed run replays its trajectory into it
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  PreparationResult r;
+  try {
+    // The uniaxial protocol has no checkpoints (yet); it does get the blow-up detection.
+    r = o.protocol == "uniaxial" ? prepare_uniaxially(system, s, out) : prepare_packing(
+        system, s,
+        [&](const TrajectoryPoint& t) {
+          out.log({{"step", t.step}, {"stage", t.stage}, {"p", t.pressure}, {"phi", t.phi}, {"Z", t.Z},
+                   {"Z_nonrattler", t.Z_nonrattler}, {"unbalanced_force_ratio", t.unbalanced_force_ratio}});
+          out.progress(fmt::format("prepare: step {} [{}] p = {:.4g} (target {:.4g}), phi = {:.4f}, Z = {:.3f}, unbalanced {:.2e}",
+                                   t.step, t.stage, t.pressure, o.pressure, t.phi, t.Z_nonrattler, t.unbalanced_force_ratio));
+        },
+        &checkpoints, resume);
+  } catch (const RunInterrupted& e) {
+    out.end_progress();
+    fmt::print("{}\n", e.what());
+    return;
+  } catch (const BlowUpError& e) {
+    out.end_progress();
+    throw BlowUpError(fmt::format("{}. The last good checkpoint is kept: {} (start again with a smaller --time-step, or inspect "
+                                  "it)",
+                                  e.what(), checkpoints.store().state_path().string()));
+  }
+  out.end_progress();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  nlohmann::json protocol = nlohmann::json::parse(record.protocol);
+  protocol["converged"] = r.converged;
   record.protocol = protocol.dump();
   io::write_state_file(out.file("packing.h5"), system, record);
   io::write_text_atomically(out.file("trajectory.csv"), trajectory_csv(r.trajectory));
@@ -163,17 +243,19 @@ void run_prepare(PrepareOptions o) {
                   {"steps", r.steps},
                   {"wall_s", wall},
                   {"time_step_s", s.time_step},
+                  {"resumed", resume != nullptr},
                   {"damping_per_s", gamma},
                   {"compression_rate_per_s", s.compression_rate},
                   {"compression_increments", r.compression_increments},
                   {"rejected_increments", r.rejected_increments},
                   {"protocol", o.protocol},
-                  {"friction", frictional},
+                  {"friction", o.friction == "on"},
                   {"relaxer", o.relaxer},
                   {"seed", o.seed},
                   {"force_distribution", {{"bin_width", fd.bin_width}, {"mean_force", fd.mean_force}, {"density", fd.density},
                                           {"overflow", fd.overflow}}}});
   out.write_summary(summary);
+  checkpoints.store().remove();  // the run has ended
   fmt::print("prepare: {} after {} steps ({:.1f} s): p = {:.6g} (target {:.6g}), phi = {:.4f}, Z = {:.3f}, Z without rattlers = "
              "{:.3f}, unbalanced force ratio {:.2e} -> {}\n",
              r.converged ? "equilibrium" : "NOT converged", r.steps, wall, m.pressure, o.pressure, m.packing_fraction,
@@ -188,7 +270,7 @@ void run_prepare(PrepareOptions o) {
 void add_prepare_command(CLI::App& app) {
   auto o = std::make_shared<PrepareOptions>();
   auto* cmd = app.add_subcommand("prepare", "Random gas -> jammed packing at a target pressure (SPEC §4)");
-  cmd->add_option("--out", o->out, "output directory (packing.h5, summary.json, trajectory.csv, log.jsonl)")->required();
+  cmd->add_option("--out", o->out, "output directory (packing.h5, summary.json, trajectory.csv, log.jsonl)");
   cmd->add_option("--N", o->n, "number of grains");
   cmd->add_option("--dim", o->dim, "2 or 3")->check(CLI::IsMember({2, 3}));
   cmd->add_option("--p", o->pressure, "target pressure p_t [Pa] (2D: [N/m])");
@@ -206,8 +288,21 @@ void add_prepare_command(CLI::App& app) {
   cmd->add_option("--pressure-tolerance", o->pressure_tolerance, "equilibrium: |p - p_t| / p_t below this");
   cmd->add_option("--force-tolerance", o->force_tolerance, "equilibrium: unbalanced-force ratio below this");
   cmd->add_option("--max-steps", o->max_steps, "step budget over all stages");
+  cmd->add_option("--time-step", o->time_step,
+                  "expert: the time step [s] instead of the model's a R_min (rho/mu)^(1/2); too large a step "
+                  "is caught by the blow-up detection");
   o->model.add_to(*cmd);
-  cmd->callback([o] { run_prepare(*o); });
+  o->robustness.add_to(*cmd, "prepare");
+  cmd->callback([o, cmd] {
+    if (!o->robustness.resume.empty()) {
+      RobustnessOptions::refuse_other_options(*cmd);
+      resume_prepare(o->robustness.resume);
+    } else if (o->out.empty()) {
+      throw InputError("--out DIR is required (or --resume DIR to continue a stopped run)");
+    } else {
+      run_prepare(*o);
+    }
+  });
 }
 
 }  // namespace granpack::cli

@@ -18,6 +18,7 @@
 #include <set>
 #include <sstream>
 
+#include "cli/checkpointer.h"
 #include "cli/commands.h"
 #include "cli/model_options.h"
 #include "cli/process_pool.h"
@@ -36,7 +37,41 @@ struct SweepOptions {
   std::string out, pressures, dims = "3", friction = "off", alpha = "0,1", relaxer = "damped", protocol = "servo", config;
   long long seeds = 3, n = 500, jobs = 0;  // jobs 0: the available cores
   long long max_steps = 0;                  // 0: prepare's default budget
+  std::string resume;                       // --resume DIR
 };
+
+// DIR/sweep_options.json: what `sweep --resume DIR` continues with.
+nlohmann::json options_json(const SweepOptions& o) {
+  return {{"pressures", o.pressures}, {"dims", o.dims}, {"friction", o.friction}, {"alpha", o.alpha}, {"relaxer", o.relaxer},
+          {"protocol", o.protocol}, {"config", o.config.empty() ? "" : std::filesystem::absolute(o.config).string()},
+          {"seeds", o.seeds}, {"N", o.n}, {"jobs", o.jobs}, {"max_steps", o.max_steps}};
+}
+
+SweepOptions resumed_options(const std::string& dir) {
+  const std::filesystem::path file = std::filesystem::path(dir) / "sweep_options.json";
+  std::ifstream in(file);
+  if (!in) throw InputError(fmt::format("--resume {}: {} missing: not a sweep directory", dir, file.string()));
+  SweepOptions o;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    o.pressures = j.at("pressures");
+    o.dims = j.at("dims");
+    o.friction = j.at("friction");
+    o.alpha = j.at("alpha");
+    o.relaxer = j.at("relaxer");
+    o.protocol = j.at("protocol");
+    o.config = j.at("config");
+    o.seeds = j.at("seeds");
+    o.n = j.at("N");
+    o.jobs = j.at("jobs");
+    o.max_steps = j.at("max_steps");
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: malformed ({})", file.string(), e.what()));
+  }
+  o.out = dir;
+  o.resume = dir;
+  return o;
+}
 
 // The validated plan: every list parsed, nothing started.
 struct SweepPlan {
@@ -220,25 +255,47 @@ void run_sweep(const SweepOptions& o) {
   const bool existed = std::filesystem::exists(root);
   std::vector<SweepRun> runs = plan.runs;
   std::vector<Job> jobs;
-  for (const SweepRun& r : runs) {
-    const std::filesystem::path dir = root / "runs" / r.name;
+  std::vector<std::size_t> run_of_job;
+  std::size_t finished = 0;
+  const bool resuming = !o.resume.empty();
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const std::filesystem::path dir = root / "runs" / runs[k].name;
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) throw InputError(fmt::format("--out {}: cannot create {} ({})", o.out, dir.string(), ec.message()));
-    std::filesystem::remove(dir / "summary.json", ec);  // of an earlier sweep into the same DIR
-    jobs.push_back({prepare_arguments(o, r, dir), dir / "output.log"});
+    // --resume: a run with a summary and no checkpoint has ended (prepare
+    // exits 1 with a summary when it does not converge); one with a
+    // checkpoint continues from it; the others start again.
+    const bool checkpointed = resuming && std::filesystem::exists(dir / "checkpoint" / "state.h5");
+    if (resuming && !checkpointed && std::filesystem::exists(dir / "summary.json")) {
+      JobOutcome done;
+      done.index = k;
+      done.started = true;
+      read_run(runs[k], dir, done);
+      if (!runs[k].converged) runs[k].exit_code = 1;
+      ++finished;
+      continue;
+    }
+    if (!checkpointed) {  // the files of an earlier sweep into the same DIR
+      std::filesystem::remove(dir / "summary.json", ec);
+      std::filesystem::remove(dir / "log.jsonl", ec);
+      std::filesystem::remove_all(dir / "checkpoint", ec);
+    }
+    jobs.push_back({checkpointed ? std::vector<std::string>{"prepare", "--resume", dir.string()} : prepare_arguments(o, runs[k], dir),
+                    dir / "output.log"});
+    run_of_job.push_back(k);
   }
+  if (!resuming) io::write_text_atomically(root / "sweep_options.json", options_json(o).dump(2) + "\n");
   RunOutput out(root, "sweep");
   out.log({{"event", "start"}, {"runs", runs.size()}, {"jobs", plan.jobs}});
-  fmt::print("sweep: {} runs, {} at a time -> {}\n", runs.size(), plan.jobs, o.out);
+  fmt::print("sweep: {} runs ({} finished before), {} at a time -> {}\n", runs.size(), finished, plan.jobs, o.out);
   std::fflush(stdout);
 
   const auto t0 = std::chrono::steady_clock::now();
-  std::size_t finished = 0;
   std::string rejected;
   const PoolSettings pool{current_executable(), {"OMP_NUM_THREADS=1"}, plan.jobs};
   run_jobs(jobs, pool, [&](const JobOutcome& outcome) {
-    SweepRun& r = runs[outcome.index];
+    SweepRun& r = runs[run_of_job[outcome.index]];
     const std::filesystem::path dir = root / "runs" / r.name;
     if (outcome.exit_code == 2) {
       rejected = fmt::format("run {}: prepare rejected the input: {}", r.name, error_message(dir / "output.log"));
@@ -305,9 +362,11 @@ void add_sweep_command(CLI::App& app) {
   auto o = std::make_shared<SweepOptions>();
   auto* cmd = app.add_subcommand("sweep", "granpack prepare over pressures x seeds (x dims, x friction), in parallel; "
                                           "table of means and standard errors, fits Z(p) and phi(p) (SPEC §4)");
-  cmd->add_option("--out", o->out, "output directory (sweep.csv, sweep.json, runs.csv, summary.json, runs/)")->required();
-  cmd->add_option("--pressures", o->pressures, "target pressures, comma-separated, e.g. 1e4,1e5,1e6 [Pa] (2D: [N/m])")
-      ->required();
+  cmd->add_option("--out", o->out, "output directory (sweep.csv, sweep.json, runs.csv, summary.json, runs/)");
+  cmd->add_option("--pressures", o->pressures, "target pressures, comma-separated, e.g. 1e4,1e5,1e6 [Pa] (2D: [N/m])");
+  cmd->add_option("--resume", o->resume,
+                  "continue the stopped sweep in this directory: finished runs are kept, checkpointed ones resumed "
+                  "(prepare --resume), the others run again; takes no other option");
   cmd->add_option("--seeds", o->seeds, "seeds per pressure (seed values 1..S)");
   cmd->add_option("--dims", o->dims, "dimensions, comma-separated: 2 and/or 3");
   cmd->add_option("--friction", o->friction, "friction during preparation, comma-separated: off and/or on");
@@ -318,7 +377,16 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--jobs", o->jobs, "runs at a time (default: the available cores), each with OMP_NUM_THREADS=1");
   cmd->add_option("--config", o->config, "TOML model file passed to every prepare run");
   cmd->add_option("--max-steps", o->max_steps, "step budget of each prepare run (default: prepare's)");
-  cmd->callback([o] { run_sweep(*o); });
+  cmd->callback([o, cmd] {
+    if (!o->resume.empty()) {
+      RobustnessOptions::refuse_other_options(*cmd);
+      run_sweep(resumed_options(o->resume));
+    } else if (o->out.empty()) {
+      throw InputError("--out DIR is required (or --resume DIR to continue a stopped sweep)");
+    } else {
+      run_sweep(*o);
+    }
+  });
 }
 
 }  // namespace granpack::cli

@@ -1,6 +1,7 @@
 #include "dynamics/integrator.h"
 
 #include "core/parallel.h"
+#include "dynamics/step_monitor.h"
 
 namespace granpack {
 
@@ -52,6 +53,7 @@ ForceSummary velocity_verlet_step(System& system, double dt, const Mat3& strain_
   if (system.dim() == 2) enforce_plane(p);
   ++system.step;
   system.time += dt;
+  if (StepMonitor* monitor = active_step_monitor()) monitor->after_step(system, summary, dt);
   return summary;
 }
 

@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <tuple>
 
 #include "core/error.h"
+#include "protocol/moduli_progress.h"
 #include "protocol/relaxation.h"
 
 namespace granpack {
@@ -62,7 +65,8 @@ std::vector<StrainTest> strain_tests(int dim) {
   return t;
 }
 
-ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& s, const ModuliObserver& observer) {
+ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& s, const ModuliObserver& observer, CheckpointSink* sink,
+                             ModuliResume* resume) {
   if (s.strains.empty()) throw InputError("--strain: give at least one amplitude");
   for (double d : s.strains)
     if (!(d > 0.0 && d <= 1e-2)) throw InputError(fmt::format("--strain {}: amplitudes must lie in (0, 1e-2]", d));
@@ -74,15 +78,78 @@ ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& s, con
   out.alpha = s.alpha;
   out.dim = dim;
   out.headline = static_cast<std::size_t>(std::min_element(s.strains.begin(), s.strains.end()) - s.strains.begin());
-  System state = moduli_state(packing, {s.alpha, s.tangential, s.friction});
-  out.settle_tolerance = std::max(s.step.relative_tolerance * ratio_after_step(state, s.strains[out.headline] * tests[0].strain),
-                                  s.step.force_tolerance);
-  out.settled = settle(state, s.step, out.settle_tolerance, &out.settle_steps);
-  out.reference_stress = state.last_forces().stress;
+
+  // Checkpoints: the live state and the progress (protocol/moduli_progress.h).
+  ModuliProgress pr;
+  std::optional<System> state;
+  ResumedRelaxation resumed_step;
+  bool resuming_step = false;
+  if (resume != nullptr) {
+    pr = moduli_progress_from(resume->progress);
+    if (pr.phase == "steps" && pr.in_relaxation) {
+      state = std::move(resume->extras.at("reference"));
+      resumed_step = {std::move(resume->live), pr.partial, pr.point};
+      resuming_step = true;
+    } else {
+      state = std::move(resume->live);
+    }
+  } else {
+    state = moduli_state(packing, {s.alpha, s.tangential, s.friction});
+    pr.settle_tolerance = std::max(s.step.relative_tolerance * ratio_after_step(*state, s.strains[out.headline] * tests[0].strain),
+                                   s.step.force_tolerance);
+  }
+  auto progress_at = [&](bool in_relaxation, const StrainStepResult& partial, const RelaxationPoint& point) {
+    ModuliProgress p = pr;
+    p.in_relaxation = in_relaxation;
+    p.partial = partial;
+    p.point = point;
+    return moduli_progress_json(p);
+  };
+  if (pr.phase == "settle") {
+    const bool mid_settle = resume != nullptr && pr.in_relaxation;
+    if (!mid_settle) checkpoint_if_due(sink, *state, [&] { return progress_at(false, {}, {}); });
+    pr.settled = settle(
+        *state, s.step, pr.settle_tolerance, &pr.settle_steps,
+        [&](const System& relaxing, const StrainStepResult&, const RelaxationPoint& point) {
+          checkpoint_if_due(sink, relaxing, [&] { return progress_at(true, {}, point); });
+        },
+        mid_settle ? pr.point.steps : 0);
+    pr.reference_stress = state->last_forces().stress;
+    pr.phase = "steps";
+  }
+  out.settle_tolerance = pr.settle_tolerance;
+  out.settled = pr.settled;
+  out.settle_steps = pr.settle_steps;
+  out.reference_stress = pr.reference_stress;
   out.pressure = out.reference_stress.trace() / dim;
   out.converged = out.settled;
 
-  for (double d : s.strains) {
+  // Every strain step, in the order amplitude, test, +d then -d; a resumed
+  // run first replays the finished ones to the observer.
+  auto step_of = [&](std::size_t q) {
+    const std::size_t t = (q / 2) % tests.size();
+    const int sign = q % 2 == 0 ? 1 : -1;
+    return std::tuple{t, sign, s.strains[q / (2 * tests.size())]};
+  };
+  if (observer)
+    for (std::size_t q = 0; q < pr.results.size(); ++q) {
+      const auto [t, sign, d] = step_of(q);
+      observer(tests[t].name, d, sign, pr.results[q]);
+    }
+  for (std::size_t q = pr.results.size(); q < s.strains.size() * tests.size() * 2; ++q) {
+    const auto [t, sign, d] = step_of(q);
+    if (!resuming_step) checkpoint_if_due(sink, *state, [&] { return progress_at(false, {}, {}); });
+    const RelaxationCheck at_check = [&](const System& relaxing, const StrainStepResult& partial, const RelaxationPoint& point) {
+      checkpoint_if_due(sink, relaxing, [&] { return progress_at(true, partial, point); }, {{"reference", &*state}});
+    };
+    StrainStepResult r = strain_step(*state, sign * d * tests[t].strain, s.step, at_check, resuming_step ? &resumed_step : nullptr);
+    resuming_step = false;
+    if (observer) observer(tests[t].name, d, sign, r);
+    pr.results.push_back(std::move(r));
+  }
+
+  for (std::size_t ai = 0; ai < s.strains.size(); ++ai) {
+    const double d = s.strains[ai];
     AmplitudeResult a;
     a.strain = d;
     a.converged = true;
@@ -97,8 +164,7 @@ ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& s, con
       tr.converged = true;
       for (int k = 0; k < 2; ++k) {
         const int sign = k == 0 ? 1 : -1;
-        const StrainStepResult r = strain_step(state, sign * d * tests[t].strain, s.step);
-        if (observer) observer(tests[t].name, d, sign, r);
+        const StrainStepResult& r = pr.results[(ai * tests.size() + t) * 2 + static_cast<std::size_t>(k)];
         raw[t].relaxed[k] = tension_change(r.stress_relaxed, r.stress_before, dim) / (sign * d);
         raw[t].affine[k] = tension_change(r.stress_affine, r.stress_before, dim) / (sign * d);
         tr.converged = tr.converged && r.converged;

@@ -23,9 +23,12 @@
 #pragma once
 
 #include <functional>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "protocol/checkpointing.h"
 #include "protocol/strain_step.h"
 #include "response/voigt.h"
 
@@ -84,6 +87,17 @@ struct ElasticModuli {
 // Sees every finished step (test name, amplitude, sign +-1, the step with its trace).
 using ModuliObserver = std::function<void(const std::string& test, double d, int sign, const StrainStepResult&)>;
 
-ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& settings, const ModuliObserver& observer = {});
+// What a checkpoint of a moduli run holds (protocol/moduli_progress.h).
+struct ModuliResume {
+  nlohmann::json progress;
+  std::optional<System> live;            // the checkpoint's live state (moved from)
+  std::map<std::string, System> extras;  // "reference": the settled state, inside a step
+};
+
+// With `sink`, offers a checkpoint at every safe point (before each strain
+// step and at every check of each relaxation); with `resume`, continues a
+// checkpointed run, first replaying the finished steps to the observer.
+ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& settings, const ModuliObserver& observer = {},
+                             CheckpointSink* sink = nullptr, ModuliResume* resume = nullptr);
 
 }  // namespace granpack

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "measure/packing_measures.h"
+#include "protocol/preparation_progress.h"
 
 namespace granpack {
 
@@ -29,12 +30,21 @@ Mat3 isotropic(int dim) {
 
 class Preparation {
  public:
-  Preparation(System& system, const PreparationSettings& s, const PreparationObserver& observer)
-      : system_(system), s_(s), observer_(observer), dim_(system.dim()) {}
+  Preparation(System& system, const PreparationSettings& s, const PreparationObserver& observer, CheckpointSink* sink,
+              PreparationResume* resume)
+      : system_(system), s_(s), observer_(observer), dim_(system.dim()), sink_(sink), resume_(resume) {}
 
   PreparationResult run() {
     validate();
-    if (!compress()) return r_;
+    if (resume_ != nullptr) {
+      st_ = preparation_progress_from(resume_->progress);
+      if (observer_)
+        for (const TrajectoryPoint& p : r_.trajectory) observer_(p);
+    } else {
+      st_.increment = s_.initial_increment;
+    }
+    const bool compressing = st_.stage == "compress" || st_.stage == "trial";
+    if (compressing && !compress()) return r_;
     const bool done = s_.protocol == PrepProtocol::Relax ? relax_at_fixed_cell()
                       : s_.relaxer == Relaxer::Fire      ? fire_servo()
                                                          : damped_servo();
@@ -60,6 +70,23 @@ class Preparation {
       throw InputError("--relaxer fire is for frictionless preparation; use the damped dynamics with --friction on");
   }
 
+  // The progress as a checkpoint stores it, entering at `stage` (inside a
+  // relaxation when `relaxation` is given).
+  nlohmann::json progress(const char* stage, const RelaxProgress* relaxation = nullptr) {
+    PreparationProgress p = st_;
+    p.stage = stage;
+    p.in_relaxation = relaxation != nullptr;
+    if (relaxation) p.relaxation = *relaxation;
+    return progress_json(p);
+  }
+
+  // The resumed relaxation of `stage`, once (nullptr: start afresh).
+  const RelaxProgress* take_resumed_relaxation(const char* stage) {
+    if (resume_ == nullptr || !st_.in_relaxation || st_.stage != stage) return nullptr;
+    st_.in_relaxation = false;
+    return &st_.relaxation;
+  }
+
   std::uint64_t budget_left() const { return s_.max_steps > r_.steps ? s_.max_steps - r_.steps : 0; }
 
   bool fail(const std::string& why) {
@@ -79,8 +106,10 @@ class Preparation {
   }
 
   // unjammed_fraction: a relaxed p below this fraction of p_t ends the
-  // relaxation as unjammed (0: never).
-  RelaxResult relax_here(System& sys, double tolerance, double unjammed_fraction,
+  // relaxation as unjammed (0: never). `stage` names the checkpoints taken
+  // inside it (with `accepted` as extra state: a trial increment).
+  RelaxResult relax_here(System& sys, double tolerance, double unjammed_fraction, const char* stage,
+                         const System* accepted = nullptr,
                          std::uint64_t max_steps = std::numeric_limits<std::uint64_t>::max()) {
     RelaxSettings rs;
     rs.method = s_.relaxer;
@@ -89,6 +118,9 @@ class Preparation {
     rs.force_tolerance = tolerance;
     rs.pressure_floor = unjammed_fraction * s_.target_pressure;
     rs.max_steps = std::min(budget_left(), max_steps);
+    rs.resume = take_resumed_relaxation(stage);
+    const ExtraStates extras = accepted ? ExtraStates{{"accepted", accepted}} : ExtraStates{};
+    rs.at_check = [&](const RelaxProgress& rp) { checkpoint_if_due(sink_, sys, [&] { return progress(stage, &rp); }, extras); };
     const RelaxResult rr = relax(sys, rs);
     r_.steps += rr.steps;
     return rr;
@@ -105,35 +137,40 @@ class Preparation {
 
   // Stage 1. Returns false (with a diagnosis) when the budget runs out.
   bool compress() {
-    double increment = s_.initial_increment;
-    double strain = 0.0, unjammed_strain = 0.0;
     while (true) {
-      if (budget_left() == 0) return fail(fmt::format("step budget {} spent during the compression", s_.max_steps));
       System trial = system_;
-      compress_by(trial, increment);
-      record(trial, "compress");
+      if (st_.stage == "trial" && resume_ != nullptr) {  // re-enter the trial's relaxation
+        trial = std::move(system_);
+        system_ = std::move(resume_->extras.at("accepted"));
+      } else {
+        checkpoint_if_due(sink_, system_, [&] { return progress("compress"); });
+        if (budget_left() == 0) return fail(fmt::format("step budget {} spent during the compression", s_.max_steps));
+        compress_by(trial, st_.increment);
+        record(trial, "compress");
+      }
       // A relaxation cut short by stage_max_steps still tells whether the
       // increment overshot; slow compression only needs the trend.
-      const RelaxResult rr = relax_here(trial, s_.stage_force_tolerance, kUnjammedPressure, s_.stage_max_steps);
+      const RelaxResult rr = relax_here(trial, s_.stage_force_tolerance, kUnjammedPressure, "trial", &system_, s_.stage_max_steps);
+      st_.stage = "compress";
       record(trial, "relaxed");
       const double p = rr.unjammed ? 0.0 : rr.pressure;
-      if (p > s_.overshoot_factor * s_.target_pressure && increment > kMinIncrement) {
-        increment = std::max(kMinIncrement, increment / 4.0);  // undo: retry from the accepted state
+      if (p > s_.overshoot_factor * s_.target_pressure && st_.increment > kMinIncrement) {
+        st_.increment = std::max(kMinIncrement, st_.increment / 4.0);  // undo: retry from the accepted state
         ++r_.rejected_increments;
         continue;
       }
       system_ = std::move(trial);
       ++r_.compression_increments;
-      strain += increment;
+      st_.strain += st_.increment;
       if (p <= 0.0) {
-        unjammed_strain = strain;
+        st_.unjammed_strain = st_.strain;
         continue;
       }
-      jammed_.push_back({strain, p});
+      st_.jammed.push_back({st_.strain, p});
       if (p >= s_.target_pressure) break;
-      increment = next_increment(unjammed_strain, increment);
+      st_.increment = next_increment(st_.unjammed_strain, st_.increment);
     }
-    bulk_stiffness_ = estimate_stiffness(unjammed_strain);
+    st_.bulk_stiffness = estimate_stiffness(st_.unjammed_strain);
     return true;
   }
 
@@ -141,10 +178,10 @@ class Preparation {
   // aim 5 % past p_t so that the next increment usually ends stage 1.
   double next_increment(double unjammed_strain, double increment) const {
     auto p23 = [](double p) { return std::cbrt(p * p); };
-    const auto& [e1, p1] = jammed_.back();
+    const auto& [e1, p1] = st_.jammed.back();
     double slope = p23(p1) / std::max(e1 - unjammed_strain, kMinIncrement);
-    if (jammed_.size() >= 2) {
-      const auto& [e0, p0] = jammed_[jammed_.size() - 2];
+    if (st_.jammed.size() >= 2) {
+      const auto& [e0, p0] = st_.jammed[st_.jammed.size() - 2];
       slope = (p23(p1) - p23(p0)) / (e1 - e0);
     }
     if (!(slope > 0.0)) return increment;
@@ -155,16 +192,16 @@ class Preparation {
   // last two jammed points, or from p ~ (e - e_J)^(3/2) with e_J bounded by
   // the last unjammed state.
   double estimate_stiffness(double unjammed_strain) const {
-    const auto& [e1, p1] = jammed_.back();
-    if (jammed_.size() >= 2) {
-      const auto& [e0, p0] = jammed_[jammed_.size() - 2];
+    const auto& [e1, p1] = st_.jammed.back();
+    if (st_.jammed.size() >= 2) {
+      const auto& [e0, p0] = st_.jammed[st_.jammed.size() - 2];
       if (p1 > p0) return (p1 - p0) / (dim_ * (e1 - e0));
     }
     return 1.5 * p1 / (dim_ * std::max(e1 - unjammed_strain, kMinIncrement));
   }
 
   bool relax_at_fixed_cell() {
-    const RelaxResult rr = relax_here(system_, s_.force_tolerance, 0.0);
+    const RelaxResult rr = relax_here(system_, s_.force_tolerance, 0.0, "relax");
     if (!rr.converged)
       return fail(fmt::format("relaxation at fixed cell did not reach the force tolerance {:.3g} (ratio {:.3g}) within the budget",
                               s_.force_tolerance, rr.unbalanced_force_ratio));
@@ -181,9 +218,21 @@ class Preparation {
   bool damped_servo() {
     const Mat3 unit = isotropic(dim_);
     const double max_step = s_.compression_rate * s_.time_step;
-    ForceSummary f = prime_forces(system_);
-    for (std::uint64_t k = 0;; ++k) {
+    ForceSummary f;
+    std::uint64_t k = 0;
+    if (st_.stage == "damped_servo" && resume_ != nullptr) {
+      k = st_.servo_step;
+      f = st_.servo_forces;
+    } else {
+      f = prime_forces(system_);
+    }
+    for (;; ++k) {
       if (k % kServoCheck == 0) {
+        checkpoint_if_due(sink_, system_, [&] {
+          st_.servo_step = k;
+          st_.servo_forces = f;
+          return progress("damped_servo");
+        });
         const double unbalanced = current_unbalanced_force_ratio(system_);
         if (k % (10 * kServoCheck) == 0) record(system_, "servo");
         if (within_tolerance(f.pressure(dim_), unbalanced)) return true;
@@ -194,7 +243,7 @@ class Preparation {
                                   s_.pressure_tolerance, unbalanced, s_.force_tolerance));
       }
       const double gap = f.pressure(dim_) - s_.target_pressure;
-      const double de = std::clamp(s_.servo_closure_per_step * gap / (dim_ * bulk_stiffness_), -max_step, max_step);
+      const double de = std::clamp(s_.servo_closure_per_step * gap / (dim_ * st_.bulk_stiffness), -max_step, max_step);
       f = velocity_verlet_step(system_, s_.time_step, de * unit, s_.damping);
       ++r_.steps;
     }
@@ -210,26 +259,27 @@ class Preparation {
   // excess that p_t needs.
   bool fire_servo() {
     const Mat3 unit = isotropic(dim_);
-    double last_p = 0.0, strain = 0.0, last_strain = 0.0, last_de = 0.0;
-    for (int iteration = 0; iteration < kMaxCellCorrections; ++iteration) {
-      const RelaxResult rr = relax_here(system_, s_.force_tolerance, kServoUnjammed);
+    if (st_.stage != "fire_servo" || resume_ == nullptr) st_.iteration = 0;
+    for (; st_.iteration < kMaxCellCorrections; ++st_.iteration) {
+      const RelaxResult rr = relax_here(system_, s_.force_tolerance, kServoUnjammed, "fire_servo");
       record(system_, "servo");
       if (!rr.converged) return fail(fmt::format("FIRE did not reach the force tolerance {:.3g} within the budget", s_.force_tolerance));
       double de;
       if (rr.unjammed) {  // recompress: undo half the last expansion, or go the Hertz excess for p_t
-        de = -(last_de > 0.0 ? 0.5 * last_de : 1.5 * s_.target_pressure / bulk_stiffness_ / dim_);
+        de = -(st_.last_de > 0.0 ? 0.5 * st_.last_de : 1.5 * s_.target_pressure / st_.bulk_stiffness / dim_);
       } else {
         const double p = rr.pressure;
         if (within_tolerance(p, rr.unbalanced_force_ratio)) return true;
-        if (iteration > 0 && last_p > 0.0 && strain != last_strain && (p - last_p) / (last_strain - strain) > 0.0)
-          bulk_stiffness_ = (p - last_p) / (dim_ * (last_strain - strain));
-        last_p = p;
-        last_strain = strain;
-        const double excess = 1.5 * p / bulk_stiffness_;  // volumetric strain past jamming
+        if (st_.iteration > 0 && st_.last_p > 0.0 && st_.servo_strain != st_.last_strain &&
+            (p - st_.last_p) / (st_.last_strain - st_.servo_strain) > 0.0)
+          st_.bulk_stiffness = (p - st_.last_p) / (dim_ * (st_.last_strain - st_.servo_strain));
+        st_.last_p = p;
+        st_.last_strain = st_.servo_strain;
+        const double excess = 1.5 * p / st_.bulk_stiffness;  // volumetric strain past jamming
         de = excess * (1.0 - std::cbrt(s_.target_pressure * s_.target_pressure / (p * p))) / dim_;
       }
-      strain += de;
-      last_de = de;
+      st_.servo_strain += de;
+      st_.last_de = de;
       velocity_verlet_step(system_, s_.time_step, de * unit, GlobalDamping{});
       ++r_.steps;
     }
@@ -240,15 +290,17 @@ class Preparation {
   const PreparationSettings& s_;
   const PreparationObserver& observer_;
   const int dim_;
-  PreparationResult r_;
-  std::vector<std::pair<double, double>> jammed_;  // (compression strain, relaxed p) of accepted jammed states
-  double bulk_stiffness_ = 0.0;                    // dp/d(eps_vol) [Pa]
+  CheckpointSink* sink_;
+  PreparationResume* resume_;
+  PreparationProgress st_;
+  PreparationResult& r_ = st_.result;
 };
 
 }  // namespace
 
-PreparationResult prepare_packing(System& system, const PreparationSettings& settings, const PreparationObserver& observer) {
-  return Preparation(system, settings, observer).run();
+PreparationResult prepare_packing(System& system, const PreparationSettings& settings, const PreparationObserver& observer,
+                                  CheckpointSink* checkpoints, PreparationResume* resume) {
+  return Preparation(system, settings, observer, checkpoints, resume).run();
 }
 
 }  // namespace granpack

@@ -19,9 +19,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "protocol/checkpointing.h"
 #include "protocol/relaxation.h"
 
 namespace granpack {
@@ -62,9 +66,19 @@ struct PreparationResult {
 
 using PreparationObserver = std::function<void(const TrajectoryPoint&)>;
 
+// What a checkpoint of a preparation holds beside its live state.
+struct PreparationResume {
+  nlohmann::json progress;              // protocol/preparation_progress.h
+  std::map<std::string, System> extras;  // e.g. "accepted" during a trial increment
+};
+
 // Drives `system` (a gas, or any packing) to the target; the law it holds
-// decides whether the grains are frictional.
+// decides whether the grains are frictional. With `checkpoints`, offers a
+// checkpoint at every safe point; with `resume` (and `system` the
+// checkpoint's live state) continues a checkpointed run exactly where it
+// was, first replaying the trajectory so far to the observer.
 PreparationResult prepare_packing(System& system, const PreparationSettings& settings,
-                                  const PreparationObserver& observer = {});
+                                  const PreparationObserver& observer = {}, CheckpointSink* checkpoints = nullptr,
+                                  PreparationResume* resume = nullptr);
 
 }  // namespace granpack

@@ -15,10 +15,18 @@ RelaxResult relax(System& system, const RelaxSettings& s, const RelaxObserver& o
   if (s.method == Relaxer::Fire && system.law().has_tangential())
     throw InputError("FIRE relaxes frictionless stages only: use the damped dynamics with tangential forces");
   RelaxResult r;
-  ForceSummary f = prime_forces(system);
+  ForceSummary f;
   FireState fire(s.time_step);
+  if (s.resume != nullptr) {
+    r.steps = s.resume->steps;
+    fire = s.resume->fire;
+    f = s.resume->forces;
+  } else {
+    f = prime_forces(system);
+  }
   for (;; ++r.steps) {
     if (r.steps % s.check_interval == 0 || r.steps >= s.max_steps) {
+      if (s.at_check) s.at_check(RelaxProgress{r.steps, fire, f});
       const PackingMeasures m = measure_packing(system);
       r.pressure = f.pressure(system.dim());
       r.unbalanced_force_ratio = m.unbalanced_force_ratio;

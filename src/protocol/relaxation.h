@@ -11,11 +11,19 @@
 #include <cstdint>
 #include <functional>
 
+#include "dynamics/fire.h"
 #include "dynamics/integrator.h"
 
 namespace granpack {
 
 enum class Relaxer { Damped, Fire };
+
+// Where a relaxation stands at one of its checks: all it needs to go on.
+struct RelaxProgress {
+  std::uint64_t steps = 0;
+  FireState fire{0.0};
+  ForceSummary forces;  // of the last step (the convergence test reads the pressure from it)
+};
 
 struct RelaxSettings {
   Relaxer method = Relaxer::Damped;
@@ -25,6 +33,11 @@ struct RelaxSettings {
   double pressure_floor = 0.0;    // [Pa]: below it the packing counts as unjammed
   std::uint64_t check_interval = 100;
   std::uint64_t max_steps = 1000000;
+  // Checkpoints (protocol/checkpointing.h): at_check sees the progress at
+  // the top of every check, before the check runs; a relaxation given
+  // `resume` continues from such a point instead of starting afresh.
+  std::function<void(const RelaxProgress&)> at_check;
+  const RelaxProgress* resume = nullptr;
 };
 
 struct RelaxResult {

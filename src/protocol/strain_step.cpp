@@ -27,19 +27,24 @@ void stop_grains(System& system) {
 }
 
 // Damped dynamics at fixed cell until the ratio is below `tolerance` or the
-// budget is spent; `sample(step, summary)` sees every step.
-template <class Sample>
+// budget is spent; `sample(step, summary)` sees every step, `at_check(steps)`
+// every check that did not end it (a safe point: resuming with start =
+// steps goes on with the next step).
+template <class Sample, class Check>
 bool damped_relaxation(System& system, const StrainStepSettings& s, double tolerance, std::uint64_t& steps, double& ratio,
-                       Sample sample) {
-  ratio = current_unbalanced_force_ratio(system);
-  if (ratio < tolerance) return true;
-  for (steps = 1;; ++steps) {
+                       Sample sample, Check at_check, std::uint64_t start) {
+  if (start == 0) {
+    ratio = current_unbalanced_force_ratio(system);
+    if (ratio < tolerance) return true;
+  }
+  for (steps = start + 1;; ++steps) {
     const ForceSummary f = velocity_verlet_step(system, s.time_step, Mat3::Zero(), s.damping);
     sample(steps, f);
     if (steps % s.check_interval == 0 || steps >= s.max_steps) {
       ratio = current_unbalanced_force_ratio(system);
       if (ratio < tolerance) return true;
       if (steps >= s.max_steps) return false;
+      at_check(steps);
     }
   }
 }
@@ -68,47 +73,66 @@ System moduli_state(const System& packing, const ModuliLaw& moduli) {
   return state;
 }
 
-bool settle(System& state, const StrainStepSettings& s, double tolerance, std::uint64_t* steps) {
+bool settle(System& state, const StrainStepSettings& s, double tolerance, std::uint64_t* steps, const RelaxationCheck& at_check,
+            std::uint64_t resume_steps) {
   validate(s);
   std::uint64_t n = 0;
   double ratio = 0.0;
-  const bool ok = damped_relaxation(state, s, tolerance, n, ratio, [](std::uint64_t, const ForceSummary&) {});
+  const bool ok = damped_relaxation(
+      state, s, tolerance, n, ratio, [](std::uint64_t, const ForceSummary&) {},
+      [&](std::uint64_t done) {
+        if (at_check) at_check(state, StrainStepResult{}, RelaxationPoint{done, 0, Mat3::Zero()});
+      },
+      resume_steps);
   stop_grains(state);
   prime_forces(state);
   if (steps) *steps = n;
   return ok;
 }
 
-StrainStepResult strain_step(const System& state, const Mat3& strain, const StrainStepSettings& s) {
+StrainStepResult strain_step(const System& state, const Mat3& strain, const StrainStepSettings& s, const RelaxationCheck& at_check,
+                             ResumedRelaxation* resume) {
   validate(s);
-  System system = state;
+  System system = resume ? std::move(*resume->system) : state;
   StrainStepResult r;
-  r.strain = strain;
-  r.stress_before = prime_forces(system).stress;
+  std::uint64_t next = 1;
+  Mat3 last;
+  if (resume) {
+    r = resume->partial;
+    next = resume->point.next_sample;
+    last = resume->point.last_stress;
+  } else {
+    r.strain = strain;
+    r.stress_before = prime_forces(system).stress;
 
-  // The affine step: cell and grains map by (I + de); the springs see de d.
-  const Mat3 map = Mat3::Identity() + strain;
-  for (auto& x : system.particles().position) x = map * x;
-  system.cell().deform(strain);
-  StepIncrement affine;
-  affine.strain = strain;
-  affine.has_strain = true;
-  r.stress_affine = system.compute_forces(affine).stress;
-  r.trace.push_back({0, 0.0, r.stress_affine});
-  r.unbalanced_after_step = current_unbalanced_force_ratio(system);
-  r.tolerance = std::max(s.relative_tolerance * r.unbalanced_after_step, s.force_tolerance);
+    // The affine step: cell and grains map by (I + de); the springs see de d.
+    const Mat3 map = Mat3::Identity() + strain;
+    for (auto& x : system.particles().position) x = map * x;
+    system.cell().deform(strain);
+    StepIncrement affine;
+    affine.strain = strain;
+    affine.has_strain = true;
+    r.stress_affine = system.compute_forces(affine).stress;
+    r.trace.push_back({0, 0.0, r.stress_affine});
+    r.unbalanced_after_step = current_unbalanced_force_ratio(system);
+    r.tolerance = std::max(s.relative_tolerance * r.unbalanced_after_step, s.force_tolerance);
+    last = r.stress_affine;
+  }
 
   // Relaxation, sampled at steps growing by 10^(1/samples_per_decade).
   const double growth = std::pow(10.0, 1.0 / std::max(1, s.samples_per_decade));
-  std::uint64_t next = 1;
-  Mat3 last = r.stress_affine;
-  r.converged = damped_relaxation(system, s, r.tolerance, r.steps, r.unbalanced_final,
-                                  [&](std::uint64_t step, const ForceSummary& f) {
-                                    last = f.stress;
-                                    if (step < next) return;
-                                    r.trace.push_back({step, static_cast<double>(step) * s.time_step, f.stress});
-                                    next = std::max(step + 1, static_cast<std::uint64_t>(std::ceil(static_cast<double>(step) * growth)));
-                                  });
+  r.converged = damped_relaxation(
+      system, s, r.tolerance, r.steps, r.unbalanced_final,
+      [&](std::uint64_t step, const ForceSummary& f) {
+        last = f.stress;
+        if (step < next) return;
+        r.trace.push_back({step, static_cast<double>(step) * s.time_step, f.stress});
+        next = std::max(step + 1, static_cast<std::uint64_t>(std::ceil(static_cast<double>(step) * growth)));
+      },
+      [&](std::uint64_t done) {
+        if (at_check) at_check(system, r, RelaxationPoint{done, next, last});
+      },
+      resume ? resume->point.steps : 0);
   r.stress_relaxed = last;
   if (r.trace.back().step != r.steps)
     r.trace.push_back({r.steps, static_cast<double>(r.steps) * s.time_step, r.stress_relaxed});

@@ -16,6 +16,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <vector>
 
 #include "dynamics/integrator.h"
@@ -81,11 +83,31 @@ struct StrainStepResult {
   double tolerance = 0.0;              // the ratio the relaxation had to reach
 };
 
-// `state` is the output of moduli_state (or a relaxation of it); it is copied, not changed.
-StrainStepResult strain_step(const System& state, const Mat3& strain, const StrainStepSettings& settings);
+// Checkpoints inside a relaxation (protocol/checkpointing.h): `at_check`
+// sees the system being relaxed at every check that did not end the
+// relaxation, with the result so far and where it stands; a relaxation
+// resumed from such a point goes on with the next step.
+struct RelaxationPoint {
+  std::uint64_t steps = 0;          // relaxation steps done
+  std::uint64_t next_sample = 1;    // strain step: the step of the next trace sample
+  Mat3 last_stress = Mat3::Zero();  // strain step: the stress of the last step
+};
+using RelaxationCheck = std::function<void(const System& relaxing, const StrainStepResult& partial, const RelaxationPoint& point)>;
+struct ResumedRelaxation {
+  std::optional<System> system;  // the relaxing state of the checkpoint (moved from)
+  StrainStepResult partial;
+  RelaxationPoint point;
+};
+
+// `state` is the output of moduli_state (or a relaxation of it); it is
+// copied, not changed (with `resume`, the strain step continues instead).
+StrainStepResult strain_step(const System& state, const Mat3& strain, const StrainStepSettings& settings,
+                             const RelaxationCheck& at_check = {}, ResumedRelaxation* resume = nullptr);
 
 // Relaxes `state` in place at fixed cell with the same dynamics until the
 // unbalanced-force ratio is below `tolerance`; returns whether it got there.
-bool settle(System& state, const StrainStepSettings& settings, double tolerance, std::uint64_t* steps = nullptr);
+// resume_steps > 0: `state` is a checkpoint taken after that many steps.
+bool settle(System& state, const StrainStepSettings& settings, double tolerance, std::uint64_t* steps = nullptr,
+            const RelaxationCheck& at_check = {}, std::uint64_t resume_steps = 0);
 
 }  // namespace granpack

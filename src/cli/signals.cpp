@@ -1,0 +1,37 @@
+#include "cli/signals.h"
+
+#include <signal.h>
+
+#include <csignal>
+
+namespace granpack::cli {
+
+namespace {
+
+volatile std::sig_atomic_t received = 0;
+extern "C" void record_signal(int sig) { received = sig; }
+
+struct sigaction old_int{}, old_term{};
+
+}  // namespace
+
+StopSignals::StopSignals() {
+  received = 0;
+  struct sigaction sa{};
+  sa.sa_handler = record_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+}
+
+StopSignals::~StopSignals() {
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+}
+
+int StopSignals::pending() { return received; }
+
+const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal"; }
+
+}  // namespace granpack::cli

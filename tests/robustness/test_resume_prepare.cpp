@@ -1,0 +1,137 @@
+// granpack prepare survives faults (issue 8): killed with SIGKILL at
+// several steps (the GRANPACK_TEST_KILL_AT_STEP hook: deterministic) and
+// continued with --resume, it ends in exactly the state of the
+// uninterrupted run (packing.h5, trajectory.csv, log.jsonl, summary.json);
+// SIGTERM checkpoints and exits 0 with the resume command; a time step far
+// too large is caught as a blow-up (exit 1, diagnosis) and the last good
+// checkpoint is kept. N = 200 keeps each run to a few seconds.
+#include <random>
+
+#include "robustness_support.h"
+
+namespace granpack {
+namespace {
+
+using testing::file_text;
+
+// Both relaxers: FIRE (trial + fire_servo stages) and the damped servo.
+struct Case {
+  const char* name;
+  const char* arguments;
+};
+
+const Case kCases[] = {
+    {"fire", "prepare --N 200 --p 1e5 --relaxer fire --seed 3 --checkpoint-every 700"},
+    // The damped servo needs millions of steps on 200 grains: the budget ends it (exit 1, with
+    // packing.h5 and summary.json), which is as deterministic as convergence and covers the servo stage.
+    {"damped", "prepare --N 200 --p 1e5 --seed 4 --checkpoint-every 900 --max-steps 70000"},
+};
+
+std::string in_dir(const char* arguments, const std::filesystem::path& dir) {
+  return std::string(arguments) + " --out '" + dir.string() + "'";
+}
+
+void expect_same_run(const std::filesystem::path& reference, const std::filesystem::path& run) {
+  testing::expect_same_state(reference / "packing.h5", run / "packing.h5");
+  EXPECT_EQ(file_text(reference / "trajectory.csv"), file_text(run / "trajectory.csv"));
+  EXPECT_EQ(file_text(reference / "log.jsonl"), file_text(run / "log.jsonl"));
+  testing::expect_same_summary(reference / "summary.json", run / "summary.json");
+  EXPECT_FALSE(std::filesystem::exists(run / "checkpoint")) << "a finished run removes its checkpoint";
+  testing::expect_no_temporaries(run);
+}
+
+class ResumePrepare : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ResumePrepare, KillNineAtRandomStepsThenResumeGivesTheSameBits) {
+  const Case c = GetParam();
+  const auto scratch = testing::scratch_dir(std::string("resume_prepare_") + c.name);
+  const auto reference = scratch / "reference";
+  const auto ref = testing::run_granpack(in_dir(c.arguments, reference), scratch);
+  ASSERT_TRUE(ref.exit_code == 0 || ref.exit_code == 1) << ref.output;  // 1: budget spent (the damped case)
+  ASSERT_TRUE(std::filesystem::exists(reference / "summary.json")) << ref.output;
+  // Every step the process takes (rejected trials included): what the kill hook counts.
+  const std::uint64_t total = nlohmann::json::parse(file_text(reference / "summary.json")).at("steps");
+  ASSERT_GT(total, 3000u) << "the run must be long enough to be killed in several stages";
+
+  // Three kill moments drawn over the run (fixed seed: the test is repeatable).
+  std::mt19937_64 draw(11);
+  for (int k = 0; k < 3; ++k) {
+    const auto step = static_cast<std::uint64_t>((0.1 + 0.8 * (k + std::uniform_real_distribution<double>(0, 1)(draw)) / 3.0) *
+                                                 static_cast<double>(total));
+    const auto dir = scratch / fmt::format("killed_{}", k);
+    const auto killed = testing::run_killed_at(step, in_dir(c.arguments, dir), scratch);
+    ASSERT_NE(killed.exit_code, 0) << "killed at step " << step << ": " << killed.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+    ASSERT_TRUE(std::filesystem::exists(dir / "checkpoint" / "state.h5")) << "killed at step " << step;
+    const auto resumed = testing::run_granpack("prepare --resume '" + dir.string() + "'", scratch);
+    ASSERT_EQ(resumed.exit_code, ref.exit_code) << "killed at step " << step << ": " << resumed.output;
+    SCOPED_TRACE(fmt::format("killed at step {} of {}", step, total));
+    expect_same_run(reference, dir);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Relaxers, ResumePrepare, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
+
+TEST(ResumePrepare, SigtermCheckpointsExitsZeroAndTheResumedRunIsTheSame) {
+  const auto scratch = testing::scratch_dir("resume_prepare_sigterm");
+  const auto reference = scratch / "reference", dir = scratch / "stopped";
+  const char* args = kCases[0].arguments;
+  ASSERT_EQ(testing::run_granpack(in_dir(args, reference), scratch).exit_code, 0);
+
+  // Stop it once it is under way (its first checkpoint exists), at whatever step that is.
+  std::vector<std::string> argv{"prepare", "--N", "200", "--p", "1e5", "--relaxer", "fire", "--seed", "3",
+                                "--checkpoint-every", "700", "--out", dir.string()};
+  const pid_t pid = testing::start_granpack(argv, scratch / "stopped.log");
+  ASSERT_TRUE(testing::wait_for_file(dir / "checkpoint" / "state.h5", pid, 60.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(pid, SIGTERM);
+  EXPECT_EQ(testing::wait_exit_code(pid), 0);
+  const std::string message = file_text(scratch / "stopped.log");
+  EXPECT_NE(message.find("stopped by SIGTERM"), std::string::npos) << message;
+  EXPECT_NE(message.find("granpack prepare --resume " + dir.string()), std::string::npos) << message;
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json")) << "it must stop before the end: " << message;
+
+  // --resume takes no other option, and continues to the same bits.
+  const auto mixed = testing::run_granpack("prepare --resume '" + dir.string() + "' --N 300", scratch);
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_NE(mixed.output.find("--N with --resume"), std::string::npos) << mixed.output;
+  const auto resumed = testing::run_granpack("prepare --resume '" + dir.string() + "'", scratch);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  expect_same_run(reference, dir);
+}
+
+TEST(ResumePrepare, ResumeWithoutCheckpointIsRefused) {
+  const auto scratch = testing::scratch_dir("resume_prepare_missing");
+  const auto r = testing::run_granpack("prepare --resume '" + (scratch / "nothing").string() + "'", scratch);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no checkpoint"), std::string::npos) << r.output;
+  const auto bad = testing::run_granpack("prepare --N 200 --checkpoint-every 5h --out '" + (scratch / "x").string() + "'", scratch);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("--checkpoint-every '5h'"), std::string::npos) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(scratch / "x")) << "bad input leaves nothing behind";
+}
+
+TEST(BlowUp, TooLargeTimeStepExitsOneWithDiagnosisAndKeepsTheLastGoodCheckpoint) {
+  const auto scratch = testing::scratch_dir("blow_up_prepare");
+  const auto dir = scratch / "run";
+  // The model's dt is 0.1 R_min (rho/mu)^(1/2), about 1.5e-8 s for these grains; 9e-7 s puts dt*omega
+  // near 10 once contacts carry load, far beyond velocity Verlet's stability limit of 2. The damped
+  // dynamics (FIRE caps its own step at the safe one, dynamics/fire.h).
+  const auto r = testing::run_granpack("prepare --N 200 --p 1e5 --seed 3 --time-step 9e-7 --checkpoint-every 200 --out '" +
+                                           dir.string() + "'",
+                                       scratch);
+  ASSERT_EQ(r.exit_code, 1) << r.output;
+  for (const char* part : {"blow-up at step", "grains id", "a safe dt is <=", "last good checkpoint is kept"})
+    EXPECT_NE(r.output.find(part), std::string::npos) << part << " in: " << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "packing.h5"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+  // The kept checkpoint is readable and sane: finite (the reader refuses non-finite values), and
+  // its overlaps are within the limit.
+  const io::LoadedState kept = io::read_state_file(dir / "checkpoint" / "state.h5");
+  EXPECT_GT(kept.system.step, 0u);
+  testing::expect_no_temporaries(dir);
+}
+
+}  // namespace
+}  // namespace granpack
