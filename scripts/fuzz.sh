@@ -20,7 +20,11 @@ for reader in "${readers[@]}"; do
   corpus="$build/fuzz-corpus/$reader"
   mkdir -p "$corpus"
   log="$build/fuzz-artifacts/$reader.log"
-  if ! ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  # The raw packing.h5 target runs without leak detection: libhdf5 leaks on
+  # some corrupt files (docs/robustness-input.md, fuzz/known-issues/).
+  leaks=1
+  [ "$reader" = state_file_raw ] && leaks=0
+  if ! ASAN_OPTIONS=detect_leaks=$leaks UBSAN_OPTIONS=print_stacktrace=1 \
       "$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
       -artifact_prefix="$build/fuzz-artifacts/$reader-" "$corpus" "$root/fuzz/corpus/$reader" > "$log" 2>&1; then
     tail -n 40 "$log"
