@@ -36,11 +36,11 @@ namespace granpack {
 
 struct ModuliSettings {
   double alpha = 1.0;
+  TangentialLaw tangential = TangentialLaw::Mindlin;  // or Appendix A's microslip
+  double friction = kModuliFriction;                  // mu_f during the steps
   std::vector<double> strains{1e-6};  // amplitudes d > 0
   StrainStepSettings step;
   // Amplitudes whose K and mu, from +d and from -d alone, are within this
-  TangentialLaw tangential = TangentialLaw::Mindlin;  // or Appendix A's microslip
-  double friction = kModuliFriction;                  // mu_f during the steps
   // of the mean at the smallest d form the linear window.
   double window_tolerance = 0.01;
 };

@@ -59,13 +59,13 @@ GlobalDamping default_moduli_damping(double alpha, double time_step) {
 System moduli_state(const System& packing, const ModuliLaw& moduli) {
   const double alpha = moduli.alpha;
   if (!(alpha >= 0.0 && alpha <= 1.0)) throw InputError(fmt::format("--alpha {}: must lie in [0, 1]", alpha));
+  if (!(moduli.friction > 0.0)) throw InputError(fmt::format("--friction-coefficient {}: must be > 0", moduli.friction));
+  if (moduli.tangential == TangentialLaw::None) throw InputError("--tangential none: use --alpha 0 for frictionless moduli");
   System state = packing;
   ContactLaw law = packing.law();
   law.alpha = alpha;
   law.tangential = alpha > 0.0 ? moduli.tangential : TangentialLaw::None;
   law.friction = moduli.friction;
-  if (!(moduli.friction > 0.0)) throw InputError(fmt::format("--friction-coefficient {}: must be > 0", moduli.friction));
-  if (moduli.tangential == TangentialLaw::None) throw InputError("--tangential none: use --alpha 0 for frictionless moduli");
   state.set_law(law);
   state.clear_history();  // fresh springs: F_t = 0
   stop_grains(state);

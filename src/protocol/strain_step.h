@@ -28,8 +28,6 @@ namespace granpack {
 // under a strain of 1e-4 or less (|F_t| / F_n stays far below it).
 inline constexpr double kModuliFriction = 1e6;
 
-// The equilibrium state with the moduli law of step 1 (fresh springs,
-// velocities and spins zeroed, forces primed).
 // The law of the strain steps: alpha k_t, the tangential law (no-slip
 // Mindlin, or Appendix A's microslip) and the Coulomb coefficient (large
 // by default, so that nothing slides; the microslip law needs a finite one
@@ -40,6 +38,8 @@ struct ModuliLaw {
   double friction = kModuliFriction;
 };
 
+// The equilibrium state with the moduli law of step 1 (fresh springs,
+// velocities and spins zeroed, forces primed).
 System moduli_state(const System& packing, const ModuliLaw& law);
 inline System moduli_state(const System& packing, double alpha) { return moduli_state(packing, ModuliLaw{.alpha = alpha}); }
 
