@@ -12,7 +12,9 @@ build=${1:?usage: scripts/fuzz.sh BUILD SECONDS_PER_READER [READER...]}
 seconds=${2:?seconds per reader}
 shift 2
 readers=("$@")
-[ ${#readers[@]} -gt 0 ] || readers=(config lammps_dump state_file state_file_raw)
+# state_file_raw (raw bytes into HDF5) only when named: it finds libhdf5's
+# own memory errors within seconds (docs/robustness-input.md).
+[ ${#readers[@]} -gt 0 ] || readers=(config lammps_dump state_file)
 root=$(cd "$(dirname "$0")/.." && pwd)
 mkdir -p "$build/fuzz-artifacts"
 for reader in "${readers[@]}"; do
