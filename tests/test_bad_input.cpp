@@ -7,6 +7,7 @@
 #include "dynamics/integrator.h"
 #include "io/lammps_dump.h"
 #include "io/state_file.h"
+#include "bad_input_support.h"
 #include "test_support.h"
 
 namespace granpack {
@@ -18,13 +19,10 @@ struct BadInput : ::testing::Test {
   fs::path dir;
   fs::path good_dump, good_h5;
   void SetUp() override {
-    dir = testing::scratch_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
-    System s = testing::gas_system(50, 3, 0.3, 1, ContactLaw::from_material(Material{}));
-    prime_forces(s);
-    good_dump = dir / "good.dump";
-    good_h5 = dir / "good.h5";
-    io::write_lammps_dump(good_dump, s.cell(), s.particles(), 0);
-    io::write_state_file(good_h5, s, io::RunRecord{});
+    const testing::GoodInputs good = testing::write_good_inputs();
+    dir = good.dir;
+    good_dump = good.dump;
+    good_h5 = good.h5;
   }
   void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
   std::string read(const fs::path& file) {
