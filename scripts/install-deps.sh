@@ -7,6 +7,7 @@ set -euo pipefail
 # CMake find_package names they provide: GTest, benchmark, OpenMP (g++),
 # Eigen3, CHOLMOD (libsuitesparse-dev), GSL, CLI11, tomlplusplus,
 # nlohmann_json, fmt, HDF5; Python: matplotlib, numpy, h5py.
+# libomp-dev: OpenMP for clang (the fuzz build's find_package(OpenMP)).
 # libopenblas0-openmp: takes over libblas.so.3 / liblapack.so.3 (Debian
 # alternatives), so CHOLMOD's supernodal factorisation runs on OpenBLAS
 # instead of the reference BLAS (the linear response, docs/performance.md).
@@ -19,7 +20,7 @@ packages=(
   libhdf5-dev hdf5-tools
   python3 python3-matplotlib python3-numpy python3-h5py
   lammps
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev libomp-dev
 )
 
 missing=()
