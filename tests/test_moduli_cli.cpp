@@ -4,6 +4,7 @@
 // response reported by its status with null moduli.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -88,14 +89,18 @@ TEST_F(ModuliCli, UnbalancedPackingIsRefusedWithoutForce) {
   const fs::path refused = dir / "refused";
   const auto r = testing::run_granpack("moduli --in '" + bad.string() + "' --out '" + refused.string() + "'", dir);
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("not in equilibrium"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("not at equilibrium"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("force_ratio_fresh_springs"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("--force"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(refused));
 
   const fs::path forced = dir / "forced";
   const auto f = testing::run_granpack("moduli --in '" + bad.string() + "' --method linear --force --out '" + forced.string() + "'", dir);
   ASSERT_EQ(f.exit_code, 0) << f.output;
-  EXPECT_TRUE(summary(forced)["forced"].get<bool>());
+  const json s = summary(forced);
+  EXPECT_TRUE(s["forced"].get<bool>());
+  const auto past = s["forced_past"].get<std::vector<std::string>>();
+  EXPECT_NE(std::find(past.begin(), past.end(), "force_ratio_fresh_springs"), past.end()) << s["forced_past"];
 }
 
 TEST_F(ModuliCli, SingularResponseIsReportedNotANumber) {

@@ -9,10 +9,14 @@
 //             grains) and chains.data (LAMMPS data with the chain contacts
 //             as bonds, for OVITO), chains.png and network.png
 //             (python/render_chains.py).
-// summary.json, contacts_per_grain.csv, force_distribution.csv. Exit 2 for
-// bad input (missing file, bad axis, unbalanced packing without --force),
-// 1 when the linear response of the network fails.
+// summary.json (with the equilibrium verdict of the packing as read,
+// measure/equilibrium.h), contacts_per_grain.csv, force_distribution.csv.
+// Exit 2 for bad input (missing file, bad axis; for --zeta a packing
+// without a rigid backbone or out of balance with fresh springs, unless
+// --force: cli/response_gate.h), 1 when the linear response of the network
+// fails.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <chrono>
 #include <cmath>
@@ -20,7 +24,9 @@
 #include <limits>
 
 #include "cli/commands.h"
+#include "cli/equilibrium_options.h"
 #include "cli/measures_json.h"
+#include "cli/response_gate.h"
 #include "cli/run_output.h"
 #include "core/error.h"
 #include "dynamics/integrator.h"
@@ -47,6 +53,7 @@ struct AnalyzeOptions {
   bool zeta = false, chains = false, force = false;
   double alpha = 1.0, strain = 1e-6, max_unbalanced = 1e-4;
   std::size_t points = 201;
+  EquilibriumOptions equilibrium;
 };
 
 // The largest rise of mu(zeta) / mu_full within a window of zeta / <F> of
@@ -178,15 +185,16 @@ void run_analyze(const AnalyzeOptions& o) {
   if (axis >= dim)
     throw InputError(fmt::format("--chain-axis {}: the packing is {}D; allowed: {}", o.axis, dim, dim == 2 ? "x, y" : "x, y, z"));
   prime_forces(packing);  // static forces with the stored history
-  const double unbalanced = current_unbalanced_force_ratio(moduli_state(packing, 0.0));
-  if (o.zeta && !(unbalanced <= o.max_unbalanced) && !o.force)
-    throw InputError(fmt::format("--in {}: not in equilibrium: unbalanced-force ratio {:.3g} (fresh springs) is above "
-                                 "--max-unbalanced {:.3g}; the zeta network uses the static linear response; relax it "
-                                 "further, or give --force",
-                                 o.in, unbalanced, o.max_unbalanced));
-  const auto t0 = std::chrono::steady_clock::now();
   const std::vector<ContactRecord> records = contact_records(packing);
   const PackingMeasures m = measure_packing(packing, records);
+  const EquilibriumVerdict verdict =
+      equilibrium_verdict(packing, m, recorded_target_pressure(loaded.record, o.in), o.equilibrium.tolerances);
+  // The zeta network is the linear response from fresh springs (F_t = 0).
+  const ResponseGate gate =
+      o.zeta ? check_response_gate(o.in, verdict, current_unbalanced_force_ratio(moduli_state(packing, 0.0)), o.max_unbalanced,
+                                   o.force, "the zeta network uses the static linear response")
+             : ResponseGate{};
+  const auto t0 = std::chrono::steady_clock::now();
   const ForceDistribution fd = normal_force_distribution(records);
   const Fabric fabric = fabric_tensor(records, dim);
 
@@ -218,8 +226,11 @@ void run_analyze(const AnalyzeOptions& o) {
                   {"fabric", {{"tensor", tensor}, {"anisotropy", fabric.anisotropy},
                               {"isotropic_within", fabric.isotropic_within}, {"isotropic", fabric.isotropic()},
                               {"definition", "F = <n n^T> over contacts; anisotropy |dev F| / tr F; tolerance 3 sqrt((1 - 1/D) / N_c)"}}},
-                  {"unbalanced_force_ratio_fresh_springs", unbalanced}});
-  if (o.zeta) summary["zeta"] = analyze_zeta(o, packing, records, m.coordination, out);
+                  {"equilibrium", equilibrium_json(verdict)}});
+  if (o.zeta) {
+    summary.update(response_gate_json(gate));
+    summary["zeta"] = analyze_zeta(o, packing, records, m.coordination, out);
+  }
   if (o.chains) summary["chains"] = analyze_chains(packing, records, axis, m.mean_contact_force, out);
   summary["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.write_summary(summary);
@@ -232,6 +243,8 @@ void run_analyze(const AnalyzeOptions& o) {
                                     summary["chains"]["paths"].get<std::size_t>())
                       : "",
              o.out);
+  fmt::print("{}\n", verdict_line("analyze", verdict));
+  if (gate.forced) fmt::print("analyze: --force: the zeta network measured although {} fail\n", fmt::join(gate.failed_names(), ", "));
 }
 
 }  // namespace
@@ -247,8 +260,10 @@ void add_analyze_command(CLI::App& app) {
   cmd->add_option("--alpha", o->alpha, "tangential stiffness scale of the zeta-network response, in [0, 1]");
   cmd->add_option("--strain", o->strain, "shear step d: zeta.csv's dsigma_xy = 2 mu_xy(zeta) d (the response is linear)");
   cmd->add_option("--points", o->points, "number of cut-offs zeta from 0 to the largest force");
-  cmd->add_flag("--force", o->force, "run --zeta on a packing that is not in equilibrium");
-  cmd->add_option("--max-unbalanced", o->max_unbalanced, "--zeta: largest unbalanced-force ratio accepted (fresh springs)");
+  cmd->add_flag("--force", o->force, "run --zeta on a packing without a rigid backbone or out of balance with fresh springs");
+  cmd->add_option("--max-unbalanced", o->max_unbalanced,
+                  "--zeta: largest force ratio (all grains) accepted of the packing with fresh springs (F_t = 0)");
+  o->equilibrium.add_to(*cmd);
   cmd->callback([o] { run_analyze(*o); });
 }
 

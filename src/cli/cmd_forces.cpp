@@ -1,9 +1,12 @@
 // granpack forces: static contact forces, stress and coordination of a
 // given configuration (packing.h5 or LAMMPS dump). Writes summary.json,
-// grains.csv (force and torque per grain) and contacts.csv (per contact).
+// grains.csv (force and torque per grain) and contacts.csv (per contact);
+// summary.json carries the equilibrium verdict of the configuration as read
+// (measure/equilibrium.h).
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "cli/equilibrium_options.h"
 #include "cli/measures_json.h"
 #include "cli/model_options.h"
 #include "cli/run_output.h"
@@ -19,6 +22,7 @@ struct ForcesOptions {
   std::string in, out;
   int dim = 3;
   ModelOptions model;
+  EquilibriumOptions equilibrium;
 };
 
 std::string grains_csv(const Particles& p) {
@@ -46,16 +50,20 @@ void run_forces(const ForcesOptions& o) {
   prime_forces(system);  // static forces of this configuration with its stored history
   const auto contacts = contact_records(system);
   const PackingMeasures m = measure_packing(system, contacts);
+  const EquilibriumVerdict verdict =
+      equilibrium_verdict(system, m, recorded_target_pressure(state.record, o.in), o.equilibrium.tolerances);
 
   RunOutput out(o.out, "forces");
   io::write_text_atomically(out.file("grains.csv"), grains_csv(system.particles()));
   io::write_text_atomically(out.file("contacts.csv"), contacts_csv(system.particles(), contacts));
   nlohmann::json summary = measures_json(system, m);
   summary["input"] = o.in;
+  summary["equilibrium"] = equilibrium_json(verdict);
   out.write_summary(summary);
   fmt::print("forces: {} grains, {} contacts, p = {:.6g} {}, Z = {:.4f} (non-rattler {:.4f}), phi = {:.4f} -> {}\n",
              system.size(), contacts.size(), m.pressure, system.dim() == 2 ? "N/m" : "Pa", m.coordination.Z,
              m.coordination.Z_nonrattler, m.packing_fraction, o.out);
+  fmt::print("{}\n", verdict_line("forces", verdict));
 }
 
 }  // namespace
@@ -68,6 +76,7 @@ void add_forces_command(CLI::App& app) {
   cmd->add_option("--dim", options->dim, "2 or 3: dimension of a LAMMPS dump (a state file knows its own)")
       ->check(CLI::IsMember({2, 3}));
   options->model.add_to(*cmd);
+  options->equilibrium.add_to(*cmd);
   cmd->callback([options] { run_forces(*options); });
 }
 

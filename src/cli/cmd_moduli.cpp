@@ -9,9 +9,13 @@
 // keyed by alpha ("0", "0.5", "1"). K and mu are the stress–strain (B)
 // moduli, the ones a strain step measures. traces.csv: the relaxation
 // traces (tension-positive stress change since the step, and G(t) =
-// dsigma_ab(t) / (2d) for the simple shears). Exit 2 for a packing out of
-// equilibrium (unless --force), 1 if a relaxation did not converge.
+// dsigma_ab(t) / (2d) for the simple shears). summary.json carries the
+// equilibrium verdict of the packing as read (measure/equilibrium.h) and the
+// response gate (cli/response_gate.h). Exit 2 for a packing without a rigid
+// backbone or out of balance with fresh springs (unless --force), 1 if a
+// relaxation did not converge.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <chrono>
 #include <cmath>
@@ -19,10 +23,14 @@
 
 #include "cli/checkpointer.h"
 #include "cli/commands.h"
+#include "cli/equilibrium_options.h"
+#include "cli/measures_json.h"
+#include "cli/response_gate.h"
 #include "cli/run_output.h"
 #include "cli/signals.h"
 #include "core/error.h"
 #include "core/memory_estimate.h"
+#include "dynamics/integrator.h"
 #include "dynamics/time_step.h"
 #include "io/atomic_write.h"
 #include "io/state_file.h"
@@ -47,6 +55,7 @@ struct ModuliOptions {
   bool force = false;
   double max_unbalanced = 1e-4, damping = 0.0, relative_tolerance = 1e-5;
   std::uint64_t max_steps = 2000000;
+  EquilibriumOptions equilibrium;
   RobustnessOptions robustness;
 };
 
@@ -54,7 +63,8 @@ struct ModuliOptions {
 json options_json(const ModuliOptions& o) {
   return {{"in", std::filesystem::absolute(o.in).string()}, {"method", o.method}, {"alphas", o.alphas}, {"strains", o.strains}, {"tangential", o.tangential},
           {"friction", o.friction}, {"force", o.force}, {"max_unbalanced", o.max_unbalanced}, {"damping", o.damping},
-          {"relative_tolerance", o.relative_tolerance}, {"max_steps", o.max_steps}, {"robustness", o.robustness.to_json()}};
+          {"relative_tolerance", o.relative_tolerance}, {"max_steps", o.max_steps}, {"equilibrium", o.equilibrium.to_json()},
+          {"robustness", o.robustness.to_json()}};
 }
 
 ModuliOptions options_from(const json& j, const std::string& dir) {
@@ -71,6 +81,7 @@ ModuliOptions options_from(const json& j, const std::string& dir) {
   o.damping = j.at("damping");
   o.relative_tolerance = j.at("relative_tolerance");
   o.max_steps = j.at("max_steps");
+  o.equilibrium.from_json(j.at("equilibrium"));
   o.robustness.from_json(j.at("robustness"));
   return o;
 }
@@ -195,15 +206,18 @@ void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
   if (!(o.relative_tolerance > 0.0 && o.relative_tolerance < 1.0))
     throw InputError(fmt::format("--relative-tolerance {}: must lie in (0, 1)", o.relative_tolerance));
   io::LoadedState loaded = io::read_state_file(o.in);
+  prime_forces(loaded.system);  // static forces with the stored history, as forces and analyze judge them
   const System& packing = loaded.system;
   const Material& material = loaded.record.material;
-  // Equilibrium of the state the moduli start from: fresh springs (F_t = 0).
+  const PackingMeasures measures = measure_packing(packing);
+  const EquilibriumVerdict verdict =
+      equilibrium_verdict(packing, measures, recorded_target_pressure(loaded.record, o.in), o.equilibrium.tolerances);
+  // The moduli start from fresh springs (F_t = 0): that state must balance too.
   const System fresh = moduli_state(packing, 0.0);
-  const double unbalanced = current_unbalanced_force_ratio(fresh);
-  if (!(unbalanced <= o.max_unbalanced) && !o.force)
-    throw InputError(fmt::format("--in {}: not in equilibrium: unbalanced-force ratio {:.3g} (fresh springs) is above "
-                                 "--max-unbalanced {:.3g}; relax it further, or give --force to measure it anyway",
-                                 o.in, unbalanced, o.max_unbalanced));
+  const ResponseGate gate = check_response_gate(o.in, verdict, current_unbalanced_force_ratio(fresh), o.max_unbalanced, o.force,
+                                                "the moduli need a rigid, balanced network");
+  fmt::print("{}\n", verdict_line("moduli", verdict));
+  if (gate.forced) fmt::print("moduli: --force: measured although {} fail\n", fmt::join(gate.failed_names(), ", "));
   const bool dynamic = o.method != "linear", linear = o.method != "dynamic";
   require_memory(fmt::format("--in {} (N = {}, --method {})", o.in, packing.size(), o.method),
                  moduli_memory(fresh, dynamic, linear));
@@ -301,11 +315,12 @@ void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
   auto pick = [&](const json& j) { return keyed ? j : j.begin().value(); };
   json summary{{"input", o.in}, {"N", packing.size()}, {"dim", packing.dim()}, {"phi", phi},
                {"p", fresh.last_forces().pressure(packing.dim())}, {"method", o.method}, {"alphas", o.alphas},
-               {"strains", o.strains}, {"unbalanced_force_ratio", unbalanced}, {"forced", o.force && unbalanced > o.max_unbalanced},
+               {"strains", o.strains}, {"equilibrium", equilibrium_json(verdict)},
                {"time_step_s", dt}, {"relative_tolerance", o.relative_tolerance},
                {"tangential_law", o.tangential}, {"friction_coefficient", o.friction},
                {"units", {{"moduli", packing.dim() == 2 ? "N/m" : "Pa"}, {"v_p", "m/s"}, {"v_s", "m/s"},
                           {"convention", "tension-positive stress-strain (B) moduli; Voigt xx yy zz yz xz xy"}}}};
+  summary.update(response_gate_json(gate));
   if (dynamic) summary["dynamic"] = pick(dyn);
   if (linear) summary["linear"] = pick(lin);
   if (dynamic && linear) summary["relative_difference"] = pick(diff);
@@ -335,8 +350,10 @@ void add_moduli_command(CLI::App& app) {
       ->check(CLI::IsMember({"mindlin", "microslip"}));
   cmd->add_option("--friction-coefficient", o->friction,
                   "Coulomb mu_f during the strain steps (default 1e6: nothing slides; microslip needs a real one, e.g. 0.3)");
-  cmd->add_flag("--force", o->force, "measure a packing that is not in equilibrium");
-  cmd->add_option("--max-unbalanced", o->max_unbalanced, "equilibrium: largest unbalanced-force ratio accepted");
+  cmd->add_flag("--force", o->force, "measure a packing without a rigid backbone or out of balance with fresh springs");
+  cmd->add_option("--max-unbalanced", o->max_unbalanced,
+                  "largest force ratio (all grains) accepted of the packing with fresh springs (F_t = 0)");
+  o->equilibrium.add_to(*cmd);
   cmd->add_option("--damping", o->damping, "global damping gamma of the relaxation [1/s] (default 2e-3 / dt, alpha = 0: 6e-4 / dt)");
   cmd->add_option("--relative-tolerance", o->relative_tolerance,
                   "relaxed when the unbalanced-force ratio is below this times its value right after the step");

@@ -1,6 +1,14 @@
 #include "cli/measures_json.h"
 
+#include <cmath>
+
 namespace granpack::cli {
+
+namespace {
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+}  // namespace
 
 nlohmann::json measures_json(const System& system, const PackingMeasures& m) {
   nlohmann::json stress = nlohmann::json::array();
@@ -18,7 +26,8 @@ nlohmann::json measures_json(const System& system, const PackingMeasures& m) {
       {"rattler_rule", m.coordination.rule},
       {"contacts", m.coordination.contacts},
       {"contacts_per_grain_histogram", m.coordination.contacts_per_grain_histogram},
-      {"unbalanced_force_ratio", m.unbalanced_force_ratio},
+      {"unbalanced_force_ratio", number_or_null(m.unbalanced_force_ratio)},
+      {"torque_ratio", number_or_null(m.torque_ratio)},
       {"mean_contact_force", m.mean_contact_force},
       {"max_overlap_ratio", m.max_overlap_ratio},
       {"sliding_contacts", m.sliding_contacts},
@@ -28,6 +37,21 @@ nlohmann::json measures_json(const System& system, const PackingMeasures& m) {
         {"stress", plane ? "N/m, compressive positive" : "Pa, compressive positive"},
         {"mean_contact_force", "N"}}},
   };
+}
+
+nlohmann::json criterion_json(const EquilibriumCriterion& c) {
+  return {{"value", number_or_null(c.value)}, {"limit", number_or_null(c.limit)}, {"relation", c.at_most ? "<=" : ">="},
+          {"ok", c.ok}};
+}
+
+nlohmann::json equilibrium_json(const EquilibriumVerdict& v) {
+  nlohmann::json criteria = nlohmann::json::object();
+  for (const auto& c : v.criteria) criteria[c.name] = criterion_json(c);
+  return {{"verdict", v.at_equilibrium ? "equilibrium" : "not at equilibrium"},
+          {"at_equilibrium", v.at_equilibrium},
+          {"has_backbone", v.has_backbone},
+          {"criteria", criteria},
+          {"reasons", v.reasons}};
 }
 
 }  // namespace granpack::cli

@@ -1,13 +1,23 @@
-// PackingMeasures as the JSON fields DESIGN.md names (SI units in names or
-// in the "units" table), shared by every command that reports a packing.
+// PackingMeasures and the equilibrium verdict as JSON fields (SI units in
+// names or in the "units" table), shared by every command that reports a
+// packing. Non-finite numbers (the force ratio of a state without
+// contacts) are written as null.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
+#include "measure/equilibrium.h"
 #include "measure/packing_measures.h"
 
 namespace granpack::cli {
 
 nlohmann::json measures_json(const System& system, const PackingMeasures& m);
+
+// {"value", "limit", "relation": "<=" | ">=", "ok"}
+nlohmann::json criterion_json(const EquilibriumCriterion& c);
+
+// {"verdict": "equilibrium" | "not at equilibrium", "at_equilibrium",
+//  "has_backbone", "criteria": {name: criterion_json}, "reasons": [...]}
+nlohmann::json equilibrium_json(const EquilibriumVerdict& v);
 
 }  // namespace granpack::cli
