@@ -1,6 +1,7 @@
 #include "measure/packing_measures.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "measure/packing_fraction.h"
 
@@ -20,17 +21,21 @@ PackingMeasures measure_packing(const System& system, const std::vector<ContactR
   m.pressure = m.stress.trace() / system.dim();
   m.packing_fraction = packing_fraction(system);
   m.coordination = coordination(system.size(), system.dim(), system.law().has_tangential(), contacts);
-  if (contacts.empty()) return m;
+  if (contacts.empty()) {
+    m.unbalanced_force_ratio = m.torque_ratio = INFINITY;
+    return m;
+  }
   m.mean_contact_force = sum_force / static_cast<double>(contacts.size());
   const auto& f = system.particles().force;
-  double unbalanced = 0.0;
-  std::size_t counted = 0;
-  for (std::size_t i = 0; i < f.size(); ++i)
-    if (!m.coordination.is_rattler[i]) {
-      unbalanced += f[i].norm();
-      ++counted;
-    }
-  if (counted > 0) m.unbalanced_force_ratio = unbalanced / static_cast<double>(counted) / m.mean_contact_force;
+  const auto& T = system.particles().torque;
+  double unbalanced = 0.0, torque = 0.0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    unbalanced += f[i].norm();
+    torque += T[i].norm() / R[i];
+  }
+  const double n = static_cast<double>(f.size());
+  m.unbalanced_force_ratio = unbalanced / n / m.mean_contact_force;
+  m.torque_ratio = torque / n / m.mean_contact_force;
   return m;
 }
 

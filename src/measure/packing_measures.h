@@ -16,7 +16,11 @@ struct PackingMeasures {
   double pressure = 0.0;
   double packing_fraction = 0.0;
   Coordination coordination;
+  // mean |F_i| over all grains (rattlers included) / mean contact force;
+  // infinite without contacts (measure/equilibrium.h).
   double unbalanced_force_ratio = 0.0;
+  // mean |T_i| / R_i over all grains / mean contact force (0 without tangential forces).
+  double torque_ratio = 0.0;
   double mean_contact_force = 0.0;  // mean |f| over contacts [N]
   double max_overlap_ratio = 0.0;   // max xi / min(R_i, R_j)
   std::size_t sliding_contacts = 0;
