@@ -32,6 +32,7 @@ granpack_test(test_equilibrium_cli interface)
 granpack_test(test_sweep_table unit)
 granpack_test(test_sweep_cli interface)
 granpack_test(test_prepare physics)
+granpack_test(test_enthalpy_preparation physics)
 
 find_program(GRANPACK_LAMMPS_EXECUTABLE NAMES lmp lmp_serial)
 if(GRANPACK_LAMMPS_EXECUTABLE)

@@ -1,5 +1,5 @@
-// Preparation (issue 3): jammed packings from a random gas reach the
-// coordination and packing fraction the paper reports, hold the target
+// Preparation (docs/preparation.md): jammed packings from a random gas reach
+// the coordination and packing fraction the paper reports, hold the target
 // pressure, and the protocols agree. Small N keeps `make check` fast; the
 // bounds are the issue's, which allow for the finite-size scatter of N ~ 500.
 #include <gtest/gtest.h>
@@ -74,8 +74,11 @@ TEST(Prepare, Frictionless2DJamsNearIsostaticity) {
 }
 
 TEST(Prepare, TrajectoryShowsTheUnjammedCompressionThenTheJammedState) {
+  // The quasi-static compression in relaxed increments (protocol relax).
   System s = gas(300, 3, 2, ContactLaw::frictionless(Material{}));
-  const Prepared r = prepare(s, settings(s, 1e5, Relaxer::Fire));
+  PreparationSettings ps = settings(s, 1e5, Relaxer::Fire);
+  ps.protocol = PrepProtocol::Relax;
+  const Prepared r = prepare(s, ps);
   ASSERT_TRUE(r.result.converged);
   // Relaxed states below jamming carry (almost) no load: point A of Fig. coord a.
   std::size_t unjammed = 0;

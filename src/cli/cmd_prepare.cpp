@@ -1,5 +1,5 @@
 // granpack prepare: a random gas -> a jammed packing at the target pressure
-// (SPEC §4, protocol/preparation.h). Writes packing.h5 (also when it fails:
+// (docs/preparation.md, protocol/preparation.h). Writes packing.h5 (also when it fails:
 // the last state, for inspection or a longer run), summary.json,
 // trajectory.csv (p, phi, Z vs step: the compression path of Fig. coord a)
 // and log.jsonl. Exits 1 with a diagnosis when equilibrium is not reached.
@@ -31,11 +31,14 @@ struct PrepareOptions {
   std::size_t n = 10000;
   int dim = 3;
   double pressure = 1e5;
-  std::string protocol = "servo", friction = "off", relaxer = "damped";
+  std::string protocol = "servo", friction = "off", relaxer, cell = "isotropic";  // relaxer "": fire (uniaxial: damped)
   std::uint64_t seed = 1;
   double initial_phi = 0.0;  // 0: 0.3 in 3D, 0.5 in 2D
   double compression_rate = 0.0;  // 0: 1e-5 per time step
-  double pressure_tolerance = 1e-3, force_tolerance = 1e-5;
+  // 0: the path's default (fire, frictionless: 1e-8 and 1e-10, the Newton
+  // polish's; otherwise 1e-3 and 1e-5).
+  double pressure_tolerance = 0.0, force_tolerance = 0.0;
+  double fire_tolerance = 1e-6;  // fire, frictionless: FIRE hands over to Newton at this force ratio
   std::uint64_t max_steps = 20000000;
   double time_step = 0.0;  // 0: the model's (Appendix D)
   ModelOptions model;
@@ -45,7 +48,7 @@ struct PrepareOptions {
 // What a checkpoint must hold to finish the run as it was started.
 nlohmann::json options_json(const PrepareOptions& o, const PreparationSettings& s, double gamma) {
   return {{"out", o.out}, {"N", o.n}, {"dim", o.dim}, {"p", o.pressure}, {"protocol", o.protocol}, {"friction", o.friction},
-          {"relaxer", o.relaxer}, {"seed", o.seed}, {"pressure_tolerance", o.pressure_tolerance},
+          {"relaxer", o.relaxer}, {"cell", o.cell}, {"seed", o.seed}, {"pressure_tolerance", o.pressure_tolerance},
           {"force_tolerance", o.force_tolerance}, {"damping", gamma}, {"settings", settings_json(s)},
           {"robustness", o.robustness.to_json()}};
 }
@@ -59,6 +62,7 @@ PrepareOptions options_from(const nlohmann::json& j, const std::string& dir) {
   o.protocol = j.at("protocol");
   o.friction = j.at("friction");
   o.relaxer = j.at("relaxer");
+  o.cell = j.at("cell");
   o.seed = j.at("seed");
   o.pressure_tolerance = j.at("pressure_tolerance");
   o.force_tolerance = j.at("force_tolerance");
@@ -119,6 +123,10 @@ PreparationResult prepare_uniaxially(System& system, const PreparationSettings& 
   r.unbalanced_force_ratio = ur.unbalanced_force_ratio;
   r.pressure = ur.stress.trace() / system.dim();
   if (!ur.converged) r.diagnosis = "uniaxial compression: " + ur.diagnosis;
+  r.verdict = equilibrium_verdict(system, measure_packing(system), std::nullopt,
+                                  {s.pressure_tolerance, s.force_tolerance, s.force_tolerance, s.backbone_floor});
+  r.converged = ur.converged && r.verdict.at_equilibrium;
+  if (ur.converged && !r.converged) r.diagnosis = "not at equilibrium: " + r.verdict.summary();
   r.compression_increments = ur.increments;
   r.rejected_increments = ur.rejected_increments;
   return r;
@@ -130,14 +138,19 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, doubl
 void run_prepare(PrepareOptions o) {
   if (!(o.pressure > 0.0)) throw InputError(fmt::format("--p {}: the target pressure must be > 0 [Pa] (2D: [N/m])", o.pressure));
   if (o.n == 0) throw InputError("--N 0: need at least one grain");
+  if (o.relaxer.empty()) o.relaxer = o.protocol == "uniaxial" ? "damped" : "fire";
   if (o.protocol == "uniaxial" && o.relaxer == "fire")
     throw InputError("--protocol uniaxial --relaxer fire: the uniaxial compression runs the damped dynamics only");
   if (o.initial_phi == 0.0) o.initial_phi = o.dim == 3 ? 0.3 : 0.5;
   if (!(o.initial_phi > 0.0 && o.initial_phi <= (o.dim == 3 ? 0.35 : 0.55)))
     throw InputError(fmt::format("--initial-phi {}: must lie in (0, {}] (random sequential addition of the gas)", o.initial_phi,
                                  o.dim == 3 ? 0.35 : 0.55));
+  const bool polished = o.relaxer == "fire" && o.friction == "off";
+  if (o.pressure_tolerance == 0.0) o.pressure_tolerance = polished ? 1e-8 : 1e-3;
+  if (o.force_tolerance == 0.0) o.force_tolerance = polished ? 1e-10 : 1e-5;
   if (!(o.pressure_tolerance > 0.0)) throw InputError(fmt::format("--pressure-tolerance {}: must be > 0", o.pressure_tolerance));
   if (!(o.force_tolerance > 0.0)) throw InputError(fmt::format("--force-tolerance {}: must be > 0", o.force_tolerance));
+  if (!(o.fire_tolerance > 0.0)) throw InputError(fmt::format("--fire-tolerance {}: must be > 0", o.fire_tolerance));
   Model model = build_model(o.model);
   model.config.finish();
   const bool frictional = o.friction == "on";
@@ -159,6 +172,8 @@ void run_prepare(PrepareOptions o) {
   s.damping = {gamma, model.dynamics.rotational_damping > 0.0 ? model.dynamics.rotational_damping : gamma};
   s.pressure_tolerance = o.pressure_tolerance;
   s.force_tolerance = o.force_tolerance;
+  s.fire_force_tolerance = o.fire_tolerance;
+  s.cell = o.cell == "relaxed" ? CellFreedom::Relaxed : CellFreedom::Isotropic;
   s.max_steps = o.max_steps;
   check_feasible(o, system, s);
   parse_cadence(o.robustness.checkpoint_every);
@@ -190,7 +205,7 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, doubl
   const ScopedStepMonitor monitoring(monitor);
   const StopSignals signals;
   record.protocol = nlohmann::json{{"name", "prepare"}, {"protocol", o.protocol}, {"friction", o.friction},
-                                   {"relaxer", o.relaxer}, {"p_target", o.pressure}, {"seed", o.seed}}
+                                   {"relaxer", o.relaxer}, {"cell", o.cell}, {"p_target", o.pressure}, {"seed", o.seed}}
                         .dump();
   RunCheckpointer checkpoints(o.out, "prepare", parse_cadence(o.robustness.checkpoint_every), record, options_json(o, s, gamma),
                               &monitor);
@@ -239,7 +254,11 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, doubl
                   {"pressure_tolerance", o.pressure_tolerance},
                   {"force_tolerance", o.force_tolerance},
                   {"converged", r.converged},
+                  {"equilibrium", equilibrium_json(r.verdict)},
                   {"diagnosis", r.diagnosis},
+                  {"newton_iterations", r.newton_iterations},
+                  {"round_off_floor", r.round_off_floor},
+                  {"cell", o.cell},
                   {"steps", r.steps},
                   {"wall_s", wall},
                   {"time_step_s", s.time_step},
@@ -269,7 +288,7 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, doubl
 
 void add_prepare_command(CLI::App& app) {
   auto o = std::make_shared<PrepareOptions>();
-  auto* cmd = app.add_subcommand("prepare", "Random gas -> jammed packing at a target pressure (SPEC §4)");
+  auto* cmd = app.add_subcommand("prepare", "Random gas -> jammed packing at a target pressure (docs/preparation.md)");
   cmd->add_option("--out", o->out, "output directory (packing.h5, summary.json, trajectory.csv, log.jsonl)");
   cmd->add_option("--N", o->n, "number of grains");
   cmd->add_option("--dim", o->dim, "2 or 3")->check(CLI::IsMember({2, 3}));
@@ -280,13 +299,24 @@ void add_prepare_command(CLI::App& app) {
       ->check(CLI::IsMember({"servo", "relax", "uniaxial"}));
   cmd->add_option("--friction", o->friction, "tangential forces and friction during preparation: off or on")
       ->check(CLI::IsMember({"off", "on"}));
-  cmd->add_option("--relaxer", o->relaxer, "damped (the paper's dynamics) or fire (accelerated, frictionless only)")
+  cmd->add_option("--relaxer", o->relaxer,
+                  "fire (enthalpy minimisation by FIRE 2.0 from the gas, then a Newton polish where frictionless) or "
+                  "damped (the paper's damped dynamics and servo); default fire (uniaxial: damped)")
       ->check(CLI::IsMember({"damped", "fire"}));
   cmd->add_option("--seed", o->seed, "seed of the random gas");
   cmd->add_option("--initial-phi", o->initial_phi, "packing fraction of the gas (default 0.3 in 3D, 0.5 in 2D)");
   cmd->add_option("--compression-rate", o->compression_rate, "strain rate of the compression [1/s] (default 1e-5 per step)");
-  cmd->add_option("--pressure-tolerance", o->pressure_tolerance, "equilibrium: |p - p_t| / p_t below this");
-  cmd->add_option("--force-tolerance", o->force_tolerance, "equilibrium: unbalanced-force ratio below this");
+  cmd->add_option("--pressure-tolerance", o->pressure_tolerance,
+                  "equilibrium: |p - p_t| / p_t below this (default 1e-8 with --relaxer fire and no friction, else 1e-3)");
+  cmd->add_option("--force-tolerance", o->force_tolerance,
+                  "equilibrium: force ratio (mean |F_i| over all grains / mean contact force; also the torque ratio) "
+                  "below this (default 1e-10 with --relaxer fire and no friction, else 1e-5)");
+  cmd->add_option("--fire-tolerance", o->fire_tolerance,
+                  "expert: the force ratio at which FIRE hands over to the Newton polish (fire, frictionless)");
+  cmd->add_option("--cell", o->cell,
+                  "fire: isotropic (the cell keeps its shape, p -> p_t) or relaxed (every strain component free: "
+                  "sigma -> p_t I, no shear stress)")
+      ->check(CLI::IsMember({"isotropic", "relaxed"}));
   cmd->add_option("--max-steps", o->max_steps, "step budget over all stages");
   cmd->add_option("--time-step", o->time_step,
                   "expert: the time step [s] instead of the model's a R_min (rho/mu)^(1/2); too large a step "

@@ -17,7 +17,8 @@ void half_kick(Particles& p, double dt, const GlobalDamping& damping) {
   }
 }
 
-// 2D mode: grains move in the plane and spin about its normal only.
+}  // namespace
+
 void enforce_plane(Particles& p) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.velocity[i].z() = 0.0;
@@ -26,15 +27,11 @@ void enforce_plane(Particles& p) {
   }
 }
 
-}  // namespace
-
 ForceSummary prime_forces(System& system) { return system.compute_forces(StepIncrement{}); }
 
-ForceSummary velocity_verlet_step(System& system, double dt, const Mat3& strain_increment, const GlobalDamping& damping) {
+ForceSummary drift(System& system, double dt, const Mat3& strain_increment) {
   Particles& p = system.particles();
   const std::size_t n = p.size();
-  half_kick(p, dt, damping);
-  if (system.dim() == 2) enforce_plane(p);
   const bool strained = !strain_increment.isZero(0.0);
   const Mat3 map = Mat3::Identity() + strain_increment;
 #pragma omp parallel for schedule(static) if (n >= parallel_min_grains())
@@ -48,12 +45,23 @@ ForceSummary velocity_verlet_step(System& system, double dt, const Mat3& strain_
   increment.dt = dt;
   increment.strain = strain_increment;
   increment.has_strain = strained;
-  const ForceSummary summary = system.compute_forces(increment);
-  half_kick(p, dt, damping);
-  if (system.dim() == 2) enforce_plane(p);
+  return system.compute_forces(increment);
+}
+
+void end_step(System& system, const ForceSummary& summary, double dt) {
   ++system.step;
   system.time += dt;
   if (StepMonitor* monitor = active_step_monitor()) monitor->after_step(system, summary, dt);
+}
+
+ForceSummary velocity_verlet_step(System& system, double dt, const Mat3& strain_increment, const GlobalDamping& damping) {
+  Particles& p = system.particles();
+  half_kick(p, dt, damping);
+  if (system.dim() == 2) enforce_plane(p);
+  const ForceSummary summary = drift(system, dt, strain_increment);
+  half_kick(p, dt, damping);
+  if (system.dim() == 2) enforce_plane(p);
+  end_step(system, summary, dt);
   return summary;
 }
 

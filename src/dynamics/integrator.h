@@ -24,6 +24,16 @@ struct GlobalDamping {
 // before the first step of a fresh system.
 ForceSummary prime_forces(System& system);
 
+// 2D mode: grains move in the plane and spin about its normal only.
+void enforce_plane(Particles& particles);
+
+// The drift of a step: x += u dt, then the affine map x -> (I + de) x and
+// H -> (I + de) H, then the forces at the new positions (the springs
+// integrate u dt + de d). Integrators build their steps from it.
+ForceSummary drift(System& system, double dt, const Mat3& strain_increment);
+// Advances the clock and reports the step to the blow-up monitor.
+void end_step(System& system, const ForceSummary& summary, double dt);
+
 ForceSummary velocity_verlet_step(System& system, double dt, const Mat3& strain_increment, const GlobalDamping& damping);
 
 }  // namespace granpack

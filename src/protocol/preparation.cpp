@@ -7,7 +7,10 @@
 #include <limits>
 
 #include "core/error.h"
+#include "contact/pair_kernel.h"
 #include "measure/packing_measures.h"
+#include "protocol/enthalpy_minimization.h"
+#include "protocol/newton_polish.h"
 #include "protocol/preparation_progress.h"
 
 namespace granpack {
@@ -19,8 +22,17 @@ constexpr double kMinIncrement = 1e-8;        // smallest compression increment 
 // compression simply goes on, so the relaxation need not wait for p -> 0.
 constexpr double kUnjammedPressure = 0.1;
 constexpr std::uint64_t kServoCheck = 100;    // steps between servo convergence checks
-constexpr double kServoUnjammed = 1e-3;       // FIRE servo: relaxed p below this fraction of p_t has unjammed
-constexpr int kMaxCellCorrections = 200;      // FIRE servo
+constexpr std::uint64_t kFireRecordEvery = 10;  // FIRE checks between trajectory points
+constexpr int kPolishAttempts = 4;             // FIRE + Newton rounds before giving up
+// The quench (docs/preparation.md "Why a quench"): near jamming, FIRE at
+// fixed pressure creeps for 10^5 steps as the packing compacts; a packing
+// jammed deep (mean xi / R = kQuenchOverlap) and then decompressed by
+// kDecompression per stage, each relaxed to kDecompressionTolerance, is
+// near its minimum when p reaches p_t.
+constexpr double kQuenchOverlap = 5e-3;
+constexpr double kDecompression = 10.0;
+constexpr double kDecompressionTolerance = 1e-3, kDecompressionStressTolerance = 1e-2;
+constexpr double kTighterFire = 100.0;         // FIRE tolerance divisor after an indefinite matrix
 
 Mat3 isotropic(int dim) {
   Mat3 unit = Mat3::Identity();
@@ -42,18 +54,15 @@ class Preparation {
         for (const TrajectoryPoint& p : r_.trajectory) observer_(p);
     } else {
       st_.increment = s_.initial_increment;
+      if (enthalpy_path()) st_.stage = "enthalpy_fire";
     }
     const bool compressing = st_.stage == "compress" || st_.stage == "trial";
     if (compressing && !compress()) return r_;
-    const bool done = s_.protocol == PrepProtocol::Relax ? relax_at_fixed_cell()
-                      : s_.relaxer == Relaxer::Fire      ? fire_servo()
-                                                         : damped_servo();
-    if (!done) return r_;
-    record(system_, "final");
-    r_.converged = true;
-    const TrajectoryPoint& last = r_.trajectory.back();
-    r_.pressure = last.pressure;
-    r_.unbalanced_force_ratio = last.unbalanced_force_ratio;
+    const bool done = enthalpy_path()                    ? minimise_enthalpy()
+                      : s_.protocol == PrepProtocol::Relax ? relax_at_fixed_cell()
+                                                           : damped_servo();
+    if (done) record(system_, "final");
+    judge();
     return r_;
   }
 
@@ -66,8 +75,8 @@ class Preparation {
       throw InputError(fmt::format("compression rate = {} /s: more than 1e-3 strain per step at dt = {} s", s_.compression_rate, s_.time_step));
     if (!(s_.pressure_tolerance > 0.0) || !(s_.force_tolerance > 0.0) || !(s_.stage_force_tolerance > 0.0))
       throw InputError("tolerances must be > 0");
-    if (s_.relaxer == Relaxer::Fire && system_.law().has_tangential())
-      throw InputError("--relaxer fire is for frictionless preparation; use the damped dynamics with --friction on");
+    if (!(s_.fire_force_tolerance > 0.0) || !(s_.fire_stress_tolerance > 0.0)) throw InputError("FIRE tolerances must be > 0");
+    tolerances().validate();
   }
 
   // The progress as a checkpoint stores it, entering at `stage` (inside a
@@ -92,13 +101,31 @@ class Preparation {
   bool fail(const std::string& why) {
     r_.diagnosis = why;
     record(system_, "final");
-    r_.pressure = r_.trajectory.back().pressure;
-    r_.unbalanced_force_ratio = r_.trajectory.back().unbalanced_force_ratio;
     return false;
   }
 
-  void record(const System& sys, const char* stage) {
-    const PackingMeasures m = measure_packing(sys);
+  bool enthalpy_path() const { return s_.relaxer == Relaxer::Fire && s_.protocol == PrepProtocol::Servo; }
+  bool polishes() const { return s_.relaxer == Relaxer::Fire && s_.newton_polish && !system_.law().has_tangential(); }
+
+  // The verdict's tolerances: a Newton polish stopped by round-off is judged at its floor (and says so).
+  EquilibriumTolerances tolerances() const {
+    return {s_.pressure_tolerance, std::max(s_.force_tolerance, r_.round_off_floor), s_.force_tolerance, s_.backbone_floor};
+  }
+
+  // The one verdict (measure/equilibrium.h) on the final state.
+  void judge() {
+    const PackingMeasures m = measure_packing(system_);
+    const std::optional<double> target =
+        s_.protocol == PrepProtocol::Servo ? std::optional<double>(s_.target_pressure) : std::nullopt;
+    r_.verdict = equilibrium_verdict(system_, m, target, tolerances());
+    r_.pressure = m.pressure;
+    r_.unbalanced_force_ratio = m.unbalanced_force_ratio;
+    r_.converged = r_.diagnosis.empty() && r_.verdict.at_equilibrium;
+    if (r_.diagnosis.empty() && !r_.converged) r_.diagnosis = "not at equilibrium: " + r_.verdict.summary();
+  }
+
+  void record(const System& sys, const char* stage) { record(measure_packing(sys), stage); }
+  void record(const PackingMeasures& m, const char* stage) {
     const TrajectoryPoint p{r_.steps, stage, m.pressure, m.packing_fraction, m.coordination.Z,
                             m.coordination.Z_nonrattler, m.unbalanced_force_ratio};
     r_.trajectory.push_back(p);
@@ -208,10 +235,6 @@ class Preparation {
     return true;
   }
 
-  bool within_tolerance(double p, double unbalanced) const {
-    return std::abs(p - s_.target_pressure) / s_.target_pressure < s_.pressure_tolerance && unbalanced < s_.force_tolerance;
-  }
-
   // Servo with the damped dynamics: de per step = c (p - p_t) / (D K), i.e.
   // g = c / (D K dt) in d(eps)/dt = g (p - p_t); c sets how much of the gap
   // one step closes, K is the measured bulk stiffness.
@@ -233,14 +256,11 @@ class Preparation {
           st_.servo_forces = f;
           return progress("damped_servo");
         });
-        const double unbalanced = current_unbalanced_force_ratio(system_);
-        if (k % (10 * kServoCheck) == 0) record(system_, "servo");
-        if (within_tolerance(f.pressure(dim_), unbalanced)) return true;
-        if (budget_left() == 0)
-          return fail(fmt::format("step budget {} spent in the servo: |p - p_t|/p_t = {:.3g} (tolerance {:.3g}), "
-                                  "unbalanced force ratio {:.3g} (tolerance {:.3g})",
-                                  s_.max_steps, std::abs(f.pressure(dim_) - s_.target_pressure) / s_.target_pressure,
-                                  s_.pressure_tolerance, unbalanced, s_.force_tolerance));
+        const PackingMeasures m = measure_packing(system_);
+        if (k % (10 * kServoCheck) == 0) record(m, "servo");
+        const EquilibriumVerdict v = equilibrium_verdict(system_, m, s_.target_pressure, tolerances());
+        if (v.at_equilibrium) return true;
+        if (budget_left() == 0) return fail(fmt::format("step budget {} spent in the servo: {}", s_.max_steps, v.summary()));
       }
       const double gap = f.pressure(dim_) - s_.target_pressure;
       const double de = std::clamp(s_.servo_closure_per_step * gap / (dim_ * st_.bulk_stiffness), -max_step, max_step);
@@ -249,41 +269,106 @@ class Preparation {
     }
   }
 
-  // FIRE has no physical time: relax at fixed cell, then correct the cell.
-  // The correction is Hertz-consistent: with K = dp/d(eps_vol) the packing
-  // is eps_x = (3/2) p / K (volumetric) past jamming, and p_t needs
-  // eps_x (p_t / p)^(2/3), so the step can never expand the packing past
-  // jamming. Should the packing still unjam (p below kServoUnjammed p_t;
-  // stage 1 may end on a state that was still relaxing), half of the last
-  // expansion is undone, or, without one, it is compressed by the Hertz
-  // excess that p_t needs.
-  bool fire_servo() {
-    const Mat3 unit = isotropic(dim_);
-    if (st_.stage != "fire_servo" || resume_ == nullptr) st_.iteration = 0;
-    for (; st_.iteration < kMaxCellCorrections; ++st_.iteration) {
-      const RelaxResult rr = relax_here(system_, s_.force_tolerance, kServoUnjammed, "fire_servo");
-      record(system_, "servo");
-      if (!rr.converged) return fail(fmt::format("FIRE did not reach the force tolerance {:.3g} within the budget", s_.force_tolerance));
-      double de;
-      if (rr.unjammed) {  // recompress: undo half the last expansion, or go the Hertz excess for p_t
-        de = -(st_.last_de > 0.0 ? 0.5 * st_.last_de : 1.5 * s_.target_pressure / st_.bulk_stiffness / dim_);
-      } else {
-        const double p = rr.pressure;
-        if (within_tolerance(p, rr.unbalanced_force_ratio)) return true;
-        if (st_.iteration > 0 && st_.last_p > 0.0 && st_.servo_strain != st_.last_strain &&
-            (p - st_.last_p) / (st_.last_strain - st_.servo_strain) > 0.0)
-          st_.bulk_stiffness = (p - st_.last_p) / (dim_ * (st_.last_strain - st_.servo_strain));
-        st_.last_p = p;
-        st_.last_strain = st_.servo_strain;
-        const double excess = 1.5 * p / st_.bulk_stiffness;  // volumetric strain past jamming
-        de = excess * (1.0 - std::cbrt(s_.target_pressure * s_.target_pressure / (p * p))) / dim_;
-      }
-      st_.servo_strain += de;
-      st_.last_de = de;
-      velocity_verlet_step(system_, s_.time_step, de * unit, GlobalDamping{});
-      ++r_.steps;
+  // FIRE at pressure p to the force ratio `tolerance` (with checkpoints,
+  // or, for the short fallbacks of the Newton polish, without: a run
+  // stopped there resumes from the last checkpoint and repeats the rest bit
+  // for bit).
+  bool fire_to(double p, double force_tolerance, double stress_tolerance, bool checkpointed) {
+    EnthalpyMinimizationSettings ms;
+    ms.fire.target_pressure = p;
+    ms.fire.cell = s_.cell;
+    ms.fire.time_step = s_.time_step;
+    ms.fire.max_strain_rate = s_.compression_rate;
+    ms.force_tolerance = force_tolerance;
+    ms.stress_tolerance = stress_tolerance;
+    const bool resumed = checkpointed && resume_ != nullptr && st_.fire_started;
+    const std::uint64_t start = resumed ? st_.fire.iteration : 0;
+    const std::uint64_t spent_before = r_.steps - start;
+    ms.max_iterations = start + budget_left();
+    if (resumed) {
+      ms.resume = &st_.fire;
+      ms.resume_forces = &st_.fire_forces;
     }
-    return fail(fmt::format("FIRE servo: the pressure did not settle within {} cell corrections", kMaxCellCorrections));
+    ms.at_check = [&](const EnthalpyFireState& fire, const ForceSummary& f) {
+      r_.steps = spent_before + fire.iteration;
+      if (checkpointed)
+        checkpoint_if_due(sink_, system_, [&] {
+        st_.fire = fire;
+        st_.fire_forces = f;
+        st_.fire_started = true;
+        return progress("enthalpy_fire");
+      });
+    };
+    std::uint64_t checks = 0;
+    const EnthalpyMinimizationResult mr = minimize_enthalpy(system_, ms, [&](std::uint64_t, const PackingMeasures& m) {
+      if (checks++ % kFireRecordEvery == 0) record(m, "fire");
+    });
+    r_.steps = spent_before + mr.iterations;
+    st_.fire_started = false;
+    record(system_, "fire");
+    return mr.converged || fail(mr.diagnosis);
+  }
+
+  // Newton polish at pressure p; FIRE (to a tolerance kTighterFire times
+  // smaller each time) wherever the matrix is indefinite or Newton stalls.
+  bool polish_at(double p) {
+    double fire_tolerance = s_.fire_force_tolerance;
+    for (int attempt = 0;; ++attempt) {
+      NewtonSettings ns;
+      ns.target_pressure = p;
+      ns.cell = s_.cell;
+      ns.force_tolerance = s_.force_tolerance;
+      ns.pressure_tolerance = s_.pressure_tolerance;
+      const NewtonResult nr = newton_polish(system_, ns, [&](const NewtonIteration&) {
+        ++r_.newton_iterations;
+        record(system_, "newton");
+      });
+      r_.round_off_floor = nr.at_floor ? nr.floor : 0.0;
+      if (nr.converged) return true;
+      if (attempt + 1 >= kPolishAttempts) return fail(nr.diagnosis);
+      fire_tolerance /= kTighterFire;
+      if (!fire_to(p, fire_tolerance, std::max(s_.fire_stress_tolerance, s_.pressure_tolerance), false)) return false;
+    }
+  }
+
+  // The enthalpy path (see the header). Frictionless: FIRE at the quench
+  // pressure p_q (from the gas), then at p_q / 10, p_q / 100, ... to a
+  // coarse tolerance, then at p_t, then the Newton polish. Frictional: FIRE
+  // at p_t. Each FIRE stage takes checkpoints (`fire_stage`).
+  bool minimise_enthalpy() {
+    const std::vector<double> pressures = fire_stage_pressures();
+    const bool resumed = st_.stage == "enthalpy_fire" && resume_ != nullptr;
+    for (std::size_t k = resumed ? st_.fire_stage : 0; k < pressures.size(); ++k) {
+      st_.fire_stage = k;
+      const bool last = k + 1 == pressures.size();
+      const double force = !last ? kDecompressionTolerance : polishes() ? s_.fire_force_tolerance : s_.force_tolerance;
+      const double stress = !last ? kDecompressionStressTolerance
+                            : polishes() ? std::max(s_.fire_stress_tolerance, s_.pressure_tolerance)
+                                         : s_.pressure_tolerance;
+      if (!fire_to(pressures[k], force, stress, true)) return false;
+    }
+    return !polishes() || polish_at(s_.target_pressure);
+  }
+
+  // p_q, p_q / kDecompression, ... while above kDecompression^(1/2) p_t,
+  // then p_t (frictional: p_t only).
+  std::vector<double> fire_stage_pressures() const {
+    std::vector<double> p;
+    if (polishes())
+      for (double q = quench_pressure(); q > std::sqrt(kDecompression) * s_.target_pressure; q /= kDecompression)
+        p.push_back(q);
+    p.push_back(s_.target_pressure);
+    return p;
+  }
+
+  // The pressure at which the Hertz estimate puts the mean half overlap at
+  // kQuenchOverlap R: p = Z phi F(xi) / (4 pi R^2) in 3D (Z phi F / (2 pi R)
+  // in 2D), with Z = 2D and phi at random close packing.
+  double quench_pressure() const {
+    const double R = 0.5 * (system_.particles().min_radius() + system_.particles().max_radius());
+    const double xi = kQuenchOverlap * R;
+    const double F = normal_elastic(system_.law(), xi, std::sqrt(R * xi)).force;
+    return dim_ == 3 ? 6.0 * 0.64 * F / (4.0 * M_PI * R * R) : 4.0 * 0.84 * F / (2.0 * M_PI * R);
   }
 
   System& system_;

@@ -42,11 +42,12 @@ json progress_json(const PreparationProgress& p) {
          {"bulk_stiffness", number_json(p.bulk_stiffness)},
          {"servo_step", p.servo_step},
          {"servo_forces", forces_json(p.servo_forces)},
-         {"iteration", p.iteration},
-         {"last_p", number_json(p.last_p)},
-         {"servo_strain", p.servo_strain},
-         {"last_strain", p.last_strain},
-         {"last_de", p.last_de},
+         {"fire", fire_json(p.fire)},
+         {"fire_forces", forces_json(p.fire_forces)},
+         {"fire_started", p.fire_started},
+         {"fire_stage", p.fire_stage},
+         {"newton_iterations", r.newton_iterations},
+         {"round_off_floor", r.round_off_floor},
          {"in_relaxation", p.in_relaxation}};
   if (p.in_relaxation)
     j["relaxation"] = {{"steps", p.relaxation.steps}, {"fire", fire_json(p.relaxation.fire)},
@@ -68,11 +69,12 @@ PreparationProgress preparation_progress_from(const json& j) {
   p.bulk_stiffness = number_from(j.at("bulk_stiffness"));
   p.servo_step = j.at("servo_step");
   p.servo_forces = forces_from(j.at("servo_forces"));
-  p.iteration = j.at("iteration");
-  p.last_p = number_from(j.at("last_p"));
-  p.servo_strain = j.at("servo_strain");
-  p.last_strain = j.at("last_strain");
-  p.last_de = j.at("last_de");
+  p.fire = fire_from(j.at("fire"));
+  p.fire_forces = forces_from(j.at("fire_forces"));
+  p.fire_started = j.at("fire_started");
+  p.fire_stage = j.at("fire_stage");
+  p.result.newton_iterations = j.at("newton_iterations");
+  p.result.round_off_floor = j.at("round_off_floor");
   p.in_relaxation = j.at("in_relaxation");
   if (p.in_relaxation) {
     const json& r = j.at("relaxation");
@@ -87,6 +89,11 @@ json settings_json(const PreparationSettings& s) {
   return {{"target_pressure", s.target_pressure},
           {"protocol", s.protocol == PrepProtocol::Servo ? "servo" : "relax"},
           {"relaxer", s.relaxer == Relaxer::Fire ? "fire" : "damped"},
+          {"cell", to_string(s.cell)},
+          {"backbone_floor", s.backbone_floor},
+          {"fire_force_tolerance", s.fire_force_tolerance},
+          {"fire_stress_tolerance", s.fire_stress_tolerance},
+          {"newton_polish", s.newton_polish},
           {"time_step", s.time_step},
           {"damping", {s.damping.translational, s.damping.rotational}},
           {"compression_rate", s.compression_rate},
@@ -105,6 +112,11 @@ PreparationSettings preparation_settings_from(const json& j) {
   s.target_pressure = j.at("target_pressure");
   s.protocol = j.at("protocol") == "relax" ? PrepProtocol::Relax : PrepProtocol::Servo;
   s.relaxer = j.at("relaxer") == "fire" ? Relaxer::Fire : Relaxer::Damped;
+  s.cell = j.at("cell") == "relaxed" ? CellFreedom::Relaxed : CellFreedom::Isotropic;
+  s.backbone_floor = j.at("backbone_floor");
+  s.fire_force_tolerance = j.at("fire_force_tolerance");
+  s.fire_stress_tolerance = j.at("fire_stress_tolerance");
+  s.newton_polish = j.at("newton_polish");
   s.time_step = j.at("time_step");
   s.damping = {j.at("damping").at(0).get<double>(), j.at("damping").at(1).get<double>()};
   s.compression_rate = j.at("compression_rate");

@@ -20,7 +20,8 @@ struct PreparationProgress {
   //   compress      the top of a compression increment (the live state is the accepted one)
   //   trial         the relaxation of a trial increment (extra state "accepted")
   //   damped_servo  the top of a servo step with step % check == 0
-  //   fire_servo    the relaxation of FIRE servo iteration `iteration`
+  //   enthalpy_fire a check of FIRE stage `fire_stage` of the enthalpy
+//                 minimisation (`fire`, once `fire_started`; else its start)
   //   relax         the final relaxation at fixed cell (protocol relax)
   std::string stage = "compress";
   PreparationResult result;
@@ -29,8 +30,10 @@ struct PreparationProgress {
   double bulk_stiffness = 0.0;                                   // dp/d(eps_vol) [Pa]
   std::uint64_t servo_step = 0;                                  // damped servo
   ForceSummary servo_forces;
-  int iteration = 0;                                             // FIRE servo
-  double last_p = 0.0, servo_strain = 0.0, last_strain = 0.0, last_de = 0.0;
+  EnthalpyFireState fire;                                        // enthalpy minimisation
+  ForceSummary fire_forces;
+  bool fire_started = false;
+  std::size_t fire_stage = 0;                                    // index into the FIRE stage pressures
   bool in_relaxation = false;
   RelaxProgress relaxation;
 };

@@ -51,25 +51,25 @@ ForceSummary forces_from(const json& j) {
   return f;
 }
 
-json fire_json(const FireState& s) {
-  const FireParameters& p = s.parameters;
-  return {{"dt", s.dt}, {"dt_max", s.dt_max}, {"alpha", s.alpha}, {"positive_steps", s.positive_steps},
-          {"n_min", p.n_min}, {"f_inc", p.f_inc}, {"f_dec", p.f_dec}, {"alpha_start", p.alpha_start},
-          {"f_alpha", p.f_alpha}, {"dt_max_factor", p.dt_max_factor}};
+json fire_json(const EnthalpyFireState& s) {
+  return {{"dt", s.dt},
+          {"last_dt", s.last_dt},
+          {"alpha", s.alpha},
+          {"iteration", s.iteration},
+          {"last_negative", s.last_negative},
+          {"negatives_in_row", s.negatives_in_row},
+          {"cell_velocity", mat3_json(s.cell_velocity)}};
 }
 
-FireState fire_from(const json& j) {
-  FireParameters p;
-  p.n_min = j.at("n_min");
-  p.f_inc = j.at("f_inc");
-  p.f_dec = j.at("f_dec");
-  p.alpha_start = j.at("alpha_start");
-  p.f_alpha = j.at("f_alpha");
-  p.dt_max_factor = j.at("dt_max_factor");
-  FireState s(j.at("dt").get<double>(), p);
-  s.dt_max = j.at("dt_max");
+EnthalpyFireState fire_from(const json& j) {
+  EnthalpyFireState s;
+  s.dt = j.at("dt");
+  s.last_dt = j.at("last_dt");
   s.alpha = j.at("alpha");
-  s.positive_steps = j.at("positive_steps");
+  s.iteration = j.at("iteration");
+  s.last_negative = j.at("last_negative");
+  s.negatives_in_row = j.at("negatives_in_row");
+  s.cell_velocity = mat3_from(j.at("cell_velocity"));
   return s;
 }
 

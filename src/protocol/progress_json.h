@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "dynamics/fire.h"
+#include "dynamics/enthalpy_fire.h"
 #include "dynamics/system.h"
 
 namespace granpack {
@@ -19,7 +19,7 @@ Mat3 mat3_from(const nlohmann::json& j);
 nlohmann::json forces_json(const ForceSummary& f);
 ForceSummary forces_from(const nlohmann::json& j);
 
-nlohmann::json fire_json(const FireState& s);
-FireState fire_from(const nlohmann::json& j);
+nlohmann::json fire_json(const EnthalpyFireState& s);
+EnthalpyFireState fire_from(const nlohmann::json& j);
 
 }  // namespace granpack

@@ -3,8 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "dynamics/fire.h"
-#include "measure/packing_measures.h"
+#include "measure/equilibrium.h"
 
 namespace granpack {
 
@@ -12,11 +11,12 @@ double current_unbalanced_force_ratio(const System& system) { return measure_pac
 
 RelaxResult relax(System& system, const RelaxSettings& s, const RelaxObserver& observer) {
   if (!(s.time_step > 0.0)) throw InputError("relaxation needs a time step > 0");
-  if (s.method == Relaxer::Fire && system.law().has_tangential())
-    throw InputError("FIRE relaxes frictionless stages only: use the damped dynamics with tangential forces");
   RelaxResult r;
   ForceSummary f;
-  FireState fire(s.time_step);
+  EnthalpyFireSettings fixed_cell;
+  fixed_cell.cell = CellFreedom::Fixed;
+  fixed_cell.time_step = s.time_step;
+  EnthalpyFireState fire = EnthalpyFireState::start(fixed_cell);
   if (s.resume != nullptr) {
     r.steps = s.resume->steps;
     fire = s.resume->fire;
@@ -31,21 +31,21 @@ RelaxResult relax(System& system, const RelaxSettings& s, const RelaxObserver& o
       r.pressure = f.pressure(system.dim());
       r.unbalanced_force_ratio = m.unbalanced_force_ratio;
       if (observer) observer(system, f, r.unbalanced_force_ratio);
-      // Unjammed: the load has relaxed away. Balanced: the grains that keep
-      // enough contacts after rattler removal (the rigid backbone, which must
-      // exist) carry no net force.
+      // Unjammed: the load has relaxed away. Balanced: a rigid backbone
+      // exists (measure/equilibrium.h) and no grain carries a net force or torque.
       if (r.pressure <= s.pressure_floor) {
         r.unjammed = r.converged = true;
         break;
       }
-      const bool has_backbone = m.coordination.rattlers < system.size();
-      if (has_backbone && r.unbalanced_force_ratio < s.force_tolerance) {
+      const bool has_backbone = equilibrium_verdict(system, m, std::nullopt, EquilibriumTolerances{}).has_backbone;
+      if (has_backbone && r.unbalanced_force_ratio < s.force_tolerance && m.torque_ratio < s.force_tolerance) {
         r.converged = true;
         break;
       }
       if (r.steps >= s.max_steps) break;
     }
-    f = s.method == Relaxer::Fire ? fire_step(system, fire) : velocity_verlet_step(system, s.time_step, Mat3::Zero(), s.damping);
+    f = s.method == Relaxer::Fire ? enthalpy_fire_step(system, fixed_cell, fire, f)
+                                  : velocity_verlet_step(system, s.time_step, Mat3::Zero(), s.damping);
   }
   return r;
 }

@@ -1,8 +1,9 @@
 // Relaxation at fixed cell (SPEC §4 protocol 3, and the relaxation between
-// compression steps): damped dynamics (the paper's) or FIRE (accelerated,
-// frictionless stages only) until mechanical equilibrium, i.e. the
-// unbalanced-force ratio (measure/packing_measures.h, rattlers excluded) is
-// below its tolerance. Below jamming a packing cannot carry load: the
+// compression steps): damped dynamics (the paper's) or FIRE 2.0 at fixed
+// cell (dynamics/enthalpy_fire.h with CellFreedom::Fixed; spins included
+// where tangential forces act) until mechanical equilibrium, i.e. the
+// force ratio (and the torque ratio where tangential forces act;
+// measure/packing_measures.h, all grains) is below its tolerance. Below jamming a packing cannot carry load: the
 // relaxation then ends "unjammed" once p falls below pressure_floor (point
 // A of Fig. coord a: p and Z relax to zero). Balance is only declared when
 // rattler removal leaves a rigid backbone.
@@ -11,7 +12,7 @@
 #include <cstdint>
 #include <functional>
 
-#include "dynamics/fire.h"
+#include "dynamics/enthalpy_fire.h"
 #include "dynamics/integrator.h"
 
 namespace granpack {
@@ -21,7 +22,7 @@ enum class Relaxer { Damped, Fire };
 // Where a relaxation stands at one of its checks: all it needs to go on.
 struct RelaxProgress {
   std::uint64_t steps = 0;
-  FireState fire{0.0};
+  EnthalpyFireState fire;
   ForceSummary forces;  // of the last step (the convergence test reads the pressure from it)
 };
 
@@ -29,7 +30,7 @@ struct RelaxSettings {
   Relaxer method = Relaxer::Damped;
   double time_step = 0.0;         // dt [s] (FIRE's starting step)
   GlobalDamping damping;          // damped dynamics only
-  double force_tolerance = 1e-5;  // on the unbalanced-force ratio
+  double force_tolerance = 1e-5;  // on the force ratio and the torque ratio
   double pressure_floor = 0.0;    // [Pa]: below it the packing counts as unjammed
   std::uint64_t check_interval = 100;
   std::uint64_t max_steps = 1000000;

@@ -12,7 +12,7 @@ namespace granpack {
 
 namespace {
 
-constexpr double kMinIncrement = 1e-8;  // smallest increment (linear strain)
+constexpr double kMinAxialIncrement = 1e-8;  // smallest increment (linear strain)
 
 }  // namespace
 
@@ -60,10 +60,10 @@ UniaxialResult compress_uniaxially(System& system, const UniaxialSettings& s, co
           trial.last_forces().stress(s.axis, s.axis) >= s.target_stress)
         relax_here(trial, s.stage_force_tolerance, budget());
       const double relaxed = trial.last_forces().stress(s.axis, s.axis);
-      const bool accept = !(relaxed > s.overshoot_factor * s.target_stress) || increment <= kMinIncrement;
+      const bool accept = !(relaxed > s.overshoot_factor * s.target_stress) || increment <= kMinAxialIncrement;
       if (observer) observer(r.steps, relaxed, accept);
       if (!accept) {
-        increment = std::max(kMinIncrement, increment / 4.0);
+        increment = std::max(kMinAxialIncrement, increment / 4.0);
         ++r.rejected_increments;
         continue;
       }

@@ -1,0 +1,155 @@
+#include "dynamics/enthalpy_fire.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "core/parallel.h"
+#include "dynamics/integrator.h"
+#include "dynamics/time_step.h"
+
+namespace granpack {
+
+namespace {
+
+struct CellScale {
+  double length;  // d: the mean grain diameter [m]
+  double mass;    // N <m> [kg]
+};
+
+CellScale cell_scale(const Particles& p) {
+  double r = 0.0, m = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    r += p.radius[i];
+    m += p.mass[i];
+  }
+  return {2.0 * r / static_cast<double>(p.size()), m};
+}
+
+double frobenius(const Mat3& a, const Mat3& b) { return (a.array() * b.array()).sum(); }
+
+// The half step back of FIRE 2.0: x -> x - dt/2 u, then the cell strain undone by dt/2 W.
+void half_step_back(System& system, double dt, const Mat3& W) {
+  Particles& p = system.particles();
+  const Mat3 map = Mat3::Identity() - 0.5 * dt * W;
+  for (std::size_t i = 0; i < p.size(); ++i) p.position[i] = map * (p.position[i] - 0.5 * dt * p.velocity[i]);
+  system.cell().deform(-0.5 * dt * W);
+}
+
+}  // namespace
+
+const char* to_string(CellFreedom c) {
+  switch (c) {
+    case CellFreedom::Fixed: return "fixed";
+    case CellFreedom::Isotropic: return "isotropic";
+    case CellFreedom::Relaxed: return "relaxed";
+  }
+  return "?";
+}
+
+void EnthalpyFireSettings::validate() const {
+  if (cell != CellFreedom::Fixed && (!(target_pressure > 0.0) || !std::isfinite(target_pressure)))
+    throw InputError(fmt::format("p_t = {}: the target pressure must be a finite number > 0", target_pressure));
+  if (!(time_step > 0.0) || !std::isfinite(time_step)) throw InputError("enthalpy minimisation needs a time step > 0");
+  if (!(max_strain_rate >= 0.0)) throw InputError(fmt::format("strain-rate cap {}: must be >= 0 [1/s]", max_strain_rate));
+  if (!(dt_min_factor > 0.0 && dt_min_factor <= 1.0 && dt_max_factor >= 1.0))
+    throw InputError("FIRE: dt_min must lie in (0, dt] and dt_max at or above dt");
+}
+
+EnthalpyFireState EnthalpyFireState::start(const EnthalpyFireSettings& s) {
+  EnthalpyFireState st;
+  st.dt = st.last_dt = s.time_step;
+  st.alpha = s.alpha_start;
+  return st;
+}
+
+Mat3 enthalpy_cell_force(const Mat3& stress, double volume, double target_pressure, CellFreedom cell, int dim) {
+  Mat3 unit = Mat3::Identity();
+  if (dim == 2) unit(2, 2) = 0.0;
+  Mat3 G = volume * (stress - target_pressure * unit);
+  if (dim == 2) {
+    G.row(2).setZero();
+    G.col(2).setZero();
+  }
+  switch (cell) {
+    case CellFreedom::Fixed: return Mat3::Zero();
+    case CellFreedom::Isotropic: return (G.trace() / dim) * unit;
+    case CellFreedom::Relaxed: return 0.5 * (G + G.transpose());
+  }
+  return Mat3::Zero();
+}
+
+ForceSummary enthalpy_fire_step(System& system, const EnthalpyFireSettings& s, EnthalpyFireState& st, const ForceSummary& f) {
+  Particles& p = system.particles();
+  const std::size_t n = p.size();
+  const int dim = system.dim();
+  const bool spins = system.law().has_tangential();
+  const CellScale scale = cell_scale(p);
+  const double L2 = scale.length * scale.length;
+  const Mat3 G = enthalpy_cell_force(f.stress, system.cell().volume(), s.target_pressure, s.cell, dim);
+  Mat3& W = st.cell_velocity;
+
+  // Power and norms over all degrees of freedom (grains in m/s and N,
+  // spins as R w and T / R, the cell as d W and G / d).
+  double power = frobenius(G, W), v2 = L2 * frobenius(W, W), f2 = frobenius(G, G) / L2;
+  for (std::size_t i = 0; i < n; ++i) {
+    power += p.force[i].dot(p.velocity[i]);
+    v2 += p.velocity[i].squaredNorm();
+    f2 += p.force[i].squaredNorm();
+    if (spins) {
+      power += p.torque[i].dot(p.omega[i]);
+      v2 += (p.radius[i] * p.omega[i]).squaredNorm();
+      f2 += (p.torque[i] / p.radius[i]).squaredNorm();
+    }
+  }
+  const double dt_max = s.dt_max_factor * s.time_step, dt_min = s.dt_min_factor * s.time_step;
+  double mix_keep = 1.0, mix_force = 0.0;
+  if (power > 0.0) {
+    st.negatives_in_row = 0;
+    mix_keep = 1.0 - st.alpha;
+    mix_force = f2 > 0.0 ? st.alpha * std::sqrt(v2 / f2) : 0.0;
+    if (st.iteration - st.last_negative > static_cast<std::uint64_t>(s.delay)) {
+      st.dt = std::min(st.dt * s.f_inc, dt_max);
+      st.alpha *= s.f_alpha;
+    }
+  } else {
+    st.last_negative = st.iteration;
+    ++st.negatives_in_row;
+    if (st.iteration >= static_cast<std::uint64_t>(s.delay)) {  // FIRE 2.0's initial delay
+      st.alpha = s.alpha_start;
+      if (st.dt * s.f_dec >= dt_min) st.dt *= s.f_dec;
+    }
+    if (!spins) half_step_back(system, st.last_dt, W);
+    for (auto& v : p.velocity) v.setZero();
+    for (auto& w : p.omega) w.setZero();
+    W.setZero();
+  }
+
+  // Semi-implicit Euler: u += dt F/m, then the mixing, then the drift.
+  const double dt = st.dt;
+#pragma omp parallel for schedule(static) if (n >= parallel_min_grains())
+  for (std::size_t i = 0; i < n; ++i) {
+    p.velocity[i] = mix_keep * (p.velocity[i] + dt * p.force[i] / p.mass[i]) + mix_force * p.force[i];
+    if (spins) {
+      const double R2 = p.radius[i] * p.radius[i];
+      p.omega[i] = mix_keep * (p.omega[i] + dt * p.torque[i] / p.inertia[i]) + mix_force * p.torque[i] / R2;
+    }
+  }
+  if (dim == 2) enforce_plane(p);
+  W = mix_keep * (W + dt * G / (scale.mass * L2)) + mix_force * G / L2;
+  const double fastest = W.cwiseAbs().maxCoeff();
+  if (s.max_strain_rate > 0.0 && fastest > s.max_strain_rate) W *= s.max_strain_rate / fastest;
+
+  const ForceSummary next = drift(system, dt, dt * W);
+  st.last_dt = dt;
+  ++st.iteration;
+  // Never let the growing step outrun the stiffest contact.
+  const TimeStepCheck check = check_time_step(st.dt, next);
+  if (!check.ok) st.dt = std::max(check.safe_dt, dt_min);
+  end_step(system, next, dt);
+  return next;
+}
+
+}  // namespace granpack

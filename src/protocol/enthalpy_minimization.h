@@ -1,0 +1,46 @@
+// FIRE 2.0 on the enthalpy (dynamics/enthalpy_fire.h) until the grains are
+// balanced and the stress has reached p_t: the loop, its stop criteria,
+// its checks (every check_interval iterations: the full measurement of
+// measure/packing_measures.h) and its checkpoint hook. It ends
+//   converged  force ratio, torque ratio (where tangential forces act) and
+//              stress deviation (protocol/newton_polish.h) within tolerance;
+//   stuck      FIRE 2.0's stop: the power stayed negative for
+//              max_negative_steps iterations in a row;
+//   budget     max_iterations spent.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "dynamics/enthalpy_fire.h"
+#include "measure/packing_measures.h"
+
+namespace granpack {
+
+struct EnthalpyMinimizationSettings {
+  EnthalpyFireSettings fire;
+  double force_tolerance = 1e-6;   // on the force ratio and the torque ratio
+  double stress_tolerance = 1e-4;  // on the stress deviation
+  std::uint64_t check_interval = 100;
+  std::uint64_t max_iterations = 0;
+  std::uint64_t max_negative_steps = 2000;
+  // Called at the top of every check with the state a resumed run needs.
+  std::function<void(const EnthalpyFireState&, const ForceSummary&)> at_check;
+  const EnthalpyFireState* resume = nullptr;  // with resume_forces: continue from a check
+  const ForceSummary* resume_forces = nullptr;
+};
+
+struct EnthalpyMinimizationResult {
+  bool converged = false;
+  std::string diagnosis;  // why not
+  std::uint64_t iterations = 0;
+  double force_ratio = 0.0, torque_ratio = 0.0, stress_deviation = 0.0, pressure = 0.0;
+};
+
+using MinimizationObserver = std::function<void(std::uint64_t iteration, const PackingMeasures& m)>;
+
+EnthalpyMinimizationResult minimize_enthalpy(System& system, const EnthalpyMinimizationSettings& settings,
+                                             const MinimizationObserver& observer = {});
+
+}  // namespace granpack

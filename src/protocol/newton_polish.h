@@ -1,0 +1,79 @@
+// Newton polish of a frictionless packing at fixed pressure
+// (docs/preparation.md "Newton polish"): Newton's method on the enthalpy
+// H = U + p_t V over the network grains' displacements u and the cell
+// strains e the cell may take, with the exact stiffness matrix of the
+// contact network (response/stiffness.h; rattlers removed, one grain's
+// translation pinned). One iteration solves
+//   [ K      -f_E ] [u]   [F]      F: the grain forces,
+//   [ -f_E^T  A   ] [e] = [g]      g = V (sigma - p_t I) : E_a, the cell force,
+// where f_E are the force fields of the unit strains E_a with the grains
+// held (-d2U/du de), and A_ab = d2U/de_a de_b + p_t d2V/de_a de_b with
+// d2V/de_a de_b = V (tr E_a tr E_b - tr(E_a E_b)). The Schur complement on
+// the cell, A - f_E^T K^-1 f_E, is the relaxed (Wallace) stiffness of the
+// cell: positive at a stable packing. K is factorised once per iteration
+// (CHOLMOD, Jacobi-scaled). Far from a minimum the matrix may be
+// indefinite: a Levenberg–Marquardt shift (K_s + lambda I, K_s with unit
+// diagonal) is then raised by decades until it factorises, and lowered
+// again after each full step. A backtracking line search halves the step
+// until the enthalpy falls (or, once round-off hides its change, the
+// residual |F|^2 + |g / d|^2 over the network). The rattlers
+// carry no load: each iteration moves them along their force by F_i / k_i
+// (k_i the sum of their normal contact stiffnesses) until their contacts open.
+// A matrix that is not positive definite (the state is not yet near a
+// stable minimum) ends the polish with `indefinite`; the caller relaxes
+// further with FIRE and tries again.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dynamics/enthalpy_fire.h"
+
+namespace granpack {
+
+struct NewtonSettings {
+  double target_pressure = 0.0;  // p_t [Pa] (2D: N/m)
+  CellFreedom cell = CellFreedom::Isotropic;
+  double force_tolerance = 1e-10;     // on the force ratio (all grains)
+  double pressure_tolerance = 1e-8;   // on |sigma - p_t I| / p_t (the components the cell may take)
+  // From a force ratio of 1e-6 a stable packing needs 1-4 iterations; far
+  // from the minimum LM steps crawl, and FIRE is the faster way back.
+  int max_iterations = 20;
+};
+
+struct NewtonIteration {
+  int iteration = 0;
+  double force_ratio = 0.0;       // before the step
+  double stress_deviation = 0.0;  // before the step
+  double step_fraction = 0.0;     // accepted line-search fraction (0: none)
+  double strain = 0.0;            // largest cell strain component applied
+  double shift = 0.0;             // Levenberg–Marquardt shift of the unit-diagonal matrix (0: pure Newton)
+  std::size_t dofs = 0, rattlers = 0;
+  double seconds = 0.0;
+};
+
+struct NewtonResult {
+  bool converged = false;
+  bool indefinite = false;    // the stiffness matrix could not be factorised
+  bool at_floor = false;      // stopped at the round-off floor above the tolerance
+  double floor = 0.0;         // estimated round-off floor of the force ratio
+  double force_ratio = 0.0, stress_deviation = 0.0;
+  std::string diagnosis;
+  std::vector<NewtonIteration> iterations;
+};
+
+// |sigma - p_t I| / p_t over the components the cell may take (isotropic: |p - p_t| / p_t; fixed: 0).
+double stress_deviation(const Mat3& stress, double target_pressure, CellFreedom cell, int dim);
+
+// The round-off floor of the force ratio: a position carries an absolute
+// error of about eps L (L the cell's longest side), the overlap xi a
+// relative one of eps L / xi, the Hertz force 3/2 of that; summed over a
+// grain's contacts this is ~10 eps L / <xi>.
+double force_ratio_floor(const System& system);
+
+using NewtonObserver = std::function<void(const NewtonIteration&)>;
+
+NewtonResult newton_polish(System& system, const NewtonSettings& settings, const NewtonObserver& observer = {});
+
+}  // namespace granpack

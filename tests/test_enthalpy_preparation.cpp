@@ -1,0 +1,133 @@
+// The default preparation (docs/preparation.md "Enthalpy minimisation"):
+// FIRE on H = U + p_t V from the gas, the Newton polish of frictionless
+// packings, frictional packings balanced in force and torque, and the
+// verdict that never calls a state without a backbone balanced. N <= 150
+// keeps it cheap.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "dynamics/time_step.h"
+#include "measure/equilibrium.h"
+#include "measure/packing_measures.h"
+#include "protocol/newton_polish.h"
+#include "protocol/preparation.h"
+#include "protocol/relaxation.h"
+#include "test_support.h"
+
+namespace granpack {
+namespace {
+
+constexpr double kPressure = 1e5;
+
+PreparationSettings fire_settings(const System& s, double p) {
+  PreparationSettings ps;
+  ps.target_pressure = p;
+  ps.relaxer = Relaxer::Fire;
+  ps.time_step = paper_time_step(0.1, s.particles().min_radius(), Material{});
+  ps.compression_rate = 1e-5 / ps.time_step;
+  ps.force_tolerance = 1e-10;  // the Newton polish's target
+  ps.pressure_tolerance = 1e-8;
+  return ps;
+}
+
+double shear_deviation(const Mat3& stress, double p, int dim) {
+  double worst = 0.0;
+  for (int a = 0; a < dim; ++a)
+    for (int b = 0; b < dim; ++b) worst = std::max(worst, std::abs(stress(a, b) - (a == b ? p : 0.0)));
+  return worst / p;
+}
+
+TEST(EnthalpyPreparation, NewtonPolishReachesTheStatedResidualInFewIterations) {
+  System s = testing::dilute_gas_system(150, 3, 4, ContactLaw::frictionless(Material{}));
+  PreparationSettings ps = fire_settings(s, kPressure);
+  ps.newton_polish = false;  // FIRE alone to 1e-6, then the polish by hand
+  ps.force_tolerance = 1e-6;
+  ps.pressure_tolerance = 1e-4;
+  ASSERT_TRUE(prepare_packing(s, ps).converged);
+  NewtonSettings ns;
+  ns.target_pressure = kPressure;
+  const NewtonResult nr = newton_polish(s, ns);
+  ASSERT_TRUE(nr.converged) << nr.diagnosis;
+  // Newton converges quadratically from 1e-6: 2-4 iterations are measured;
+  // 10 leaves room for a line-search halving or a contact that opens.
+  EXPECT_LE(nr.iterations.size(), 10u);
+  const PackingMeasures m = measure_packing(s);
+  EXPECT_LE(m.unbalanced_force_ratio, std::max(1e-10, nr.floor));
+  EXPECT_LE(std::abs(m.pressure - kPressure) / kPressure, 1e-8);
+}
+
+TEST(EnthalpyPreparation, DefaultPathEndsAtEquilibriumWithABackbone) {
+  for (int dim : {3, 2}) {
+    System s = testing::dilute_gas_system(150, dim, 5, ContactLaw::frictionless(Material{}));
+    const double p = dim == 3 ? kPressure : 10.0;  // 2D: N/m
+    const PreparationResult r = prepare_packing(s, fire_settings(s, p));
+    ASSERT_TRUE(r.converged) << dim << "D: " << r.diagnosis;
+    EXPECT_TRUE(r.verdict.at_equilibrium);
+    EXPECT_GT(r.newton_iterations, 0u);
+    const PackingMeasures m = measure_packing(s);
+    EXPECT_LE(m.unbalanced_force_ratio, std::max(1e-10, r.round_off_floor));
+    EXPECT_LE(std::abs(m.pressure - p) / p, 1e-8);
+    const double kept = 150.0 - static_cast<double>(m.coordination.rattlers);
+    EXPECT_GE(m.coordination.Z_nonrattler, 2.0 * dim - 2.0 * dim / kept) << dim << "D";
+  }
+}
+
+TEST(EnthalpyPreparation, RelaxedCellCarriesNoShearStress) {
+  System s = testing::dilute_gas_system(150, 3, 6, ContactLaw::frictionless(Material{}));
+  PreparationSettings ps = fire_settings(s, kPressure);
+  ps.cell = CellFreedom::Relaxed;
+  const PreparationResult r = prepare_packing(s, ps);
+  ASSERT_TRUE(r.converged) << r.diagnosis;
+  // Every stress component is at p_t I to the pressure tolerance.
+  EXPECT_LE(shear_deviation(measure_packing(s).stress, kPressure, 3), 1e-8);
+}
+
+TEST(EnthalpyPreparation, FrictionalPackingsBalanceForcesAndTorques) {
+  System frictionless = testing::dilute_gas_system(150, 3, 7, ContactLaw::frictionless(Material{}));
+  ASSERT_TRUE(prepare_packing(frictionless, fire_settings(frictionless, kPressure)).converged);
+  const double phi0 = measure_packing(frictionless).packing_fraction;
+  double previous_z = 6.5;
+  for (double mu : {0.1, 1.0}) {
+    ContactLaw law = ContactLaw::from_material(Material{});
+    law.friction = mu;
+    System s = testing::dilute_gas_system(150, 3, 7, law);
+    PreparationSettings ps = fire_settings(s, kPressure);
+    ps.force_tolerance = 1e-6;  // frictional: FIRE alone, forces and torques
+    ps.pressure_tolerance = 1e-4;
+    const PreparationResult r = prepare_packing(s, ps);
+    ASSERT_TRUE(r.converged) << "mu_f = " << mu << ": " << r.diagnosis;
+    const PackingMeasures m = measure_packing(s);
+    EXPECT_LE(m.torque_ratio, 1e-6) << "mu_f = " << mu;
+    EXPECT_LE(m.unbalanced_force_ratio, 1e-6) << "mu_f = " << mu;
+    EXPECT_GE(m.coordination.Z_nonrattler, 4.0 - 6.0 / 150.0) << "mu_f = " << mu;
+    EXPECT_LE(m.coordination.Z_nonrattler, 6.0) << "mu_f = " << mu;
+    EXPECT_LT(m.coordination.Z_nonrattler, previous_z) << "Z falls with mu_f";
+    EXPECT_LT(m.packing_fraction, phi0) << "mu_f = " << mu;
+    previous_z = m.coordination.Z_nonrattler;
+  }
+}
+
+TEST(EnthalpyPreparation, AStateOfRattlersIsNeverBalanced) {
+  // A dilute gas squeezed a little: pairs touch, but no grain keeps D + 1
+  // contacts. Relaxation at fixed cell must not call it balanced (its force
+  // sum over non-rattlers is empty), whatever the residual.
+  System s = testing::gas_system(150, 3, 0.35, 8, ContactLaw::frictionless(Material{}));
+  prime_forces(s);
+  const PackingMeasures before = measure_packing(s);
+  ASSERT_GT(before.coordination.contacts, 0u);
+  ASSERT_EQ(before.coordination.rattlers, s.size());
+  RelaxSettings rs;
+  rs.method = Relaxer::Fire;
+  rs.time_step = paper_time_step(0.1, s.particles().min_radius(), Material{});
+  rs.max_steps = 20000;
+  const RelaxResult r = relax(s, rs);
+  EXPECT_TRUE(!r.converged || r.unjammed) << "a state of rattlers was reported balanced";
+  const EquilibriumVerdict v = equilibrium_verdict(s, measure_packing(s), std::nullopt, EquilibriumTolerances{});
+  EXPECT_FALSE(v.at_equilibrium);
+  EXPECT_FALSE(v.has_backbone);
+}
+
+}  // namespace
+}  // namespace granpack
