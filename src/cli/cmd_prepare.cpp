@@ -83,9 +83,11 @@ void check_feasible(const PrepareOptions& o, const System& gas, const Preparatio
                                  "cut-offs ({:.3g} m); use at least {:.0f} grains",
                                  o.n, o.dim, side, 2.0 * cutoff, std::ceil(needed)));
   }
-  // Reaching jamming (phi about 0.64 in 3D, 0.84 in 2D) from the gas takes at least this many steps.
+  // Reaching jamming (phi about 0.64 in 3D, 0.84 in 2D) from the gas takes
+  // at least this many steps (FIRE's steps grow to dt_max).
   const double strain = std::log((o.dim == 3 ? 0.64 : 0.84) / o.initial_phi) / o.dim;
-  const double minimum = strain / (s.compression_rate * s.time_step);
+  const double longest_step = s.relaxer == Relaxer::Fire ? EnthalpyFireSettings{}.dt_max_factor * s.time_step : s.time_step;
+  const double minimum = strain / (s.compression_rate * longest_step);
   if (static_cast<double>(s.max_steps) < minimum)
     throw InputError(fmt::format("--max-steps {}: impossible budget: compressing the gas to jamming at the compression "
                                  "rate {:.4g} /s alone takes about {:.0f} steps",
@@ -138,6 +140,7 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, doubl
 void run_prepare(PrepareOptions o) {
   if (!(o.pressure > 0.0)) throw InputError(fmt::format("--p {}: the target pressure must be > 0 [Pa] (2D: [N/m])", o.pressure));
   if (o.n == 0) throw InputError("--N 0: need at least one grain");
+  if (o.max_steps == 0) throw InputError("--max-steps 0: the step budget must be at least one step");
   if (o.relaxer.empty()) o.relaxer = o.protocol == "uniaxial" ? "damped" : "fire";
   if (o.protocol == "uniaxial" && o.relaxer == "fire")
     throw InputError("--protocol uniaxial --relaxer fire: the uniaxial compression runs the damped dynamics only");

@@ -34,7 +34,7 @@ namespace granpack::cli {
 namespace {
 
 struct SweepOptions {
-  std::string out, pressures, dims = "3", friction = "off", alpha = "0,1", relaxer = "damped", protocol = "servo", config;
+  std::string out, pressures, dims = "3", friction = "off", alpha = "0,1", relaxer = "fire", protocol = "servo", config;
   long long seeds = 3, n = 500, jobs = 0;  // jobs 0: the available cores
   long long max_steps = 0;                  // 0: prepare's default budget
   std::string resume;                       // --resume DIR
@@ -139,8 +139,6 @@ SweepPlan plan_sweep(const SweepOptions& o) {
   if (o.n < 1) throw InputError(fmt::format("--N {}: need at least one grain", o.n));
   if (o.max_steps < 0) throw InputError(fmt::format("--max-steps {}: must be >= 1 (or 0: prepare's default)", o.max_steps));
   if (o.jobs < 0) throw InputError(fmt::format("--jobs {}: must be >= 1 (or 0: one per available core)", o.jobs));
-  if (o.relaxer == "fire" && std::find(plan.friction.begin(), plan.friction.end(), true) != plan.friction.end())
-    throw InputError("--relaxer fire with --friction on: FIRE is for frictionless preparation; use --relaxer damped");
   if (!o.config.empty()) {  // the same checks as prepare's, before anything runs
     ModelOptions m;
     m.config_path = o.config;
@@ -372,7 +370,7 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--friction", o->friction, "friction during preparation, comma-separated: off and/or on");
   cmd->add_option("--alpha", o->alpha, "tangential stiffness scales for the moduli (recorded only; moduli come later)");
   cmd->add_option("--N", o->n, "grains per packing");
-  cmd->add_option("--relaxer", o->relaxer, "damped or fire (frictionless only)")->check(CLI::IsMember({"damped", "fire"}));
+  cmd->add_option("--relaxer", o->relaxer, "fire (default: enthalpy minimisation, docs/preparation.md) or damped")->check(CLI::IsMember({"damped", "fire"}));
   cmd->add_option("--protocol", o->protocol, "servo or relax (see granpack prepare)")->check(CLI::IsMember({"servo", "relax"}));
   cmd->add_option("--jobs", o->jobs, "runs at a time (default: the available cores), each with OMP_NUM_THREADS=1");
   cmd->add_option("--config", o->config, "TOML model file passed to every prepare run");

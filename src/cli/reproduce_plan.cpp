@@ -75,8 +75,8 @@ std::vector<StageJob> sweep_jobs(const fs::path& dir, const std::string& id, std
                                  long long seeds, int dim, bool friction) {
   const fs::path out = dir / id;
   return {granpack_job({"sweep", "--pressures", join(pressures), "--seeds", std::to_string(seeds), "--N", std::to_string(N),
-                        "--dims", std::to_string(dim), "--friction", friction ? "on" : "off", "--relaxer",
-                        friction ? "damped" : "fire", "--out", out.string()},
+                        "--dims", std::to_string(dim), "--friction", friction ? "on" : "off", "--relaxer", "fire",
+                        "--out", out.string()},
                        out, dir / "logs" / (id + ".log"))};
 }
 
@@ -271,8 +271,8 @@ json scale_json(const ReproduceScale& s) {
           {"corrected_emt_curve_points", s.curve_points},
           {"reference_pressure_Pa", s.reference_pressure},
           {"reference_pressure_2d_N_per_m", s.reference_pressure_2d},
-          {"preparation", "frictionless: FIRE relaxation with the pressure servo (granpack prepare --relaxer fire); "
-                          "frictional: damped dynamics"},
+          {"preparation", "enthalpy minimisation by FIRE 2.0 (granpack prepare --relaxer fire, docs/preparation.md): "
+                          "frictionless packings polished by Newton; frictional ones by FIRE over translations and spins"},
           {"note", s.note}};
 }
 

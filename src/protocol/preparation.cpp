@@ -22,7 +22,7 @@ constexpr double kMinIncrement = 1e-8;        // smallest compression increment 
 // compression simply goes on, so the relaxation need not wait for p -> 0.
 constexpr double kUnjammedPressure = 0.1;
 constexpr std::uint64_t kServoCheck = 100;    // steps between servo convergence checks
-constexpr std::uint64_t kFireRecordEvery = 10;  // FIRE checks between trajectory points
+constexpr std::uint64_t kFireRecordEvery = 1000;  // FIRE iterations between trajectory points
 constexpr int kPolishAttempts = 4;             // FIRE + Newton rounds before giving up
 // The quench (docs/preparation.md "Why a quench"): near jamming, FIRE at
 // fixed pressure creeps for 10^5 steps as the packing compacts; a packing
@@ -299,9 +299,9 @@ class Preparation {
         return progress("enthalpy_fire");
       });
     };
-    std::uint64_t checks = 0;
-    const EnthalpyMinimizationResult mr = minimize_enthalpy(system_, ms, [&](std::uint64_t, const PackingMeasures& m) {
-      if (checks++ % kFireRecordEvery == 0) record(m, "fire");
+    // Points on a fixed iteration grid, so that a resumed run records the same ones.
+    const EnthalpyMinimizationResult mr = minimize_enthalpy(system_, ms, [&](std::uint64_t iteration, const PackingMeasures& m) {
+      if (iteration % kFireRecordEvery == 0) record(m, "fire");
     });
     r_.steps = spent_before + mr.iterations;
     st_.fire_started = false;

@@ -1,4 +1,4 @@
-// granpack prepare survives faults (issue 8): killed with SIGKILL at
+// granpack prepare survives faults (docs/robustness.md): killed with SIGKILL at
 // several steps (the GRANPACK_TEST_KILL_AT_STEP hook: deterministic) and
 // continued with --resume, it ends in exactly the state of the
 // uninterrupted run (packing.h5, trajectory.csv, log.jsonl, summary.json);
@@ -24,7 +24,7 @@ const Case kCases[] = {
     {"fire", "prepare --N 200 --p 1e5 --relaxer fire --seed 3 --checkpoint-every 700"},
     // The damped servo needs millions of steps on 200 grains: the budget ends it (exit 1, with
     // packing.h5 and summary.json), which is as deterministic as convergence and covers the servo stage.
-    {"damped", "prepare --N 200 --p 1e5 --seed 4 --checkpoint-every 900 --max-steps 70000"},
+    {"damped", "prepare --N 200 --p 1e5 --relaxer damped --seed 4 --checkpoint-every 900 --max-steps 70000"},
 };
 
 std::string in_dir(const char* arguments, const std::filesystem::path& dir) {
@@ -117,8 +117,9 @@ TEST(BlowUp, TooLargeTimeStepExitsOneWithDiagnosisAndKeepsTheLastGoodCheckpoint)
   const auto dir = scratch / "run";
   // The model's dt is 0.1 R_min (rho/mu)^(1/2), about 1.5e-8 s for these grains; 9e-7 s puts dt*omega
   // near 10 once contacts carry load, far beyond velocity Verlet's stability limit of 2. The damped
-  // dynamics (FIRE caps its own step at the safe one, dynamics/fire.h).
-  const auto r = testing::run_granpack("prepare --N 200 --p 1e5 --seed 3 --time-step 9e-7 --checkpoint-every 200 --out '" +
+  // dynamics (FIRE caps its own step at the safe one, dynamics/enthalpy_fire.h).
+  const auto r = testing::run_granpack("prepare --N 200 --p 1e5 --seed 3 --relaxer damped --time-step 9e-7 "
+                                       "--checkpoint-every 200 --out '" +
                                            dir.string() + "'",
                                        scratch);
   ASSERT_EQ(r.exit_code, 1) << r.output;
