@@ -84,6 +84,21 @@ TEST(EnthalpyPreparation, RelaxedCellCarriesNoShearStress) {
   EXPECT_LE(shear_deviation(measure_packing(s).stress, kPressure, 3), 1e-8);
 }
 
+TEST(EnthalpyPreparation, AnElongatedCellKeepsItsShapeUnderTheIsotropicCell) {
+  GasSpec spec;
+  spec.n = 150;
+  spec.dim = 3;
+  spec.non_overlapping = true;
+  spec.aspect = Vec3(4.0, 1.0, 1.0);
+  System s = testing::system_from_gas(spec, 9, ContactLaw::frictionless(Material{}));
+  const PreparationResult r = prepare_packing(s, fire_settings(s, kPressure));
+  ASSERT_TRUE(r.converged) << r.diagnosis;
+  const Mat3& H = s.cell().matrix();
+  // Isotropic strains only: the side ratios stay those of the gas, to round-off.
+  EXPECT_NEAR(H(0, 0) / H(1, 1), 4.0, 1e-12);
+  EXPECT_NEAR(H(2, 2) / H(1, 1), 1.0, 1e-12);
+}
+
 TEST(EnthalpyPreparation, FrictionalPackingsBalanceForcesAndTorques) {
   System frictionless = testing::dilute_gas_system(150, 3, 7, ContactLaw::frictionless(Material{}));
   ASSERT_TRUE(prepare_packing(frictionless, fire_settings(frictionless, kPressure)).converged);

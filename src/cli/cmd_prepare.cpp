@@ -34,6 +34,7 @@ struct PrepareOptions {
   std::string protocol = "servo", friction = "off", relaxer, cell = "isotropic";  // relaxer "": fire (uniaxial: damped)
   std::uint64_t seed = 1;
   double initial_phi = 0.0;  // 0: 0.3 in 3D, 0.5 in 2D
+  std::vector<double> aspect;  // side ratios of the cell (empty: a cube)
   double compression_rate = 0.0;  // 0: 1e-5 per time step
   // 0: the path's default (fire, frictionless: 1e-8 and 1e-10, the Newton
   // polish's; otherwise 1e-3 and 1e-5).
@@ -48,7 +49,7 @@ struct PrepareOptions {
 // What a checkpoint must hold to finish the run as it was started.
 nlohmann::json options_json(const PrepareOptions& o, const PreparationSettings& s, double gamma) {
   return {{"out", o.out}, {"N", o.n}, {"dim", o.dim}, {"p", o.pressure}, {"protocol", o.protocol}, {"friction", o.friction},
-          {"relaxer", o.relaxer}, {"cell", o.cell}, {"seed", o.seed}, {"pressure_tolerance", o.pressure_tolerance},
+          {"relaxer", o.relaxer}, {"cell", o.cell}, {"aspect", o.aspect}, {"seed", o.seed}, {"pressure_tolerance", o.pressure_tolerance},
           {"force_tolerance", o.force_tolerance}, {"damping", gamma}, {"settings", settings_json(s)},
           {"robustness", o.robustness.to_json()}};
 }
@@ -63,6 +64,7 @@ PrepareOptions options_from(const nlohmann::json& j, const std::string& dir) {
   o.friction = j.at("friction");
   o.relaxer = j.at("relaxer");
   o.cell = j.at("cell");
+  o.aspect = j.at("aspect").get<std::vector<double>>();
   o.seed = j.at("seed");
   o.pressure_tolerance = j.at("pressure_tolerance");
   o.force_tolerance = j.at("force_tolerance");
@@ -73,9 +75,32 @@ PrepareOptions options_from(const nlohmann::json& j, const std::string& dir) {
 // Densest packing fraction the compression can pass through (crystal).
 double densest_phi(int dim) { return dim == 3 ? 0.74 : 0.91; }
 
+// The cell's side ratios from --aspect (a cube without it).
+Vec3 aspect_of(const PrepareOptions& o) {
+  if (o.aspect.empty()) return Vec3::Ones();
+  if (o.aspect.size() != static_cast<std::size_t>(o.dim))
+    throw InputError(fmt::format("--aspect: {} side ratios given for a {}D cell (e.g. --aspect 8,1{})", o.aspect.size(), o.dim,
+                                 o.dim == 3 ? ",1" : ""));
+  Vec3 a = Vec3::Ones();
+  for (int k = 0; k < o.dim; ++k) {
+    if (!(o.aspect[static_cast<std::size_t>(k)] > 0.0) || !std::isfinite(o.aspect[static_cast<std::size_t>(k)]))
+      throw InputError(fmt::format("--aspect: side ratio {} must be a finite number > 0", o.aspect[static_cast<std::size_t>(k)]));
+    a[k] = o.aspect[static_cast<std::size_t>(k)];
+  }
+  return a;
+}
+
 void check_feasible(const PrepareOptions& o, const System& gas, const PreparationSettings& s) {
-  // The neighbour list needs a cell at least two cut-offs wide at the densest state.
-  const double side = std::pow(gas.particles().solid_volume(o.dim) / densest_phi(o.dim), 1.0 / o.dim);
+  // The neighbour list needs a cell at least two cut-offs wide, along its
+  // shortest side, at the densest state.
+  const Vec3 aspect = aspect_of(o);
+  double product = 1.0, shortest = INFINITY;
+  for (int k = 0; k < o.dim; ++k) {
+    product *= aspect[k];
+    shortest = std::min(shortest, aspect[k]);
+  }
+  const double side =
+      shortest * std::pow(gas.particles().solid_volume(o.dim) / densest_phi(o.dim) / product, 1.0 / o.dim);
   const double cutoff = 2.0 * gas.particles().max_radius() + gas.neighbors().skin();
   if (side < 2.0 * cutoff) {
     const double needed = static_cast<double>(o.n) * std::pow(2.0 * cutoff / side, o.dim);
@@ -160,7 +185,7 @@ void run_prepare(PrepareOptions o) {
   ContactLaw law = frictional ? model.law : ContactLaw::frictionless(model.material);
   if (frictional && !law.has_tangential()) law.tangential = TangentialLaw::Mindlin;
 
-  System system = make_gas_system(model, o.n, o.dim, o.initial_phi, o.seed, law);
+  System system = make_gas_system(model, o.n, o.dim, o.initial_phi, o.seed, law, aspect_of(o));
   PreparationSettings s;
   s.target_pressure = o.pressure;
   s.protocol = o.protocol == "relax" ? PrepProtocol::Relax : PrepProtocol::Servo;
@@ -307,6 +332,10 @@ void add_prepare_command(CLI::App& app) {
                   "damped (the paper's damped dynamics and servo); default fire (uniaxial: damped)")
       ->check(CLI::IsMember({"damped", "fire"}));
   cmd->add_option("--seed", o->seed, "seed of the random gas");
+  cmd->add_option("--aspect", o->aspect,
+                  "side ratios of the cell, one per dimension (e.g. 8,1,1: an elongated sample for pulse experiments; "
+                  "default a cube)")
+      ->delimiter(',');
   cmd->add_option("--initial-phi", o->initial_phi, "packing fraction of the gas (default 0.3 in 3D, 0.5 in 2D)");
   cmd->add_option("--compression-rate", o->compression_rate, "strain rate of the compression [1/s] (default 1e-5 per step)");
   cmd->add_option("--pressure-tolerance", o->pressure_tolerance,

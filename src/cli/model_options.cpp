@@ -45,7 +45,8 @@ Model build_model(const ModelOptions& options) {
 
 namespace granpack::cli {
 
-System make_gas_system(const Model& model, std::size_t n, int dim, double phi, std::uint64_t seed, const ContactLaw& law) {
+System make_gas_system(const Model& model, std::size_t n, int dim, double phi, std::uint64_t seed, const ContactLaw& law,
+                       const Vec3& aspect) {
   require_memory(fmt::format("--N {}", n), system_memory(static_cast<double>(n), dim, model.dynamics.skin_fraction));
   GasSpec gas;
   gas.n = n;
@@ -53,6 +54,7 @@ System make_gas_system(const Model& model, std::size_t n, int dim, double phi, s
   gas.packing_fraction = phi;
   gas.radii = model.radii;
   gas.non_overlapping = true;
+  gas.aspect = aspect;
   Random rng(seed);
   Gas g = random_gas(gas, model.material, rng);
   const double skin = model.dynamics.skin_fraction * g.particles.min_radius();

@@ -35,7 +35,8 @@ Model build_model(const ModelOptions& options);
 
 // A seeded, non-overlapping random gas of the model's grains (SPEC §4 step
 // 1) at packing fraction phi, as a System with the given law.
-System make_gas_system(const Model& model, std::size_t n, int dim, double phi, std::uint64_t seed, const ContactLaw& law);
+System make_gas_system(const Model& model, std::size_t n, int dim, double phi, std::uint64_t seed, const ContactLaw& law,
+                       const Vec3& aspect = Vec3::Ones());
 // The model's time step, dt = a R_min (rho/mu)^(1/2) (Appendix D).
 double model_time_step(const Model& model, const System& system);
 

@@ -1,6 +1,6 @@
-// A seeded random gas (SPEC §4 step 1): N grains at uniformly random
-// positions in a cubic (square in 2D) cell whose side gives the requested
-// packing fraction. Velocities start at zero. Overlaps are allowed unless
+// A seeded random gas (docs/preparation.md): N grains at uniformly random
+// positions in an orthorhombic cell of side ratios `aspect` (default a
+// cube; a square in 2D) whose volume gives the requested packing fraction. Velocities start at zero. Overlaps are allowed unless
 // non_overlapping is set: then grains are placed by random sequential
 // addition (a rejected position is drawn again), which works up to
 // phi of about 0.3 in 3D (RSA jams near 0.38) and 0.5 in 2D.
@@ -20,6 +20,7 @@ struct GasSpec {
   double packing_fraction = 0.3;
   SizeDistribution radii;
   bool non_overlapping = false;
+  Vec3 aspect = Vec3::Ones();  // side ratios (2D: x and y), each > 0
 };
 
 struct Gas {
