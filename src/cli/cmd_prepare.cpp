@@ -337,7 +337,9 @@ void add_prepare_command(CLI::App& app) {
                   "default a cube)")
       ->delimiter(',');
   cmd->add_option("--initial-phi", o->initial_phi, "packing fraction of the gas (default 0.3 in 3D, 0.5 in 2D)");
-  cmd->add_option("--compression-rate", o->compression_rate, "strain rate of the compression [1/s] (default 1e-5 per step)");
+  cmd->add_option("--compression-rate", o->compression_rate,
+                  "strain rate of the compression [1/s]; with fire, the cap on the cell's strain rate (default 1e-5 per model "
+                  "time step)");
   cmd->add_option("--pressure-tolerance", o->pressure_tolerance,
                   "equilibrium: |p - p_t| / p_t below this (default 1e-8 with --relaxer fire and no friction, else 1e-3)");
   cmd->add_option("--force-tolerance", o->force_tolerance,
