@@ -99,6 +99,7 @@ TEST_F(BadInput, PrepareRefusesImpossibleRuns) {
   expect_refused("prepare --N 500 --p 1e5 --max-steps 100", "impossible budget");
   expect_refused("prepare --N 500 --p 1e5 --max-steps 0", "--max-steps 0");
   expect_refused("prepare --N 500 --p 1e5 --aspect 4,0,1", "--aspect");
+  expect_refused("prepare --N 500 --p 1e5 --max-time -1", "--max-time -1");
   expect_refused("prepare --N 500 --p 1e5 --aspect 4,1", "--aspect");
   expect_refused("prepare --N 500 --p 1e5 --relaxer damped --max-steps 100", "impossible budget");
 }

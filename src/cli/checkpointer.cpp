@@ -73,8 +73,17 @@ void RunCheckpointer::resumed_at(const System& system, std::uint64_t generation)
   last_time_ = std::chrono::steady_clock::now();
 }
 
+void RunCheckpointer::set_wall_budget(double seconds) {
+  wall_budget_ = seconds;
+  started_ = std::chrono::steady_clock::now();
+}
+
+bool RunCheckpointer::budget_spent() const {
+  return wall_budget_ > 0.0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() >= wall_budget_;
+}
+
 bool RunCheckpointer::due(const System& system) {
-  if (StopSignals::pending() != 0 || !written_) return true;  // the first safe point: a run can always be resumed
+  if (StopSignals::pending() != 0 || !written_ || budget_spent()) return true;  // the first safe point: a run can always be resumed
   if (cadence_.steps > 0) return system.step >= last_step_ + cadence_.steps || system.step < last_step_;
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - last_time_).count() >= cadence_.seconds;
 }
@@ -88,6 +97,10 @@ void RunCheckpointer::write(const System& system, const nlohmann::json& progress
   if (const int sig = StopSignals::pending(); sig != 0)
     throw RunInterrupted(fmt::format("granpack {}: stopped by {} at step {}; checkpoint written to {}; continue with: {}", command_,
                                      signal_name(sig), system.step, store_.state_path().string(), resume_command()));
+  if (budget_spent())
+    throw WallBudgetSpent(fmt::format("wall-time budget --max-time {:g} s spent at step {}; checkpoint written to {}; continue "
+                                      "with: {}",
+                                      wall_budget_, system.step, store_.state_path().string(), resume_command()));
 }
 
 std::string RunCheckpointer::resume_command() const { return fmt::format("granpack {} --resume {}", command_, run_dir_.string()); }

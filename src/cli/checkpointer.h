@@ -43,12 +43,22 @@ struct RobustnessOptions {
   static void refuse_other_options(const CLI::App& cmd);
 };
 
+// The user's wall-time budget ran out at a safe point: the checkpoint is
+// written and kept (exit 1; the run can be continued with --resume).
+class WallBudgetSpent : public PhysicsError {
+ public:
+  using PhysicsError::PhysicsError;
+};
+
 class RunCheckpointer : public CheckpointSink {
  public:
   RunCheckpointer(const std::filesystem::path& run_dir, const std::string& command, CheckpointCadence cadence,
                   io::RunRecord record, nlohmann::json options, StepMonitor* monitor);
   // A resumed run: the next checkpoint is one cadence after `system`, and follows `generation`.
   void resumed_at(const System& system, std::uint64_t generation);
+  // --max-time: after `seconds` of wall time (from now) the next safe point
+  // writes a checkpoint and throws WallBudgetSpent (0: no budget).
+  void set_wall_budget(double seconds);
   bool due(const System& system) override;
   void write(const System& system, const nlohmann::json& progress, const ExtraStates& extras) override;
   io::CheckpointStore& store() { return store_; }
@@ -65,6 +75,9 @@ class RunCheckpointer : public CheckpointSink {
   bool written_ = false;
   std::uint64_t last_step_ = 0;
   std::chrono::steady_clock::time_point last_time_;
+  double wall_budget_ = 0.0;
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  bool budget_spent() const;
 };
 
 // Adds a command's own context (e.g. the results of finished outer loops)

@@ -41,6 +41,7 @@ struct PrepareOptions {
   double pressure_tolerance = 0.0, force_tolerance = 0.0;
   double fire_tolerance = 1e-6;  // fire, frictionless: FIRE hands over to Newton at this force ratio
   std::uint64_t max_steps = 20000000;
+  double max_time = 0.0;  // wall-time budget [s] (0: none)
   double time_step = 0.0;  // 0: the model's (Appendix D)
   ModelOptions model;
   RobustnessOptions robustness;
@@ -50,7 +51,7 @@ struct PrepareOptions {
 nlohmann::json options_json(const PrepareOptions& o, const PreparationSettings& s, double gamma) {
   return {{"out", o.out}, {"N", o.n}, {"dim", o.dim}, {"p", o.pressure}, {"protocol", o.protocol}, {"friction", o.friction},
           {"relaxer", o.relaxer}, {"cell", o.cell}, {"aspect", o.aspect}, {"seed", o.seed}, {"pressure_tolerance", o.pressure_tolerance},
-          {"force_tolerance", o.force_tolerance}, {"damping", gamma}, {"settings", settings_json(s)},
+          {"force_tolerance", o.force_tolerance}, {"max_time", o.max_time}, {"damping", gamma}, {"settings", settings_json(s)},
           {"robustness", o.robustness.to_json()}};
 }
 
@@ -68,6 +69,7 @@ PrepareOptions options_from(const nlohmann::json& j, const std::string& dir) {
   o.seed = j.at("seed");
   o.pressure_tolerance = j.at("pressure_tolerance");
   o.force_tolerance = j.at("force_tolerance");
+  o.max_time = j.at("max_time");
   o.robustness.from_json(j.at("robustness"));
   return o;
 }
@@ -166,6 +168,8 @@ void run_prepare(PrepareOptions o) {
   if (!(o.pressure > 0.0)) throw InputError(fmt::format("--p {}: the target pressure must be > 0 [Pa] (2D: [N/m])", o.pressure));
   if (o.n == 0) throw InputError("--N 0: need at least one grain");
   if (o.max_steps == 0) throw InputError("--max-steps 0: the step budget must be at least one step");
+  if (!(o.max_time >= 0.0) || !std::isfinite(o.max_time))
+    throw InputError(fmt::format("--max-time {}: the wall-time budget must be a finite number of seconds >= 0 (0: none)", o.max_time));
   if (o.relaxer.empty()) o.relaxer = o.protocol == "uniaxial" ? "damped" : "fire";
   if (o.protocol == "uniaxial" && o.relaxer == "fire")
     throw InputError("--protocol uniaxial --relaxer fire: the uniaxial compression runs the damped dynamics only");
@@ -241,8 +245,10 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, doubl
     checkpoints.resumed_at(system, generation);
     std::filesystem::remove(out.dir() / "log.jsonl");  // the resumed run replays its trajectory into it
   }
+  checkpoints.set_wall_budget(o.max_time);
   const auto t0 = std::chrono::steady_clock::now();
   PreparationResult r;
+  bool budget_spent = false;
   try {
     // The uniaxial protocol has no checkpoints (yet); it does get the blow-up detection.
     r = o.protocol == "uniaxial" ? prepare_uniaxially(system, s, out) : prepare_packing(
@@ -258,6 +264,15 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, doubl
     out.end_progress();
     fmt::print("{}\n", e.what());
     return;
+  } catch (const WallBudgetSpent& e) {  // the outputs of the last state follow; the checkpoint stays
+    out.end_progress();
+    r.converged = false;
+    r.diagnosis = e.what();
+    r.steps = system.step;
+    const std::optional<double> target = o.protocol == "servo" ? std::optional<double>(o.pressure) : std::nullopt;
+    r.verdict = equilibrium_verdict(system, measure_packing(system), target,
+                                    {s.pressure_tolerance, s.force_tolerance, s.force_tolerance, s.backbone_floor});
+    budget_spent = true;
   } catch (const BlowUpError& e) {
     out.end_progress();
     throw BlowUpError(fmt::format("{}. The last good checkpoint is kept: {} (start again with a smaller --time-step, or inspect "
@@ -302,7 +317,7 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, doubl
                   {"force_distribution", {{"bin_width", fd.bin_width}, {"mean_force", fd.mean_force}, {"density", fd.density},
                                           {"overflow", fd.overflow}}}});
   out.write_summary(summary);
-  checkpoints.store().remove();  // the run has ended
+  if (!budget_spent) checkpoints.store().remove();  // the run has ended
   fmt::print("prepare: {} after {} steps ({:.1f} s): p = {:.6g} (target {:.6g}), phi = {:.4f}, Z = {:.3f}, Z without rattlers = "
              "{:.3f}, unbalanced force ratio {:.2e} -> {}\n",
              r.converged ? "equilibrium" : "NOT converged", r.steps, wall, m.pressure, o.pressure, m.packing_fraction,
@@ -352,6 +367,9 @@ void add_prepare_command(CLI::App& app) {
                   "sigma -> p_t I, no shear stress)")
       ->check(CLI::IsMember({"isotropic", "relaxed"}));
   cmd->add_option("--max-steps", o->max_steps, "step budget over all stages");
+  cmd->add_option("--max-time", o->max_time,
+                  "wall-time budget [s] (0: none): when spent, the run writes a checkpoint and its last state and exits 1 "
+                  "(continue with --resume)");
   cmd->add_option("--time-step", o->time_step,
                   "expert: the time step [s] instead of the model's a R_min (rho/mu)^(1/2); too large a step "
                   "is caught by the blow-up detection");

@@ -4,7 +4,10 @@
 // uninterrupted run (packing.h5, trajectory.csv, log.jsonl, summary.json);
 // SIGTERM checkpoints and exits 0 with the resume command; a time step far
 // too large is caught as a blow-up (exit 1, diagnosis) and the last good
-// checkpoint is kept. N = 200 keeps each run to a few seconds.
+// checkpoint is kept; a spent --max-time exits 1 with the last state and
+// keeps the checkpoint. N = 200 keeps each run to a few seconds.
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "robustness_support.h"
@@ -14,7 +17,7 @@ namespace {
 
 using testing::file_text;
 
-// Both relaxers: FIRE (trial + fire_servo stages) and the damped servo.
+// Both relaxers: FIRE (the enthalpy stages and the Newton polish) and the damped servo.
 struct Case {
   const char* name;
   const char* arguments;
@@ -110,6 +113,20 @@ TEST(ResumePrepare, ResumeWithoutCheckpointIsRefused) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("--checkpoint-every '5h'"), std::string::npos) << bad.output;
   EXPECT_FALSE(std::filesystem::exists(scratch / "x")) << "bad input leaves nothing behind";
+}
+
+TEST(ResumePrepare, SpentWallBudgetExitsOneWithTheLastStateAndKeepsTheCheckpoint) {
+  const auto scratch = testing::scratch_dir("wall_budget_prepare");
+  const auto dir = scratch / "run";
+  const auto r = testing::run_granpack("prepare --N 2000 --p 1e5 --seed 1 --max-time 0.5 --out '" + dir.string() + "'", scratch);
+  ASSERT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("wall-time budget --max-time 0.5 s spent"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "checkpoint" / "state.h5")) << "the run can be continued";
+  EXPECT_TRUE(std::filesystem::exists(dir / "packing.h5"));
+  std::ifstream summary(dir / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(summary);
+  EXPECT_FALSE(s.at("converged").get<bool>());
+  EXPECT_FALSE(s.at("equilibrium").at("at_equilibrium").get<bool>());
 }
 
 TEST(BlowUp, TooLargeTimeStepExitsOneWithDiagnosisAndKeepsTheLastGoodCheckpoint) {
