@@ -291,8 +291,8 @@ class Preparation {
     }
     ms.at_check = [&](const EnthalpyFireState& fire, const ForceSummary& f) {
       r_.steps = spent_before + fire.iteration;
-      if (checkpointed)
-        checkpoint_if_due(sink_, system_, [&] {
+      if (!checkpointed) return;
+      checkpoint_if_due(sink_, system_, [&] {
         st_.fire = fire;
         st_.fire_forces = f;
         st_.fire_started = true;
