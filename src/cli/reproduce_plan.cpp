@@ -224,17 +224,17 @@ ReproduceScale reproduce_scale(const std::string& name) {
     s.N = 1000;
     s.N_2d = 500;
     s.N_finite_size = 432;
-    s.pressures = {1e5, 1e6, 1e7, 1e8};
-    s.pressures_2d = {20.0, 200.0, 2e3, 2e4};
+    s.N_friction = 300;
+    s.pressures = {1e4, 1e5, 1e6, 1e7, 1e8};
+    s.pressures_2d = {2.0, 20.0, 200.0, 2e3, 2e4};
+    s.pressures_friction = {1e5, 1e6};
     s.seeds = 2;
     s.alphas = {0.0, 1.0};
     s.reference_alphas = all_alphas;
     s.dynamic_alphas = {1.0};
     s.dynamic_tolerance = 1e-4;
-    s.note = "quick scale: N = 1000 (2D: 500), four pressures from 100 kPa, two seeds; no 10 kPa point (the FIRE "
-             "preparation near jamming takes many minutes at N = 1000, docs/performance.md); no frictional preparation "
-             "(Fig. coord b: the damped "
-             "frictional preparation takes minutes per packing); strain steps at alpha = 1 only (the paper's G(t) is at "
+    s.note = "quick scale: N = 1000 (2D: 500), five pressures from 10 kPa, two seeds; a small frictional sweep "
+             "(Fig. coord b: N = 300, two pressures); strain steps at alpha = 1 only (the paper's G(t) is at "
              "alpha = 0.2)";
   } else if (name == "paper") {  // SPEC §8, issue 7: hours
     s.N = s.N_2d = s.N_friction = 10000;
