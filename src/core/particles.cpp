@@ -1,6 +1,7 @@
 #include "core/particles.h"
 
 #include <algorithm>
+#include <numeric>
 
 namespace granpack {
 
@@ -31,6 +32,9 @@ double Particles::solid_volume(int dim) const {
 }
 
 double Particles::min_radius() const { return radius.empty() ? 0.0 : *std::min_element(radius.begin(), radius.end()); }
+double Particles::mean_radius() const {
+  return radius.empty() ? 0.0 : std::accumulate(radius.begin(), radius.end(), 0.0) / static_cast<double>(radius.size());
+}
 double Particles::max_radius() const { return radius.empty() ? 0.0 : *std::max_element(radius.begin(), radius.end()); }
 
 namespace {

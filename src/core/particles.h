@@ -25,6 +25,7 @@ struct Particles {
   double solid_volume(int dim) const;
   double min_radius() const;
   double max_radius() const;
+  double mean_radius() const;
   // Reorders every array so that new index k holds old index order[k].
   void permute(const std::vector<std::size_t>& order);
 };

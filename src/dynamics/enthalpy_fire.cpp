@@ -20,12 +20,9 @@ struct CellScale {
 };
 
 CellScale cell_scale(const Particles& p) {
-  double r = 0.0, m = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    r += p.radius[i];
-    m += p.mass[i];
-  }
-  return {2.0 * r / static_cast<double>(p.size()), m};
+  double m = 0.0;
+  for (double mi : p.mass) m += mi;
+  return {2.0 * p.mean_radius(), m};
 }
 
 double frobenius(const Mat3& a, const Mat3& b) { return (a.array() * b.array()).sum(); }

@@ -40,12 +40,6 @@ std::vector<Mat3> cell_strains(CellFreedom cell, int dim) {
 
 double frobenius(const Mat3& a, const Mat3& b) { return (a.array() * b.array()).sum(); }
 
-double mean_diameter(const Particles& p) {
-  double r = 0.0;
-  for (double x : p.radius) r += x;
-  return 2.0 * r / static_cast<double>(p.size());
-}
-
 // The network residual |F|^2 + |g/d|^2 the line search must lower.
 double merit(const System& system, const std::vector<bool>& rattler, const std::vector<Mat3>& strains, double p_t) {
   const Particles& p = system.particles();
@@ -53,7 +47,7 @@ double merit(const System& system, const std::vector<bool>& rattler, const std::
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!rattler[i]) r += p.force[i].squaredNorm();
   const Mat3 G = system.cell().volume() * (system.last_forces().stress - p_t * Mat3::Identity());
-  const double d = mean_diameter(p);
+  const double d = 2.0 * p.mean_radius();
   for (const Mat3& e : strains) r += std::pow(frobenius(G, e) / d, 2);
   return r;
 }
