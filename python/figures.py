@@ -75,7 +75,7 @@ def stat_rows(rows):
 STAT_HEADER = ["p_target", "p_mean", "p_se", "mean", "se", "n_seeds"]
 
 
-# --- coordination and packing fraction (Fig. coord a, b, c) -----------------
+# --- coordination and packing fraction (Fig. 3a, b, c) -----------------
 def fig_coord(rep, name, sweep, paper_keys, unit):
     run = rep.run
     s = run.sweeps.get(sweep)
@@ -104,7 +104,7 @@ def fig_coord(rep, name, sweep, paper_keys, unit):
             pp = c["paper"]
             ax.plot(grid, [pp[off] + (p / pp[sc]) ** pp[ex] for p in grid], "--",
                     label=f"paper: {pp[off]:g} + (p/{pp[sc]:.3g})^{pp[ex]:g}")
-    # the compression path of the highest-pressure seed-1 run (dashed in Fig. coord a)
+    # the compression path of the highest-pressure seed-1 run (dashed in Fig. 3a)
     top = max((r for r in run.runs(sweep) if r["seed"] == 1), key=lambda r: r["p_target"], default=None)
     traj = read_csv(run.path(sweep, "runs", top["name"], "trajectory.csv")) if top else None
     if traj:
@@ -127,7 +127,7 @@ def fig_coord(rep, name, sweep, paper_keys, unit):
              rows)
 
 
-# --- moduli versus pressure (Figs. exp, mu_1/3, gamma, kovermu, velocities) --
+# --- moduli versus pressure (Figs. 4, 5, 6, 9; velocities) -----
 def moduli_caption(run, sweep="sweep3d"):
     return (f"{run.sweep_caption(sweep)}. Moduli: exact static linear response (granpack moduli --method linear, "
             "stress-strain B moduli, rattlers removed); error bars: standard error over the seeds")
@@ -161,8 +161,8 @@ def fig_exp(rep):
         ax.set_ylabel(f"{label} [Pa]")
         ax.legend(fontsize=7)
         rows = [r + [e[3] if e else ""] for r, e in zip(stat_rows(md), emt + [None] * (len(md) - len(emt)))]
-        rep.save(fig, panel, f"{'Bulk' if field == 'K' else 'Shear'} modulus versus pressure (Fig. exp "
-                 f"{'a' if field == 'K' else 'b'}), alpha = 1, with EMT (Eqs. emt_k, emt_mu2) and corrected EMT. "
+        rep.save(fig, panel, f"{'Bulk' if field == 'K' else 'Shear'} modulus versus pressure (Fig. 4"
+                 f"{'a' if field == 'K' else 'b'}), alpha = 1, with EMT (Eqs. (12), (14)) and corrected EMT. "
                  "The paper's experimental points are not part of this reproduction. " + moduli_caption(run),
                  STAT_HEADER + ["emt"], rows)
 
@@ -207,7 +207,7 @@ def fig_kovermu(rep):
     xs = [r[1] for r in km]
     if e:
         ax.axhline(e["closed_form"]["K_over_mu"], ls="--", color="C1",
-                   label=f"EMT {e['closed_form']['K_over_mu']:.3f} (Eq. kovermu)")
+                   label=f"EMT {e['closed_form']['K_over_mu']:.3f} (Eq. (17))")
     pk = PAPER["K_over_mu_md"]
     ax.axhspan(pk[1] - pk[2], pk[1] + pk[2], color="gray", alpha=0.2, label="paper's MD: 1.05 +- 0.05")
     ax.set_xscale("log")
@@ -215,7 +215,7 @@ def fig_kovermu(rep):
     ax.set_xlabel("p [Pa]")
     ax.set_ylabel("K / mu")
     ax.legend(fontsize=7)
-    rep.save(fig, "kovermu", "K/mu versus p (Fig. kovermu). " + moduli_caption(run), STAT_HEADER, stat_rows(km))
+    rep.save(fig, "kovermu", "K/mu versus p (Fig. 6). " + moduli_caption(run), STAT_HEADER, stat_rows(km))
 
 
 def fig_gamma(rep):
@@ -241,7 +241,7 @@ def fig_gamma(rep):
     ax.legend(fontsize=7)
     dropped = len(mu0) - len(pos0)
     rows = [r + ["1"] for r in stat_rows(mu1)] + [r + ["0"] for r in stat_rows(mu0)]
-    rep.save(fig, "gamma", "Shear modulus versus p at alpha = 1 and alpha = 0 (Fig. gamma) with p^(1/3) and p^(2/3) "
+    rep.save(fig, "gamma", "Shear modulus versus p at alpha = 1 and alpha = 0 (Fig. 9) with p^(1/3) and p^(2/3) "
              f"guides{'; %d alpha = 0 point(s) with mean mu <= 0 not drawn on the log axis (in the CSV)' % dropped if dropped else ''}. "
              + moduli_caption(run), STAT_HEADER + ["alpha"], rows)
 
@@ -268,11 +268,11 @@ def fig_velocities(rep):
     ax.legend(fontsize=7)
     rows = [r + ["v_p"] for r in stat_rows(vp)] + [r + ["v_s"] for r in stat_rows(vs)]
     rep.save(fig, "velocities", "Sound speeds v_p = sqrt((K + 4mu/3)/rho), v_s = sqrt(mu/rho), rho = phi rho_g "
-             "(Eqs. vp, vs) from the moduli at alpha = 1, and from EMT. The paper's measured velocities are not part "
+             "(Eqs. (1), (2)) from the moduli at alpha = 1, and from EMT. The paper's measured velocities are not part "
              "of this reproduction. " + moduli_caption(run), STAT_HEADER + ["speed"], rows)
 
 
-# --- alpha dependence at the reference pressure (Figs. alpha, theory) --------
+# --- alpha dependence at the reference pressure (Figs. 7, 12) --------
 def fig_alpha(rep):
     run = rep.run
     ref = run.reference_runs()
@@ -314,7 +314,7 @@ def fig_alpha(rep):
         ax.set_ylabel(f"{field} [Pa]")
         ax.legend(fontsize=7)
     p = run.scale["reference_pressure_Pa"]
-    rep.save(fig, "alpha", f"K(alpha) and mu(alpha) at p = {p:g} Pa (Fig. alpha): MD (relaxed), MD AM (affine, before "
+    rep.save(fig, "alpha", f"K(alpha) and mu(alpha) at p = {p:g} Pa (Fig. 7): MD (relaxed), MD AM (affine, before "
              f"relaxation) and EMT with k_t -> alpha k_t; {len(ref)} seed(s). " + moduli_caption(run),
              ["modulus", "series", "alpha", "mean", "se", "n_seeds"], rows)
 
@@ -343,9 +343,9 @@ def fig_theory(rep):
         ax.set_xlabel("alpha")
         ax.set_ylabel(f"{field} [Pa]")
         ax.legend(fontsize=7)
-    rep.save(fig, "theory", "Single-particle relaxation theory (Eqs. D1-D7, Fig. theory) on the non-rattler grains "
+    rep.save(fig, "theory", "Single-particle relaxation theory (Eqs. (53)-(60), Fig. 12) on the non-rattler grains "
              f"and contacts of the {len(js)} packing(s) at p = {run.scale['reference_pressure_Pa']:g} Pa, with its "
-             "affine limit and EMT; compare with Fig. alpha.", ["modulus", "series", "alpha", "mean", "se", "n"], rows)
+             "affine limit and EMT; compare with Fig. 7.", ["modulus", "series", "alpha", "mean", "se", "n"], rows)
 
 
 def fig_nonaffine(rep):
@@ -369,14 +369,14 @@ def fig_nonaffine(rep):
     ax.set_xlabel("t after the step [s]")
     ax.set_ylabel("G(t) = sigma_12(t) / (2 d) [Pa]")
     ax.legend(fontsize=6)
-    rep.save(fig, "nonaffine", "Relaxation of the shear stress after an affine simple-shear step (Fig. nonaffine): "
+    rep.save(fig, "nonaffine", "Relaxation of the shear stress after an affine simple-shear step (Fig. 8): "
              "A->B the affine step, B->C the relaxation at fixed cell; G(t) = sigma_12(t)/(2d). Seed-1 packing at "
              f"p = {run.scale['reference_pressure_Pa']:g} Pa, strain d = {dyn['strains']}, relaxation to "
              f"{dyn['relative_tolerance']:g} of the unbalanced force right after the step (granpack moduli --method "
              "dynamic).", ["alpha", "strain", "test", "time_s", "G_Pa"], rows)
 
 
-# --- microstructure (Figs. zeta, chains; distributions) ----------------------
+# --- microstructure (Figs. 10, 11; distributions) ----------------------
 def fig_zeta(rep):
     run = rep.run
     z = read_csv(run.path("analyze", "3d", "zeta.csv"))
@@ -391,7 +391,7 @@ def fig_zeta(rep):
     a1.set_ylabel("mu of the zeta-network [Pa]")
     a2.set_xlabel("zeta / <F>")
     a2.set_ylabel("Z of the zeta-network")
-    rep.save(fig, "zeta", "Shear modulus and coordination of the zeta-network (forces below zeta; Eq. stress2, Fig. zeta) "
+    rep.save(fig, "zeta", "Shear modulus and coordination of the zeta-network (forces below zeta; Eq. (52), Fig. 10) "
              f"of the seed-1 packing at p = {run.scale['reference_pressure_Pa']:g} Pa (granpack analyze --zeta).",
              ["zeta_over_mean_f", "Z", "mu"], [[r["zeta_over_mean_f"], r["Z"], r["mu"]] for r in z])
 
@@ -406,8 +406,8 @@ def analyze_absent(run):
 def fig_chains(rep):
     run = rep.run
     found = False
-    for sub, name, text in (("3d", "chains_b", "isotropic 3D packing, forces larger than the mean (Fig. chains b)"),
-                            ("2d", "chains_c", "2D packing (Fig. chains c)")):
+    for sub, name, text in (("3d", "chains_b", "isotropic 3D packing, forces larger than the mean (Fig. 11b)"),
+                            ("2d", "chains_c", "2D packing (Fig. 11c)")):
         src = run.path("analyze", sub, "chains.png")
         if os.path.exists(src):
             shutil.copyfile(src, os.path.join(rep.dir, name + ".png"))
@@ -416,7 +416,7 @@ def fig_chains(rep):
             found = True
         else:
             rep.skip(name, analyze_absent(run))
-    rep.skip("chains_a", "Fig. chains a (frictional packing under uniaxial compression) is not in the reproduce plan: "
+    rep.skip("chains_a", "Fig. 11a (frictional packing under uniaxial compression) is not in the reproduce plan: "
                           "the damped frictional uniaxial preparation from a gas is too slow for these scales (docs/analysis.md)")
     return found
 
@@ -498,7 +498,7 @@ def write_report(rep, rows):
           f"Scale **{sc['name']}**: {sc['note']}.", "",
           f"- 3D: {run.sweep_caption('sweep3d')}", f"- 2D: {run.sweep_caption('sweep2d')}",
           f"- finite-size check: {run.sweep_caption('finite_size')}",
-          f"- frictional (Fig. coord b): {run.sweep_caption('sweep_friction')}",
+          f"- frictional (Fig. 3b): {run.sweep_caption('sweep_friction')}",
           f"- linear-response moduli at alpha = {sc['alphas']} (reference pressure: {sc['reference_alphas']}); "
           f"strain steps at alpha = {sc['dynamic_alphas']}, d = {sc['dynamic_strain']:g}; {sc['preparation']}.", ""]
     md += ["## Stages", "", "| stage | status | jobs | failed | wall time of its last run [s] |", "| --- | --- | --- | --- | --- |"]
@@ -613,9 +613,9 @@ def main(argv):
         raise SystemExit("usage: figures.py DIR (a granpack reproduce directory)")
     run = Run(argv[1])
     rep = Report(run)
-    fig_coord(rep, "coord_a", "sweep3d", ["Fig. coord a", "Eqs. Z, phi-p"], "Pa")
-    fig_coord(rep, "coord_b", "sweep_friction", ["Fig. coord b"], "Pa")
-    fig_coord(rep, "coord_c", "sweep2d", ["Fig. coord c", "Eqs. z2d, phi2d"], "N/m")
+    fig_coord(rep, "coord_a", "sweep3d", ["Fig. 3a", "Eqs. (29), (30)"], "Pa")
+    fig_coord(rep, "coord_b", "sweep_friction", ["Fig. 3b"], "Pa")
+    fig_coord(rep, "coord_c", "sweep2d", ["Fig. 3c", "Eqs. (E1), (E2)"], "N/m")
     fig_exp(rep)
     fig_mu13(rep, "mu13_a", "sweep3d", 3, "K", "Pa")
     fig_mu13(rep, "mu13_b", "sweep3d", 3, "mu", "Pa")

@@ -78,7 +78,7 @@ def paper_estimate(run):
             f"relaxes about 10x slower than alpha = 1, docs/performance.md, so this part is a lower bound); total about "
             f"{total / 3600:.1f} h without the frictional sweep. The paper scale also prepares at "
             f"pressures below this run's lowest ({min(sc['pressures_Pa']):g} Pa), closer to jamming, which relax more "
-            "slowly: read the preparation figures as lower bounds. The damped frictional preparation (Fig. coord b) is not "
+            "slowly: read the preparation figures as lower bounds. The damped frictional preparation (Fig. 3b) is not "
             "measured at this scale and is not included: docs/preparation.md measured 154-421 s per damped packing at "
             "N = 300, and the damped relaxation time grows with N, so expect many hours more. The same caveats as for "
             "any extrapolation over a factor of ten in N apply: treat this as an order of magnitude.")

@@ -1,4 +1,4 @@
-"""Draws a force network or force chains (Fig. chains) from the segment table
+"""Draws a force network or force chains (Fig. 11) from the segment table
 that `granpack analyze --chains` writes (chains.csv, network.csv: path,
 x0_m..z1_m, force_N): each contact a line from centre to centre, its width
 proportional to the contact force. The view looks along an axis

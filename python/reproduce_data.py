@@ -72,7 +72,7 @@ class Run:
         return [r for r in self.runs(sweep) if math.isclose(r["p_target"], p_ref, rel_tol=1e-9)]
 
     def reference_run(self, sweep="sweep3d", p_ref=None):
-        """The seed-1 run at the reference pressure (the packing of Figs. alpha, nonaffine, zeta)."""
+        """The seed-1 run at the reference pressure (the packing of Figs. 7, 8, 10)."""
         p_ref = self.scale["reference_pressure_Pa"] if p_ref is None else p_ref
         for r in self.runs(sweep):
             if r["seed"] == 1 and math.isclose(r["p_target"], p_ref, rel_tol=1e-9):

@@ -1,5 +1,5 @@
-// The one-contact law against closed forms (SPEC §1): Hertz (Eq. fn),
-// Mindlin loading (Eq. newft), the Coulomb cap, the history rotation and
+// The one-contact law against closed forms (SPEC §1): Hertz (Eq. (3)),
+// Mindlin loading (Eq. (38)), the Coulomb cap, the history rotation and
 // the torques.
 #include <gtest/gtest.h>
 
@@ -17,7 +17,7 @@ constexpr double R1 = 0.105e-3, R2 = 0.095e-3;
 
 }  // namespace
 
-TEST(Hertz, ForceEqualsEquationFn) {
+TEST(Hertz, ForceEqualsTheHertzLawEq3) {
   const ContactLaw law = ContactLaw::frictionless(kGlass);
   const double R = 2 * R1 * R2 / (R1 + R2);
   for (double rel : {1e-7, 1e-5, 1e-3, 1e-2}) {
@@ -25,7 +25,7 @@ TEST(Hertz, ForceEqualsEquationFn) {
     const double xi = 0.5 * ((R1 + R2) - r);  // the overlap the kernel sees, exactly
     Vec3 ft = Vec3::Zero();
     const PairForce f = contact_force(law, R1, R2, Vec3::UnitX(), r, PairMotion{}, ft);
-    // Eq. fn written independently with pow: F = 2/3 k_n R^1/2 xi^3/2, k_n = 4 mu/(1-nu).
+    // Eq. (3) written independently with pow: F = 2/3 k_n R^1/2 xi^3/2, k_n = 4 mu/(1-nu).
     const double expected = 2.0 / 3.0 * (4 * 29e9 / 0.8) * std::sqrt(R) * std::pow(xi, 1.5);
     EXPECT_NEAR(f.normal, expected, 1e-12 * expected);
     EXPECT_NEAR(f.on_i.x(), -expected, 1e-12 * expected);  // repulsive: i pushed away from j
@@ -73,7 +73,7 @@ TEST(Mindlin, LoadingFollowsNoSlipSolutionThenCoulombCap) {
   const double r = R1 + R2 - 2 * 2e-7;  // fixed normal overlap
   const double xi = 0.5 * ((R1 + R2) - r);
   const double R = 2 * R1 * R2 / (R1 + R2);
-  const double k_s = law.alpha * law.k_t * std::sqrt(R * xi);  // dF_t/ds, Eq. newft
+  const double k_s = law.alpha * law.k_t * std::sqrt(R * xi);  // dF_t/ds, Eq. (38)
   const double fn = 2.0 / 3.0 * law.k_n * std::sqrt(R) * std::pow(xi, 1.5);
   const Vec3 n = Vec3::UnitX();
   Vec3 ft = Vec3::Zero();

@@ -88,7 +88,7 @@ TEST_P(LammpsPeer, StaticForcesAndStressAgreeToRoundOff) {
   ASSERT_GT(fmax, 0.0);
   double worst = 0.0;
   for (const auto& [id, a] : peer.atoms) worst = std::max(worst, (ours.at(id).first - a.f).norm());
-  // Both evaluate the same closed form (Eq. fn) in double precision; sums
+  // Both evaluate the same closed form (Eq. (3)) in double precision; sums
   // over ~6 contacts in different orders differ by a few ulp of the
   // largest contact force, far below 1e-9.
   EXPECT_LT(worst / fmax, 1e-9);

@@ -52,7 +52,7 @@ TEST(Prepare, Frictionless3DJamsNearIsostaticityAndHoldsThePressure) {
   EXPECT_GE(low.measures.packing_fraction, 0.62);
   EXPECT_LE(low.measures.packing_fraction, 0.66);
 
-  // Z rises with p (Fig. coord a): continue compressing the same packing.
+  // Z rises with p (Fig. 3a): continue compressing the same packing.
   double previous = low.measures.coordination.Z_nonrattler;
   for (double p : {1e5, 1e6, 1e7}) {
     const Prepared next = prepare(s, settings(s, p, Relaxer::Fire));
@@ -80,7 +80,7 @@ TEST(Prepare, TrajectoryShowsTheUnjammedCompressionThenTheJammedState) {
   ps.protocol = PrepProtocol::Relax;
   const Prepared r = prepare(s, ps);
   ASSERT_TRUE(r.result.converged);
-  // Relaxed states below jamming carry (almost) no load: point A of Fig. coord a.
+  // Relaxed states below jamming carry (almost) no load: point A of Fig. 3a.
   std::size_t unjammed = 0;
   for (const auto& t : r.result.trajectory)
     if (t.stage == "relaxed" && t.phi < 0.6 && t.pressure < 1e-2 * 1e5) ++unjammed;

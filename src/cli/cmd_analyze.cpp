@@ -1,7 +1,7 @@
 // granpack analyze: the microstructure of a packing (SPEC §7, Sec.
 // "Microstructure and force chains"). Always: contacts per grain, the
 // normal-force distribution P(f/<f>) and the fabric tensor (isotropy check).
-//   --zeta    the zeta-network (Eq. stress2): mu(zeta) and Z(zeta) from the
+//   --zeta    the zeta-network (Eq. (52)): mu(zeta) and Z(zeta) from the
 //             exact linear response (response/contact_moduli.h), zeta.csv;
 //   --chains  maximum-force paths along --chain-axis that span the cell
 //             (measure/force_chains.h) and the network of forces above the
@@ -254,7 +254,7 @@ void add_analyze_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("analyze", "Microstructure of a packing: contacts per grain, P(f/<f>), fabric, zeta-network, force chains (SPEC §7)");
   cmd->add_option("--in", o->in, "packing.h5 (for a uniaxially compressed frictional packing, chains (a): prepare --protocol uniaxial)")->required();
   cmd->add_option("--out", o->out, "output directory (summary.json, contacts_per_grain.csv, force_distribution.csv, ...)")->required();
-  cmd->add_flag("--zeta", o->zeta, "zeta-network: mu(zeta) and Z(zeta) vs zeta/<F> (Eq. stress2) from the exact linear response -> zeta.csv");
+  cmd->add_flag("--zeta", o->zeta, "zeta-network: mu(zeta) and Z(zeta) vs zeta/<F> (Eq. (52)) from the exact linear response -> zeta.csv");
   cmd->add_flag("--chains", o->chains, "force chains: chains.vtk, network.vtk, chains.dump, chains.data, chains.png, network.png");
   cmd->add_option("--chain-axis", o->axis, "axis the chains run along (default z; y in 2D)")->check(CLI::IsMember({"x", "y", "z"}));
   cmd->add_option("--alpha", o->alpha, "tangential stiffness scale of the zeta-network response, in [0, 1]");

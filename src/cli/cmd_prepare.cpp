@@ -1,7 +1,7 @@
 // granpack prepare: a random gas -> a jammed packing at the target pressure
 // (docs/preparation.md, protocol/preparation.h). Writes packing.h5 (also when it fails:
 // the last state, for inspection or a longer run), summary.json,
-// trajectory.csv (p, phi, Z vs step: the compression path of Fig. coord a)
+// trajectory.csv (p, phi, Z vs step: the compression path of Fig. 3a)
 // and log.jsonl. Exits 1 with a diagnosis when equilibrium is not reached.
 #include <fmt/format.h>
 
@@ -129,7 +129,7 @@ std::string trajectory_csv(const std::vector<TrajectoryPoint>& points) {
   return out;
 }
 
-// --protocol uniaxial (Fig. chains a): the gas compressed along the last
+// --protocol uniaxial (Fig. 11a): the gas compressed along the last
 // axis only, in relaxed increments, until the relaxed axial stress reaches
 // --p (within a factor 3), then balanced (protocol/uniaxial_compression.h).
 PreparationResult prepare_uniaxially(System& system, const PreparationSettings& s, RunOutput& out) {
@@ -338,7 +338,7 @@ void add_prepare_command(CLI::App& app) {
   cmd->add_option("--p", o->pressure, "target pressure p_t [Pa] (2D: [N/m])");
   cmd->add_option("--protocol", o->protocol,
                   "servo (hold p_t until equilibrium), relax (relax at fixed cell) or uniaxial (compress along the last "
-                  "axis in relaxed increments until its relaxed stress reaches --p, damped dynamics: force chains, Fig. chains a)")
+                  "axis in relaxed increments until its relaxed stress reaches --p, damped dynamics: force chains, Fig. 11a)")
       ->check(CLI::IsMember({"servo", "relax", "uniaxial"}));
   cmd->add_option("--friction", o->friction, "tangential forces and friction during preparation: off or on")
       ->check(CLI::IsMember({"off", "on"}));

@@ -303,7 +303,7 @@ void add_theory_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("theory", "Theories of the paper (EMT, gap EMT, sc-EMA, single-particle), JSON on stdout");
   cmd->require_subcommand(1);
 
-  auto* emt = cmd->add_subcommand("emt", "EMT, Eqs. emt_k, emt_mu2 (3D) or the 2D form; --corrected uses Z(p), phi(p)");
+  auto* emt = cmd->add_subcommand("emt", "EMT, Eqs. (12), (14) (3D) or the 2D form; --corrected uses Z(p), phi(p)");
   add_state(emt, o);
   add_material(emt, o);
   emt->add_option("--Z", o.Z, "mean contacts per grain Z, > 0")->capture_default_str();
@@ -319,7 +319,7 @@ void add_theory_command(CLI::App& app) {
   emt->add_option("--in", o.in, "packing.h5: take the material, p, phi and Z (without rattlers) from it");
   emt->callback([opts] { run_emt(*opts); });
 
-  auto* gap = cmd->add_subcommand("gap", "gap-distribution EMT, Eqs. gap, p_gap, K_gap; --fit fits a_1 to K(p)");
+  auto* gap = cmd->add_subcommand("gap", "gap-distribution EMT, Eqs. (35), (36), (37); --fit fits a_1 to K(p)");
   add_state(gap, o);
   add_material(gap, o);
   gap->add_option("--Zc", o.Zc, "contacts per grain at p -> 0, Z_c > 0 (default 6)");
@@ -328,7 +328,7 @@ void add_theory_command(CLI::App& app) {
   gap->add_option("--fit", o.fit, "measured bulk moduli 'p1:K1,p2:K2,...' [Pa:Pa] to fit a_1 to");
   gap->callback([opts] { run_gap(*opts); });
 
-  auto* scema = cmd->add_subcommand("scema", "sc-EMA over the contacts per grain, Eqs. Kema, mema, Fema, km_i, inclusion");
+  auto* scema = cmd->add_subcommand("scema", "sc-EMA over the contacts per grain, Eqs. (39), (40), (41), (43), (44)");
   add_state(scema, o);
   add_material(scema, o);
   scema->add_option("--contacts-per-grain", o.contacts, "distribution 'Z1:c1,Z2:c2,...' (fractions are normalised)")
@@ -336,7 +336,7 @@ void add_theory_command(CLI::App& app) {
   scema->add_option("--in", o.in, "packing.h5: take the material, p, phi and the contacts per grain from it");
   scema->callback([opts] { run_scema(*opts); });
 
-  auto* sp = cmd->add_subcommand("single-particle", "single-particle relaxation, Eqs. D1-D7, on a synthetic contact set");
+  auto* sp = cmd->add_subcommand("single-particle", "single-particle relaxation, Eqs. (53)-(60), on a synthetic contact set");
   add_state(sp, o);
   add_material(sp, o);
   sp->remove_option(sp->get_option("--alpha"));
@@ -349,7 +349,7 @@ void add_theory_command(CLI::App& app) {
   sp->add_option("--in", o.in, "packing.h5: run on its non-rattler grains and their contacts");
   sp->callback([opts] { run_single_particle(*opts); });
 
-  auto* ac = cmd->add_subcommand("acoustics", "v_p, v_s from K, mu (Eqs. vp, vs) or K, mu from v_p, v_s");
+  auto* ac = cmd->add_subcommand("acoustics", "v_p, v_s from K, mu (Eqs. (1), (2)) or K, mu from v_p, v_s");
   ac->add_option("--phi", o.phi, "volume fraction phi, in (0, 1)")->capture_default_str();
   ac->add_option("--rho-g", o.rho_g, "grain density rho_g [kg/m^3], > 0")->capture_default_str();
   ac->add_option("--K", o.K, "bulk modulus K [Pa], >= 0");

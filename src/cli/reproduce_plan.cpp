@@ -104,7 +104,7 @@ std::vector<StageJob> moduli_jobs(const fs::path& dir, const ReproduceScale& s) 
   return jobs;
 }
 
-// The paper's strain steps on the reference packing of seed 1 (Fig. nonaffine, MD of Fig. alpha).
+// The paper's strain steps on the reference packing of seed 1 (Fig. 8, MD of Fig. 7).
 std::vector<StageJob> dynamic_jobs(const fs::path& dir, const ReproduceScale& s) {
   for (const Packing& p : converged_packings(dir, "sweep3d"))
     if (p.seed == 1 && same_pressure(p.p_target, s.reference_pressure)) {
@@ -155,14 +155,14 @@ std::vector<StageJob> theory_jobs(const fs::path& dir, const ReproduceScale& s) 
                                   out / fmt::format("emt_alpha{:g}.json", a)));
       if (p.dim != 3) continue;
       if (reference) {
-        for (const char* a : {"0", "1"})  // the paper's sc-EMA example is alpha = 0 (Eqs. old, new)
+        for (const char* a : {"0", "1"})  // the paper's sc-EMA example is alpha = 0 (Eqs. (46), (48))
           jobs.push_back(theory_job({"scema", "--in", p.file.string(), "--alpha", a}, out / fmt::format("scema_alpha{}.json", a)));
         std::vector<std::string> args{"single-particle", "--in", p.file.string(), "--alpha"};
         for (double a : s.reference_alphas) args.push_back(number(a));
         jobs.push_back(theory_job(args, out / "single_particle.json"));
       }
     }
-  // Corrected EMT (Eqs. emt_k, emt_mu2 with Z(p), phi(p)): with the run's own
+  // Corrected EMT (Eqs. (12), (14) with Z(p), phi(p)): with the run's own
   // fits where the sweep has them, and with the paper's fits.
   for (const auto& [sweep, dim, pressures] : {std::tuple{"sweep3d", 3, s.pressures}, std::tuple{"sweep2d", 2, s.pressures_2d}}) {
     if (pressures.empty()) continue;
@@ -234,7 +234,7 @@ ReproduceScale reproduce_scale(const std::string& name) {
     s.dynamic_alphas = {1.0};
     s.dynamic_tolerance = 1e-4;
     s.note = "quick scale: N = 1000 (2D: 500), five pressures from 10 kPa, two seeds; a small frictional sweep "
-             "(Fig. coord b: N = 300, two pressures); strain steps at alpha = 1 only (the paper's G(t) is at "
+             "(Fig. 3b: N = 300, two pressures); strain steps at alpha = 1 only (the paper's G(t) is at "
              "alpha = 0.2)";
   } else if (name == "paper") {  // SPEC §8, issue 7: hours
     s.N = s.N_2d = s.N_friction = 10000;
@@ -293,19 +293,19 @@ std::vector<Stage> reproduce_stages(const ReproduceScale& s, bool has_analyze, c
     st.jobs = [=](const fs::path& d) { return sweep_jobs(d, id, N, pressures, seeds, dim, friction); };
     st.sub_progress = [id](const fs::path& d) { return sweep_progress(d / id); };
   };
-  sweep("sweep3d", "3D frictionless packings (Fig. coord a)", s.N, s.pressures, 3, false);
-  sweep("sweep2d", "2D frictionless packings (Fig. coord c, Appendix E)", s.N_2d, s.pressures_2d, 2, false);
+  sweep("sweep3d", "3D frictionless packings (Fig. 3a)", s.N, s.pressures, 3, false);
+  sweep("sweep2d", "2D frictionless packings (Fig. 3c, Appendix E)", s.N_2d, s.pressures_2d, 2, false);
   sweep("finite_size", fmt::format("finite-size check, N = {} at the reference pressure", s.N_finite_size), s.N_finite_size,
         {s.reference_pressure}, 3, false);
   if (!s.pressures_friction.empty())
-    sweep("sweep_friction", "3D frictional packings (Fig. coord b)", s.N_friction, s.pressures_friction, 3, true);
-  add("moduli", "elastic moduli by linear response (Figs. exp, mu_1/3, kovermu, alpha, gamma, velocities)", true).jobs =
+    sweep("sweep_friction", "3D frictional packings (Fig. 3b)", s.N_friction, s.pressures_friction, 3, true);
+  add("moduli", "elastic moduli by linear response (Figs. 4-7, 9 and the velocities figure)", true).jobs =
       [s](const fs::path& d) { return moduli_jobs(d, s); };
-  add("moduli_dynamic", "the paper's strain steps at the reference pressure (Figs. nonaffine, alpha)", false).jobs =
+  add("moduli_dynamic", "the paper's strain steps at the reference pressure (Figs. 7, 8)", false).jobs =
       [s](const fs::path& d) { return dynamic_jobs(d, s); };
-  add("theory", "EMT, corrected EMT, sc-EMA, single-particle relaxation (Figs. exp, mu_1/3, alpha, theory)", true).jobs =
+  add("theory", "EMT, corrected EMT, sc-EMA, single-particle relaxation (Figs. 4, 5, 7, 12)", true).jobs =
       [s](const fs::path& d) { return theory_jobs(d, s); };
-  Stage& analyze = add("analyze", "zeta-network and force chains (Figs. zeta, chains)", true);
+  Stage& analyze = add("analyze", "zeta-network and force chains (Figs. 10, 11)", true);
   analyze.jobs = [s](const fs::path& d) { return analyze_jobs(d, s); };
   analyze.unavailable = [has_analyze] {
     return has_analyze ? std::string() : std::string("this granpack has no analyze command yet");

@@ -23,13 +23,13 @@ struct ReproduceScale {
   std::vector<double> pressures, pressures_2d, pressures_friction;  // friction empty: not run
   long long seeds = 1;
   std::vector<double> alphas;            // linear-response moduli of every packing
-  std::vector<double> reference_alphas;  // ... and of the packings at the reference pressure (Fig. alpha)
+  std::vector<double> reference_alphas;  // ... and of the packings at the reference pressure (Fig. 7)
   std::vector<double> dynamic_alphas;  // the paper's strain steps on the 100 kPa packing (seed 1)
   double dynamic_strain = 1e-6;
   double dynamic_tolerance = 1e-5;     // moduli --relative-tolerance of the strain steps
   int curve_points = 25;               // pressures of the corrected-EMT curves
-  double reference_pressure = 1e5;     // the paper's 100 kPa: Fig. alpha, nonaffine, zeta, chains, theory
-  double reference_pressure_2d = 20.0; // N/m: the 2D packing for the chains of Fig. chains c
+  double reference_pressure = 1e5;     // the paper's 100 kPa: Figs. 7, 8, 10, 11, 12
+  double reference_pressure_2d = 20.0; // N/m: the 2D packing for the chains of Fig. 11c
   std::string note;                    // what this scale leaves out and why
 };
 
@@ -61,7 +61,7 @@ struct Stage {
 };
 
 // The stages of a scale, in order. `has_analyze`: whether this granpack
-// has the analyze command (Fig. zeta and chains); `python`: the figures
+// has the analyze command (Figs. 10 and 11); `python`: the figures
 // interpreter, `script`: python/figures.py.
 std::vector<Stage> reproduce_stages(const ReproduceScale& s, bool has_analyze, const std::string& python,
                                     const std::filesystem::path& script);

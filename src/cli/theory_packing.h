@@ -2,7 +2,7 @@
 // packing.h5`): the material, p, phi and Z without rattlers (EMT), the
 // contacts per non-rattler grain (sc-EMA), and every non-rattler grain's
 // contacts with their Hertz–Mindlin stiffnesses (single-particle theory,
-// Eqs. D1–D7).
+// Eqs. (53)-(60)).
 #pragma once
 
 #include <string>

@@ -1,6 +1,6 @@
 // Elastic energy stored in one contact, for energy-conservation checks.
 // Normal: U_n = int F_n d(2 xi) = (8/15) k_n R^(1/2) xi^(5/2) for Hertz
-// (Eq. fn with the full overlap 2 xi as the conjugate displacement), and
+// (Eq. (3) with the full overlap 2 xi as the conjugate displacement), and
 // 2 c xi^(b+1) / (b + 1) for the power law. Tangential: the spring energy
 // |F_t|^2 / (2 k_rel) with k_rel = alpha k_t (R xi)^(1/2) / 2 the stiffness
 // on the relative displacement 2s; exact while xi is constant (the Mindlin

@@ -53,7 +53,7 @@ TangentialLaw tangential_law_from_string(const std::string& name, const std::str
 
 std::string ContactLaw::describe() const {
   std::string normal_part = normal.kind == NormalLaw::Kind::Hertz
-                                ? "Hertz (Eq. fn)"
+                                ? "Hertz (Eq. (3))"
                                 : fmt::format("power law c xi^{} (Appendix C)", normal.exponent);
   std::string tangential_part =
       has_tangential() ? fmt::format("{}, alpha = {}, mu_f = {}",

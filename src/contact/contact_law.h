@@ -2,9 +2,9 @@
 // evaluated for each contact in this fixed order (see pair_kernel.h):
 //   1. geometry          n, r, half overlap xi, reduced radius R
 //   2. relative motion   displacement of j's contact point relative to i's
-//   3. normal elastic    Hertz, Eq. fn (or the power law of Appendix C)
-//   4. normal damping    linear beta_n dxi/dt or Brilliantov, Eq. dissip
-//   5. tangential        Mindlin incremental spring, Eq. newft, history
+//   3. normal elastic    Hertz, Eq. (3) (or the power law of Appendix C)
+//   4. normal damping    linear beta_n dxi/dt or Brilliantov, Eq. (B1)
+//   5. tangential        Mindlin incremental spring, Eq. (38), history
 //                        rotated into the current tangent plane; or the
 //                        Mindlin–Deresiewicz microslip law (Appendix A,
 //                        contact/microslip.h)
@@ -28,7 +28,7 @@ struct NormalLaw {
   double exponent = 1.5;     // b in [1, 3/2] (power law only)
 };
 
-// Mindlin: the no-slip spring of Eq. newft, sliding only at the Coulomb cap.
+// Mindlin: the no-slip spring of Eq. (38), sliding only at the Coulomb cap.
 // Microslip: Mindlin–Deresiewicz / Thornton–Randall (Appendix A).
 enum class TangentialLaw { None, Mindlin, Microslip };
 const char* to_string(TangentialLaw law);
@@ -38,7 +38,7 @@ TangentialLaw tangential_law_from_string(const std::string& name, const std::str
 struct ContactDamping {
   double beta_n = 0.0;         // linear normal damping, F = beta_n dxi/dt [N s/m]
   double beta_t = 0.0;         // linear tangential damping, F = beta_t ds/dt [N s/m]
-  double brilliantov_A = 0.0;  // Eq. dissip relaxation time A [s]
+  double brilliantov_A = 0.0;  // Eq. (B1) relaxation time A [s]
 };
 
 struct ContactLaw {
@@ -46,7 +46,7 @@ struct ContactLaw {
   double k_t = 0.0;  // 8 mu_g / (2 - nu_g) [Pa]
   NormalLaw normal;
   TangentialLaw tangential = TangentialLaw::Mindlin;
-  double alpha = 1.0;     // scale of the tangential stiffness, in [0, 1] (Eq. newft)
+  double alpha = 1.0;     // scale of the tangential stiffness, in [0, 1] (Eq. (38))
   double friction = 0.3;  // Coulomb coefficient mu_f
   ContactDamping damping;
 

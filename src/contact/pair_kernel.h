@@ -26,7 +26,7 @@ struct PairForce {
   Vec3 on_i = Vec3::Zero();        // total contact force on i; j receives -on_i
   Vec3 n_cross_ft = Vec3::Zero();  // torque on i is R_i n_cross_ft, on j R_j n_cross_ft
   double normal = 0.0;             // F_n including damping, >= 0
-  double normal_elastic = 0.0;     // elastic F_n (Eq. fn)
+  double normal_elastic = 0.0;     // elastic F_n (Eq. (3))
   double normal_stiffness = 0.0;   // dF_n/dxi of the elastic law [N/m]
   double tangential_stiffness = 0.0;  // dF_t/d(2s) = alpha k_t (R xi)^(1/2) / 2 [N/m]
   bool sliding = false;            // the Coulomb cap was active
@@ -40,7 +40,7 @@ struct NormalForce {
   double stiffness;  // dF/dxi
 };
 
-// Eq. fn: F_n = (2/3) k_n R^(1/2) xi^(3/2) = (2/3) k_n (R xi)^(1/2) xi, or the
+// Eq. (3): F_n = (2/3) k_n R^(1/2) xi^(3/2) = (2/3) k_n (R xi)^(1/2) xi, or the
 // power law F_n = c xi^b of Appendix C. sqrt_R_xi = (R xi)^(1/2).
 inline NormalForce normal_elastic(const ContactLaw& law, double xi, double sqrt_R_xi) {
   if (law.normal.kind == NormalLaw::Kind::Hertz)
@@ -105,7 +105,7 @@ inline PairForce contact_force(const ContactLaw& law, const PairGeometry& g, con
     ft.setZero();
     return out;
   }
-  // 5. Mindlin spring, Eq. newft: dF_t = alpha k_t (R xi)^(1/2) ds, ds = rel_t / 2
+  // 5. Mindlin spring, Eq. (38): dF_t = alpha k_t (R xi)^(1/2) ds, ds = rel_t / 2
   const double k_s = law.alpha * law.k_t * sqrt_R_xi;
   out.tangential_stiffness = 0.5 * k_s;
   ft = rotate_into_tangent_plane(ft, n);

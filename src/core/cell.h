@@ -4,7 +4,7 @@
 // all grains lie in the plane z = 0; "volume" is then the area.
 //
 // A strain increment de (symmetric, tension positive) maps H -> (I + de) H
-// (Eq. affine); the caller maps positions the same way. Simple shear makes
+// (Eq. (10)); the caller maps positions the same way. Simple shear makes
 // the cell triclinic; reduce_basis() keeps the basis short (a lattice-
 // preserving integer change of basis) so that the minimum image below, a
 // rounding followed by a search over the neighbouring images, stays exact.

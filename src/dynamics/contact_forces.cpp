@@ -97,7 +97,7 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
         const PairForce f = contact_force(law, PairGeometry{overlap, pair_R[p]}, nrm, motion, hist[p], slip ? slip + p : nullptr);
         pf[p] = f.on_i;
         pt[p] = f.n_cross_ft;
-        // Love–Weber (Eq. stress): d (x) f_j with f_j = -f_i, compressive positive.
+        // Love–Weber (Eq. (27)): d (x) f_j with f_j = -f_i, compressive positive.
         const Vec3 fj = -f.on_i;
         acc.s[0] += d.x() * fj.x();
         acc.s[1] += d.y() * fj.y();

@@ -1,5 +1,5 @@
-// Velocity Verlet for translations and rotations (Sec. md, Eqs. RFDF,
-// RFDM), with the paper's global viscous damping on velocities relative to
+// Velocity Verlet for translations and rotations (Sec. II E, Eqs. (25)
+// and (26)), with the paper's global viscous damping on velocities relative to
 // the affine flow of the cell: -gamma m u and -gamma_r I w.
 //
 // One step of length dt with an affine strain increment de:

@@ -1,4 +1,4 @@
-// Files of a force network or of force chains (Fig. chains), for ParaView
+// Files of a force network or of force chains (Fig. 11), for ParaView
 // and OVITO:
 //   - legacy VTK POLYDATA, one line cell per contact (its two grain
 //     centres; the second is the first plus the branch vector, so a contact

@@ -1,4 +1,4 @@
-// Force chains by the maximum-force path (Fig. chains a, after Makse et
+// Force chains by the maximum-force path (Fig. 11a, after Makse et
 // al. 2000): from every grain of the top layer, follow at each grain the
 // contact of largest |F| that leads downwards, and keep the paths that
 // reach the bottom layer, i.e. span the sample from top to bottom.

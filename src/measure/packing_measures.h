@@ -1,5 +1,5 @@
 // The static measurements of a configuration (SPEC §3) in one place:
-// Love–Weber stress (Eq. stress, compressive positive) from the contact
+// Love–Weber stress (Eq. (27), compressive positive) from the contact
 // list, p = tr(sigma)/D, phi, Z with and without rattlers, the unbalanced-
 // force ratio and the contact-force statistics. It reads the System and
 // never changes it: the stress is summed from contact_records (a copy of

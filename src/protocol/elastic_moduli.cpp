@@ -186,7 +186,7 @@ ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& s, con
     a.plus = moduli_of(a.B_plus, dim);
     a.minus = moduli_of(a.B_minus, dim);
     a.affine = moduli_of(a.B_affine, dim);
-    // Each test's own modulus (Eqs. UCT, NPST, NBT) from its stress changes.
+    // Each test's own modulus (Eqs. (33), (31), (32)) from its stress changes.
     for (std::size_t t = 0; t < tests.size(); ++t) {
       auto modulus = [&](const Eigen::VectorXd& v, double mu) {
         const Eigen::VectorXd e = voigt_strain(tests[t].strain, dim);

@@ -1,4 +1,4 @@
-// The paper's elastic moduli by strain steps (SPEC §5, Eqs. NPST, NBT, UCT;
+// The paper's elastic moduli by strain steps (SPEC §5, Eqs. (31), (32), (33);
 // one step: strain_step.h), for one alpha and a list of amplitudes d.
 //
 // The equilibrium state gets the moduli law (fresh springs alpha k_t, large
@@ -7,9 +7,9 @@
 // response to the step and not the residue of the preparation. Then, for
 // each d, with +d and -d (tension positive strain and stress, tau = -sigma):
 //   uniaxial a      de_aa = d:              column a of B,  M_aa = Dtau_aa / d,
-//                                           K_UCT = M_aa - (4/3) mu     (Eq. UCT)
-//   simple shear ab de_ab = de_ba = d:      mu = Dtau_ab / (2d)         (Eq. NPST)
-//   pure shear      de_xx = -de_yy = d:     mu = (Dtau_xx - Dtau_yy)/(4d) (Eq. NBT)
+//                                           K_UCT = M_aa - (4/3) mu     (Eq. (33))
+//   simple shear ab de_ab = de_ba = d:      mu = Dtau_ab / (2d)         (Eq. (31))
+//   pure shear      de_xx = -de_yy = d:     mu = (Dtau_xx - Dtau_yy)/(4d) (Eq. (32))
 // The D uniaxial and D(D-1)/2 simple shears are the columns of the Voigt
 // tensor B (the stress–strain coefficients a step measures; SPEC §5 Wallace:
 // it is B, not the energy's C). K and mu are read from it exactly as the
@@ -17,7 +17,7 @@
 // isotropic projection (1/D^2) sum M_iikk, mu the isotropic shear average,
 // every direction listed, the softest shear, negative ones flagged), so the
 // two methods are compared on the same definitions; for an isotropic
-// packing K equals Eq. UCT's and mu the mean of the shear tests.
+// packing K equals Eq. (33)'s and mu the mean of the shear tests.
 // The mean of +d and -d is the central difference (B); each sign is also
 // reported. Affine ("MD AM"): the same from the stress right after the step.
 #pragma once

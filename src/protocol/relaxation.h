@@ -5,7 +5,7 @@
 // force ratio (and the torque ratio where tangential forces act;
 // measure/packing_measures.h, all grains) is below its tolerance. Below jamming a packing cannot carry load: the
 // relaxation then ends "unjammed" once p falls below pressure_floor (point
-// A of Fig. coord a: p and Z relax to zero). Balance is only declared when
+// A of Fig. 3a: p and Z relax to zero). Balance is only declared when
 // rattler removal leaves a rigid backbone.
 #pragma once
 

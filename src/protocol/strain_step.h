@@ -6,7 +6,7 @@
 //   2. an affine step de at t = 0: H -> (I + de) H, x -> (I + de) x, the
 //      springs integrate de d (one static evaluation with the strain, no
 //      grain motion): the stress right after it gives the affine
-//      ("MD AM", point B of Fig. nonaffine) modulus;
+//      ("MD AM", point B of Fig. 8) modulus;
 //   3. relaxation at fixed cell with the damped dynamics (integrator.h),
 //      sigma(t) sampled at logarithmically spaced steps for the traces,
 //      until the unbalanced-force ratio (rattlers excluded) falls below a

@@ -1,4 +1,4 @@
-// Uniaxial compression (for Fig. chains a: a frictional packing under
+// Uniaxial compression (for Fig. 11a: a frictional packing under
 // uniaxial compression near phi_c): the cell is strained along one axis
 // only, de = -eps e_a e_a (the other cell vectors keep their lengths), in
 // increments, each applied at a constant strain rate and then relaxed at

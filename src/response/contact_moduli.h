@@ -1,7 +1,7 @@
 // Each contact's share of the stress–strain tensor B (response/voigt.h
 // conventions), from the exact linear response: the change of its term in
-// the Love–Weber stress (Eq. stress) under a unit strain, grains relaxed.
-// This is what the zeta-network (Eq. stress2, measure/zeta_network.h) sums
+// the Love–Weber stress (Eq. (27)) under a unit strain, grains relaxed.
+// This is what the zeta-network (Eq. (52), measure/zeta_network.h) sums
 // over the contacts with |F| < zeta; summed over all contacts it is B.
 //
 // Contact c with branch d, reference force f0 = F_n n on j (fresh springs,

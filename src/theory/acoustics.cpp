@@ -25,8 +25,8 @@ SoundSpeeds sound_speeds(double bulk, double shear, double phi, double grain_den
   const double rho = density_of(phi, grain_density);
   SoundSpeeds v;
   v.density = rho;
-  v.p_wave = std::sqrt((bulk + 4.0 * shear / 3.0) / rho);  // Eq. vp
-  v.s_wave = std::sqrt(shear / rho);                      // Eq. vs
+  v.p_wave = std::sqrt((bulk + 4.0 * shear / 3.0) / rho);  // Eq. (1)
+  v.s_wave = std::sqrt(shear / rho);                      // Eq. (2)
   v.ratio = v.p_wave / v.s_wave;
   return v;
 }

@@ -1,4 +1,4 @@
-// Sound speeds of the packing from its moduli and back (Eqs. vp, vs;
+// Sound speeds of the packing from its moduli and back (Eqs. (1), (2);
 // SPEC §5): rho = phi rho_g,
 //   v_p = sqrt((K + 4 mu / 3) / rho),   v_s = sqrt(mu / rho),
 // and the inverse mu = rho v_s^2, K = rho v_p^2 - 4 mu / 3, so that measured

@@ -1,7 +1,7 @@
 // Distribution of contacts per grain {Z_i, c_i}: the input of the sc-EMA
 // (scema.h). c_i is the fraction of (non-rattler) grains with Z_i contacts,
 // which for grains of one size is the volume fraction of the sc-EMA's
-// class-i inclusions (paper Sec. "sc-ema").
+// class-i inclusions (paper Sec. IV E).
 #pragma once
 
 #include <vector>

@@ -1,15 +1,15 @@
-// Corrected EMT (paper Sec. "Discrepancies", Eqs. Z, phi-p, scaling;
-// SPEC §6): Eqs. emt_k and emt_mu2 (or their 2D form, emt.h) evaluated with
+// Corrected EMT (paper Sec. "Discrepancies", Eqs. (29), (30), (34);
+// SPEC §6): Eqs. (12) and (14) (or their 2D form, emt.h) evaluated with
 // the pressure-dependent coordination and volume fraction
-//   Z(p)   = Z_c   + (p / p_0)^a     (Eq. Z;    paper 3D: 6, 10 MPa, 0.30(5))
-//   phi(p) = phi_c + (p / p_1)^b     (Eq. phi-p; paper 3D: 0.63, 14 GPa, 0.62(6))
+//   Z(p)   = Z_c   + (p / p_0)^a     (Eq. (29);  paper 3D: 6, 10 MPa, 0.30(5))
+//   phi(p) = phi_c + (p / p_1)^b     (Eq. (30);  paper 3D: 0.63, 14 GPa, 0.62(6))
 // either as measured (fit_offset_power_law in fits.h) or as the paper's.
 //
 // Since K, mu ~ (phi Z)^(2/3) p^(1/3), the local exponent is
 //   d ln K / d ln p = d ln mu / d ln p
 //     = 1/3 + (2/3) [a (p/p_0)^a / Z(p) + b (p/p_1)^b / phi(p)],
 // which runs from 1/3 at p << p_0 to 1/3 + 2a/3 once (p/p_0)^a >> Z_c (with
-// phi ~ const): 5/9 for a = 1/3 (Eq. scaling). The midpoint of that
+// phi ~ const): 5/9 for a = 1/3 (Eq. (34)). The midpoint of that
 // crossover, where (p/p_0)^a = Z_c, is at p_x = p_0 Z_c^(1/a); note that for
 // the paper's own numbers this is ~4 GPa, not the 10 MPa = p_0 the paper
 // names as the crossover pressure (at p_0 the exponent is only ~0.36).
@@ -31,10 +31,10 @@ struct OffsetPowerLaw {
 };
 
 // The paper's fits, as published (inputs for comparison, not results).
-OffsetPowerLaw paper_Z_of_p_3d();    // Eq. Z:      6 + (p / 10 MPa)^0.30
-OffsetPowerLaw paper_phi_of_p_3d();  // Eq. phi-p:  0.63 + (p / 14 GPa)^0.62
-OffsetPowerLaw paper_Z_of_p_2d();    // Eq. z2d:    4 + (p / 18 kPa m)^0.28
-OffsetPowerLaw paper_phi_of_p_2d();  // Eq. phi2d:  0.835 + (p / 32 MPa m)^0.4
+OffsetPowerLaw paper_Z_of_p_3d();    // Eq. (29): 6 + (p / 10 MPa)^0.30
+OffsetPowerLaw paper_phi_of_p_3d();  // Eq. (30): 0.63 + (p / 14 GPa)^0.62
+OffsetPowerLaw paper_Z_of_p_2d();    // Eq. (E1): 4 + (p / 18 kPa m)^0.28
+OffsetPowerLaw paper_phi_of_p_2d();  // Eq. (E2): 0.835 + (p / 32 MPa m)^0.4
 
 struct CorrectedEmtPoint {
   double pressure = 0.0;    // p [Pa] or [Pa m]

@@ -45,8 +45,8 @@ EmtModuli emt_3d(const Material& material, const EmtState& state) {
   const double phiZ23 = std::pow(state.phi * state.Z, 2.0 / 3.0);
   const double p13 = std::cbrt(6.0 * kPi * state.pressure / kn);
   EmtModuli m;
-  m.bulk = kn / (12.0 * kPi) * phiZ23 * p13;                            // Eq. emt_k
-  m.shear = (kn + 1.5 * state.alpha * kt) / (20.0 * kPi) * phiZ23 * p13;  // Eq. emt_mu2, k_t -> alpha k_t
+  m.bulk = kn / (12.0 * kPi) * phiZ23 * p13;                            // Eq. (12)
+  m.shear = (kn + 1.5 * state.alpha * kt) / (20.0 * kPi) * phiZ23 * p13;  // Eq. (14), k_t -> alpha k_t
   m.strain = std::pow(6.0 * kPi * state.pressure / (state.phi * state.Z * kn), 2.0 / 3.0);
   return m;
 }

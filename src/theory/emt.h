@@ -2,12 +2,12 @@
 // confinement: affine strain, isotropic contact directions, every grain the
 // same (paper Sec. "Effective medium theories", SPEC §6).
 //
-// 3D, Eqs. emt_k, emt_mu2 with k_t -> alpha k_t (Eq. emt_mu is alpha = 0):
+// 3D, Eqs. (12), (14) with k_t -> alpha k_t (Eq. (13) is alpha = 0):
 //   K_e  = k_n / (12 pi) (phi Z)^(2/3) (6 pi p / k_n)^(1/3)
 //   mu_e = (k_n + 3/2 alpha k_t) / (20 pi) (phi Z)^(2/3) (6 pi p / k_n)^(1/3)
 // with k_n = 4 mu_g/(1-nu_g), k_t = 8 mu_g/(2-nu_g) [Pa]; p, K, mu in Pa.
 // The static compressive strain e = -eps > 0 behind p (each contact has
-// half overlap xi = R e) is  p = phi Z k_n e^(3/2) / (6 pi)  (Eq. p_gap with
+// half overlap xi = R e) is  p = phi Z k_n e^(3/2) / (6 pi)  (Eq. (36) with
 // a_1 = 0), so K_e = phi Z k_n e^(1/2)/(12 pi) and mu_e likewise.
 //
 // 2D (Appendix E: 3D Hertz-Mindlin spheres of radius R whose centres lie in
@@ -30,7 +30,7 @@ struct EmtState {
   double pressure = 0.0;  // p >= 0 [Pa] (3D) or [Pa m] (2D)
   double phi = 0.0;       // volume (3D) or area (2D) fraction, in (0, 1)
   double Z = 0.0;         // mean contacts per grain (rattlers excluded), > 0
-  double alpha = 1.0;     // tangential stiffness scale, >= 0 (alpha > 1 allowed, as in Fig. theory)
+  double alpha = 1.0;     // tangential stiffness scale, >= 0 (alpha > 1 allowed, as in Fig. 12)
 };
 
 struct EmtModuli {
@@ -53,9 +53,9 @@ EmtModuli emt_2d(const Material& material, const EmtState& state, double radius)
 
 // Closed forms. 3D: K_e/mu_e = 5 k_n / (3 (k_n + 3/2 alpha k_t))
 //                            = 5 (2 - nu_g) / (3 ((2 - nu_g) + 3 alpha (1 - nu_g))),
-// which is Eq. kovermu, 5(2 - nu_g)/(3(5 - 4 nu_g)), at alpha = 1.
+// which is Eq. (17), 5(2 - nu_g)/(3(5 - 4 nu_g)), at alpha = 1.
 double emt_k_over_mu_3d(double nu_g, double alpha = 1.0);
-// Eq. nu_e (alpha = 1): nu_e = nu_g / (2 (5 - 3 nu_g)), from the standard
+// Eq. (18) (alpha = 1): nu_e = nu_g / (2 (5 - 3 nu_g)), from the standard
 // relation poisson_ratio_3d (the printed general formula is misprinted).
 double emt_poisson_3d(double nu_g);
 // 2D: K_e/mu_e = 2 k_n/(k_n + alpha k_t) = 2 (2 - nu_g)/((2 - nu_g) + 2 alpha (1 - nu_g));

@@ -1,10 +1,10 @@
-// Fits of measured curves (SPEC §4, §6; Eqs. Z, phi-p, new_scaling):
+// Fits of measured curves (SPEC §4, §6; Eqs. (29), (30), (49)):
 //  - the scaling exponent eta of mu ~ k_n A (p / k_n)^eta (or of K) over a
 //    pressure window: a straight line ln(mu/k_n) = ln A + eta ln(p/k_n)
 //    (GSL gsl_fit_linear), with 1-sigma errors from the scatter;
 //  - local slopes d ln y / d ln x (second-order three-point differences on
 //    an uneven grid, one-sided at the ends);
-//  - y(p) = offset + (p / scale)^exponent (Eqs. Z and phi-p) by nonlinear
+//  - y(p) = offset + (p / scale)^exponent (Eqs. (29) and (30)) by nonlinear
 //    least squares (least_squares.h), with the parameter uncertainties.
 #pragma once
 

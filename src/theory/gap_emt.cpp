@@ -36,14 +36,14 @@ double gap_pressure(const Material& material, const GapEmt& gap, double eps) {
   require_eps(eps);
   const double e = -eps;
   return gap.phi * material.k_n() / (6.0 * kPi) *
-         (gap.Z_c * std::pow(e, 1.5) + 0.4 * gap.a1R * std::pow(e, 2.5));  // Eq. p_gap
+         (gap.Z_c * std::pow(e, 1.5) + 0.4 * gap.a1R * std::pow(e, 2.5));  // Eq. (36)
 }
 
 double gap_bulk(const Material& material, const GapEmt& gap, double eps) {
   require_material(material);
   require_gap(gap);
   require_eps(eps);
-  return gap.phi * material.k_n() / (12.0 * kPi) * stiffness_bracket(gap, -eps);  // Eq. K_gap
+  return gap.phi * material.k_n() / (12.0 * kPi) * stiffness_bracket(gap, -eps);  // Eq. (37)
 }
 
 double gap_shear(const Material& material, const GapEmt& gap, double eps) {

@@ -1,10 +1,10 @@
-// EMT with a distribution of gaps (paper Eqs. gap, p_gap, K_gap; SPEC §6).
+// EMT with a distribution of gaps (paper Eqs. (35), (36), (37); SPEC §6).
 // At zero pressure each grain has Z_c touching neighbours and a density a_1
-// of neighbours per unit half-gap h (Eq. gap: P(h) = Z_c delta(h) + a_1 + ...,
+// of neighbours per unit half-gap h (Eq. (35): P(h) = Z_c delta(h) + a_1 + ...,
 // a_2 and higher neglected). Under the static compressive strain eps < 0 a
 // neighbour at half-gap h touches with half overlap xi = R(-eps) - h, so
-//   p   = phi k_n / (6 pi) [Z_c (-eps)^(3/2) + (2/5)(a_1 R)(-eps)^(5/2)]   (Eq. p_gap)
-//   K   = phi k_n / (12 pi) [Z_c (-eps)^(1/2) + (2/3)(a_1 R)(-eps)^(3/2)]  (Eq. K_gap)
+//   p   = phi k_n / (6 pi) [Z_c (-eps)^(3/2) + (2/5)(a_1 R)(-eps)^(5/2)]   (Eq. (36))
+//   K   = phi k_n / (12 pi) [Z_c (-eps)^(1/2) + (2/3)(a_1 R)(-eps)^(3/2)]  (Eq. (37))
 //   Z   = Z_c + (a_1 R)(-eps)
 // and K = dp / d(-3 eps) exactly (the volumetric strain is 3 eps; phi is the
 // reference fraction, held fixed, as in the paper). The half-gap convention

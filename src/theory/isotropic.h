@@ -7,10 +7,10 @@ namespace granpack::theory {
 
 // Standard 3D isotropic Poisson ratio
 //   nu = (3K - 2mu) / (2(3K + mu)) = (K - 2mu/3) / (2(K + mu/3)).
-// This is the form that yields the closed form of Eq. nu_e.
+// This is the form that yields the closed form of Eq. (18).
 double poisson_ratio_3d(double bulk, double shear);
 
-// The general formula as printed before Eq. nu_e of the paper,
+// The general formula as printed before Eq. (18) of the paper,
 //   nu = (K - 2mu/3) / (2(K - mu/3)),
 // a misprint (SPEC §6): "K - mu/3" should read "K + mu/3". Kept only so
 // the report can show that the paper's simulated nu ~ 0.27 at K/mu ~ 1.05

@@ -1,7 +1,7 @@
 // Nonlinear least squares with parameter uncertainties: a thin wrapper of
 // GSL's gsl_multifit_nlinear (trust region, Levenberg-Marquardt, Jacobian
-// by forward differences) used by the fits of this module (Eqs. Z, phi-p,
-// the a_1 fit of Eq. K_gap).
+// by forward differences) used by the fits of this module (Eqs. (29), (30),
+// the a_1 fit of Eq. (37)).
 //
 // The uncertainties are the usual ones for unknown data errors: covariance
 // (J^T J)^-1 scaled by chi^2 / (n - k) at the solution; for n == k they are

@@ -20,7 +20,7 @@ namespace {
 double min_of(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 double max_of(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
 
-// Kema at fixed mu*: the K* in [min K_i, max K_i] where the sum vanishes.
+// Eq. (39) at fixed mu*: the K* in [min K_i, max K_i] where the sum vanishes.
 double solve_bulk(const std::vector<double>& c, const std::vector<double>& K, double mu) {
   return brent_root(
       [&](double k) {
@@ -31,7 +31,7 @@ double solve_bulk(const std::vector<double>& c, const std::vector<double>& K, do
       min_of(K), max_of(K));
 }
 
-double f_star(double k, double mu) { return mu * (9.0 * k + 8.0 * mu) / (6.0 * (k + 2.0 * mu)); }  // Eq. Fema
+double f_star(double k, double mu) { return mu * (9.0 * k + 8.0 * mu) / (6.0 * (k + 2.0 * mu)); }  // Eq. (41)
 
 // Per-class EMT prefactors: K_i = kb Z_i e_i^(1/2), mu_i = ks Z_i e_i^(1/2).
 struct Prefactors {
@@ -64,7 +64,7 @@ int path_rhs(double t, const double y[], double dydt[], void* params) {
   const EffectiveMedium m = path->medium(e);
   const double e_star = std::exp(t);
   const double host = m.bulk + 4.0 * m.shear / 3.0;
-  for (std::size_t i = 0; i < n; ++i) dydt[i] = e_star / e[i] * host / (path->K[i] + 4.0 * m.shear / 3.0);  // Eq. inclusion
+  for (std::size_t i = 0; i < n; ++i) dydt[i] = e_star / e[i] * host / (path->K[i] + 4.0 * m.shear / 3.0);  // Eq. (44)
   dydt[n] = 3.0 * m.bulk * e_star / std::exp(y[n]);  // dp = 3 K* de*
   return GSL_SUCCESS;
 }
@@ -83,7 +83,7 @@ EffectiveMedium scema_solve(const std::vector<double>& fractions, const std::vec
     require_positive(fmt::format("K[{}]", i), bulk[i]);
     require_positive(fmt::format("mu[{}]", i), shear[i]);
   }
-  // mema with Kema nested: mu* in [min mu_i, max mu_i] (every term has the
+  // Eq. (40) with Eq. (39) nested: mu* in [min mu_i, max mu_i] (every term has the
   // sign of mu* - mu_i there, since F* > 0).
   const double mu = brent_root(
       [&](double m) {

@@ -1,25 +1,25 @@
 // Self-consistent effective medium approximation (sc-EMA) over the
-// distribution of contacts per grain (paper Sec. "sc-ema", Eqs. Kema, mema,
-// Fema, km_i, inclusion; SPEC §6).
+// distribution of contacts per grain (paper Sec. IV E, Eqs. (39)-(44);
+// SPEC §6).
 //
 // The packing is a composite of spherical inclusions; class i (fraction
 // c_i, Z_i contacts per grain) has the EMT moduli at its own static
-// compressive strain e_i = -eps_i > 0 (Eq. km_i, CORRECTED):
+// compressive strain e_i = -eps_i > 0 (Eq. (43), CORRECTED):
 //   K_i  = phi k_n / (12 pi) Z_i e_i^(1/2)
 //   mu_i = phi (k_n + 3/2 alpha k_t) / (20 pi) Z_i e_i^(1/2)
 // The paper prints e_i^(3/2), a misprint: a modulus is dp/deps ~ e^(1/2)
-// (compare Eq. K_gap); the same holds for its prefactors "16.2, 9.7, 15.8,
+// (compare Eq. (37)); the same holds for its prefactors "16.2, 9.7, 15.8,
 // 9.5 GPa", which multiply (-eps*)^(1/2).
-// The effective K*, mu* solve (Eqs. Kema, mema, Fema)
+// The effective K*, mu* solve (Eqs. (39), (40), (41))
 //   sum_i c_i (K* - K_i) / (K_i + 4 mu*/3) = 0,
 //   sum_i c_i (mu* - mu_i) / (mu_i + F*) = 0,  F* = mu* (9K* + 8mu*) / (6(K* + 2mu*)),
-// and the inclusion strains follow the macroscopic strain e* (Eq. inclusion)
+// and the inclusion strains follow the macroscopic strain e* (Eq. (44))
 //   de_i / de* = (K* + 4mu*/3) / (K_i + 4mu*/3),
 // integrated along the loading path from zero strain; the pressure follows
 // as p = int 3 K* de* (hydrostatic loading, volumetric strain 3 eps*).
 //
-// Numerics: Kema is solved for K* at fixed mu* and mema for mu* with Kema
-// nested inside, both by GSL's Brent method (each root is bracketed by the
+// Numerics: Eq. (39) is solved for K* at fixed mu* and Eq. (40) for mu*
+// with Eq. (39) nested inside, both by GSL's Brent method (each root is bracketed by the
 // smallest and largest phase modulus). The path is integrated with GSL's
 // rk8pd in tau = ln e* for the states ln e_i and ln p, from e* = 1e-40 x the
 // target with the affine start e_i = e*; the start is forgotten like a power
@@ -40,7 +40,7 @@ struct EffectiveMedium {
   double shear = 0.0;  // mu*
 };
 
-// Solves Eqs. Kema, mema, Fema for phase fractions c_i (summing to 1) and
+// Solves Eqs. (39), (40), (41) for phase fractions c_i (summing to 1) and
 // phase moduli K_i, mu_i > 0 (any consistent unit).
 EffectiveMedium scema_solve(const std::vector<double>& fractions, const std::vector<double>& bulk,
                             const std::vector<double>& shear);

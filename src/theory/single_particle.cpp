@@ -118,15 +118,15 @@ GrainRelaxation relax_grain(const GrainContacts& contacts, const Mat3& strain, d
   for (const auto& q : contacts) {
     const Mat3 s = contact_stiffness(q, alpha);
     const Matrix36 j = grain_jacobian(q, scale);
-    const Vec3 u = strain * q.branch;  // affine displacement of neighbour q (Eq. affine)
+    const Vec3 u = strain * q.branch;  // affine displacement of neighbour q (Eq. (10))
     a += j.transpose() * s * j;
-    b += j.transpose() * (s * u);  // (F_u, N_u) of Eqs. D1 and the torque
+    b += j.transpose() * (s * u);  // (F_u, N_u) of Eqs. (57) and (58)
     out.work_affine += 0.5 * u.dot(s * u);
   }
   const Vector6 y = pseudo_inverse(a, out.singular) * b;
   out.X = y.head<3>();
   out.omega = y.tail<3>() / scale;
-  out.work = out.work_affine - 0.5 * b.dot(y);  // Eq. D7
+  out.work = out.work_affine - 0.5 * b.dot(y);  // Eq. (60)
   return out;
 }
 

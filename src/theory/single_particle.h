@@ -1,12 +1,12 @@
 // Single-particle relaxation theory (paper Sec. "Theory: single particle
-// relaxation", Eqs. D1-D7; SPEC §6).
+// relaxation", Eqs. (53)-(60); SPEC §6).
 //
 // Each grain a (centre at the origin) sees its neighbours move affinely,
 // u^(q) = eps . d^(q), d^(q) the branch vector to neighbour q; the grain
 // itself translates by X and rotates by omega until the forces and torques
 // on it balance. With the relative displacement at contact q
 //   Delta^(q) = u^(q) - X - omega x c^(q),   c^(q) = lever n^(q) (centre -> contact point)
-// the contact force is (Eq. D6)
+// the contact force is (Eq. (59))
 //   F^(q) = K_N n n . Delta + alpha K_T (I - n n) . Delta,
 // with the pair stiffnesses with respect to the relative displacement of the
 // centres (the paper's K_N = 2 mu_g (R xi)^(1/2)/(1 - nu_g) = (k_n/2)(R xi)^(1/2),
@@ -14,12 +14,12 @@
 // sum_q F = 0 and sum_q c x F = 0 is a 6x6 symmetric positive semidefinite
 // system A y = b for y = (X, omega), solved with Eigen (pseudo-inverse via
 // the eigen-decomposition where A is singular, e.g. alpha = 0 or few
-// contacts); the stored energy is (Eq. D7)
+// contacts); the stored energy is (Eq. (60))
 //   W_a = 1/2 [sum_q u.S.u - F_u . X - N_u . omega],  b = (F_u, N_u).
 // Energy density U = sum_a W_a / (2V): each contact's spring is counted
 // once from each of its two grains, hence the 1/2 (the paper's "sum W_a / V"
 // leaves this factor implicit; with it, no relaxation plus isotropic
-// contacts gives Eqs. emt_k and emt_mu2 exactly). Since W is quadratic in eps,
+// contacts gives Eqs. (12) and (14) exactly). Since W is quadratic in eps,
 // the 6x6 Voigt stiffness C is assembled (engineering shear strains,
 // U = 1/2 v.C.v) and
 //   K  = (C11+C22+C33 + 2(C12+C13+C23)) / 9        (pure compression),
@@ -60,7 +60,7 @@ using GrainContacts = std::vector<GrainContact>;
 GrainContact hertz_mindlin_contact(const Material& material, const Vec3& n, double radius_a, double radius_b,
                                    double xi);
 
-// Half overlap of the average affine approximation (Walton; Sec. theory):
+// Half overlap of the average affine approximation (Walton; Sec. V):
 //   xi = R [ (3 pi / 2) (1 - nu_g) p / (phi Z mu_g) ]^(2/3).
 double emt_overlap(const Material& material, double pressure, double phi, double Z, double radius);
 
@@ -68,11 +68,11 @@ struct GrainRelaxation {
   Vec3 X = Vec3::Zero();      // relaxed translation [m]
   Vec3 omega = Vec3::Zero();  // relaxed rotation [rad]
   double work_affine = 0.0;   // W_a with X = omega = 0 [J]
-  double work = 0.0;          // W_a relaxed, Eq. D7 [J]
+  double work = 0.0;          // W_a relaxed, Eq. (60) [J]
   bool singular = false;      // A had a null space (pseudo-inverse used)
 };
 
-// Eqs. D1-D7 for one grain under the strain eps (symmetric, tension > 0).
+// Eqs. (53)-(60) for one grain under the strain eps (symmetric, tension > 0).
 GrainRelaxation relax_grain(const GrainContacts& contacts, const Mat3& strain, double alpha);
 
 struct SingleParticleModuli {
@@ -86,7 +86,7 @@ struct SingleParticleModuli {
 
 // Moduli of a packing of grains (each with its contacts) in volume V [m^3].
 SingleParticleModuli single_particle_moduli(const std::vector<GrainContacts>& grains, double volume, double alpha);
-// The same for each alpha (Fig. theory).
+// The same for each alpha (Fig. 12).
 std::vector<SingleParticleModuli> single_particle_moduli(const std::vector<GrainContacts>& grains, double volume,
                                                          const std::vector<double>& alphas);
 

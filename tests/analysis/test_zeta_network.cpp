@@ -1,4 +1,4 @@
-// The zeta-network (Eq. stress2) on small jammed packings, 3D and 2D:
+// The zeta-network (Eq. (52)) on small jammed packings, 3D and 2D:
 // zeta -> infinity gives back the linear response's shear modulus (the
 // moduli command's `linear` mu), a cut-off below the smallest force gives
 // Z = 0 and mu = 0, and Z(zeta) rises to Z without rattlers.

@@ -146,7 +146,7 @@ TEST_F(ReproduceTiny, WritesEveryFigureAndATableRowPerPaperNumber) {
     }
     EXPECT_NE(html.find("figures/" + f + ".png"), std::string::npos) << f << " not embedded in report.html";
   }
-  if (!analyze.value("completed", false)) {  // the report says why Figs. zeta and chains are missing
+  if (!analyze.value("completed", false)) {  // the report says why Figs. 10 and 11 are missing
     EXPECT_NE(md.find("zeta: the analyze stage is not available"), std::string::npos);
   }
   // Coord b is not planned at this scale: absent, with the reason.
@@ -183,7 +183,7 @@ TEST_F(ReproduceTiny, ReportIsRedrawnFromTheRunsJson) {
   std::ofstream(copy / "sweep3d" / "sweep.json") << sweep.dump(2);
   ASSERT_EQ(run_figures(copy), 0) << read_text(copy / "figures_rerun.log");
   const std::string md = read_text(copy / "report.md");
-  EXPECT_NE(md.find("| Z (without rattlers) at 100 kPa | 6.14 | Sec. sc-ema | 7.25 |"), std::string::npos);
+  EXPECT_NE(md.find("| Z (without rattlers) at 100 kPa | 6.14 | Sec. IV E | 7.25 |"), std::string::npos);
   EXPECT_NE(table(copy).at("Z_100kPa"), table(dir_).at("Z_100kPa"));
   EXPECT_EQ(read_text(dir_ / "report.md").find("| 7.25 |"), std::string::npos);
 }

@@ -44,7 +44,7 @@ FccClosedForm fcc_closed_form(const ContactLaw& law, double alpha) {
 }
 
 // Stress (tension positive) after an affine step e of the whole system,
-// fresh springs: the engine's instantaneous response (point B of Fig. nonaffine).
+// fresh springs: the engine's instantaneous response (point B of Fig. 8).
 Mat3 stepped_stress(const System& reference, const Mat3& e) {
   System s = reference;
   s.clear_history();

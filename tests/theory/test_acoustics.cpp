@@ -1,4 +1,4 @@
-// Acoustics (acoustics.h, Eqs. vp, vs): a hand value and the round trip.
+// Acoustics (acoustics.h, Eqs. (1), (2)): a hand value and the round trip.
 #include <gtest/gtest.h>
 
 #include <cmath>

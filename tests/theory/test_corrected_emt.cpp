@@ -31,7 +31,7 @@ TEST(CorrectedEmt, LogSlopeMatchesFiniteDifference) {
   // Centred difference in ln p with step 1e-4: truncation ~ 1e-8 x (third
   // derivative ~ 1), rounding ~ 1e-16 / 1e-4; 1e-7 absolute is safe.
   const OffsetPowerLaw Z = paper_Z_of_p_3d(), phi = paper_phi_of_p_3d();
-  for (double p : {1e4, 1e6, 1e7, 1e8, 1e9}) {  // phi(p) of Eq. phi-p exceeds 1 above ~7 GPa
+  for (double p : {1e4, 1e6, 1e7, 1e8, 1e9}) {  // phi(p) of Eq. (30) exceeds 1 above ~7 GPa
     const double h = 1e-4;
     const double up = corrected_emt(kGlass, Z, phi, 1.0, p * std::exp(h)).bulk;
     const double dn = corrected_emt(kGlass, Z, phi, 1.0, p * std::exp(-h)).bulk;

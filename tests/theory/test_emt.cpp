@@ -1,4 +1,4 @@
-// EMT (emt.h): hand values, the closed forms of Eqs. kovermu and nu_e, the
+// EMT (emt.h): hand values, the closed forms of Eqs. (17) and (18), the
 // misprinted Poisson formula, K = dp/d(volumetric strain), and the 2D EMT
 // against a direct average over in-plane contact directions.
 #include <gtest/gtest.h>
@@ -32,19 +32,19 @@ TEST(Emt3d, HandValuesAtPerfectCubes) {
   // The strain behind p: (6 pi p / (phi Z k_n))^(2/3) = (1e-9)^(2/3) = 1e-6.
   EXPECT_NEAR(m.strain, 1e-6, 1e-6 * kTight);
   // phi Z = 0.64 * 12.5 = 8 -> (phi Z)^(2/3) = 4; 6 pi p / k_n = 8e-9 -> cube root 2e-3;
-  // alpha = 0.5 (Eq. emt_mu2 with k_t -> alpha k_t): mu = (k_n + 0.75 k_t) / (20 pi) * 8e-3.
+  // alpha = 0.5 (Eq. (14) with k_t -> alpha k_t): mu = (k_n + 0.75 k_t) / (20 pi) * 8e-3.
   const double p2 = 8e-9 * kKn / (6.0 * kPi);
   m = emt_3d(kGlass, {p2, 0.64, 12.5, 0.5});
   EXPECT_NEAR(m.bulk, kKn * 8e-3 / (12.0 * kPi), 1e-13 * m.bulk);
   EXPECT_NEAR(m.shear, (kKn + 0.75 * kKt) * 8e-3 / (20.0 * kPi), 1e-13 * m.shear);
-  // alpha = 0 is Eq. emt_mu: mu = k_n / (20 pi) * 8e-3.
+  // alpha = 0 is Eq. (13): mu = k_n / (20 pi) * 8e-3.
   m = emt_3d(kGlass, {p2, 0.64, 12.5, 0.0});
   EXPECT_NEAR(m.shear, kKn * 8e-3 / (20.0 * kPi), 1e-13 * m.shear);
 }
 
 TEST(Emt3d, HandValuesAtOneHundredKilopascal) {
   // p = 100 kPa, phi = 0.64, Z = 6.14 (the paper's Z at 100 kPa), glass.
-  // Computed with Python's math module from Eqs. emt_k, emt_mu2, emt_mu:
+  // Computed with Python's math module from Eqs. (12), (14), (13):
   //   kn/(12 pi) (phi Z)^(2/3) (6 pi p/kn)^(1/3) = 225206102.11998412
   //   (kn + 1.5 kt)/(20 pi) ...                 = 315288542.96797776
   //   kn/(20 pi) ...                            = 135123661.27199048
@@ -57,8 +57,8 @@ TEST(Emt3d, HandValuesAtOneHundredKilopascal) {
 }
 
 TEST(Emt3d, RatioAndPoissonClosedForms) {
-  // Eq. kovermu: K/mu = 5(2 - nu)/(3(5 - 4 nu)); nu_g = 0.2: 9 / 12.6 = 0.714285...
-  // Eq. nu_e (standard relation): nu/(2(5 - 3 nu)); nu_g = 0.2: 0.2 / 8.8 = 0.022727...
+  // Eq. (17): K/mu = 5(2 - nu)/(3(5 - 4 nu)); nu_g = 0.2: 9 / 12.6 = 0.714285...
+  // Eq. (18) (standard relation): nu/(2(5 - 3 nu)); nu_g = 0.2: 0.2 / 8.8 = 0.022727...
   EXPECT_NEAR(emt_k_over_mu_3d(0.2), 9.0 / 12.6, kTight);
   EXPECT_NEAR(emt_poisson_3d(0.2), 0.2 / 8.8, kTight);
   for (double nu : {-0.5, 0.0, 0.1, 0.2, 0.3, 0.45}) {

@@ -1,6 +1,6 @@
 // sc-EMA (scema.h): the effective-medium equations on a case with a closed
 // form; one contact number reduces to EMT to 1e-10; the path is
-// self-similar and its end satisfies Eq. inclusion; the result lies within
+// self-similar and its end satisfies Eq. (44); the result lies within
 // the Voigt-Reuss bounds; disorder in Z_i changes K and mu only a little.
 #include <gtest/gtest.h>
 
@@ -22,7 +22,7 @@ const ContactNumberDistribution kBroad{{3, 0.03}, {4, 0.10}, {5, 0.20}, {6, 0.27
 }  // namespace
 
 TEST(ScemaSolve, EqualShearModuliHaveAClosedForm) {
-  // mu_1 = mu_2 = 3/4: mema gives mu* = 3/4; Kema becomes
+  // mu_1 = mu_2 = 3/4: Eq. (40) gives mu* = 3/4; Eq. (39) becomes
   // 1/(K* + 4mu/3) = sum c_i/(K_i + 4mu/3). K = (1, 3), c = (1/2, 1/2):
   // 1/(K* + 1) = 1/4 + 1/8 = 3/8, K* = 5/3. Brent to 1e-15: 1e-13.
   const EffectiveMedium m = scema_solve({0.5, 0.5}, {1.0, 3.0}, {0.75, 0.75});
@@ -66,7 +66,7 @@ TEST(Scema, PathIsSelfSimilarAndSatisfiesInclusionEquation) {
   EXPECT_NEAR(b.bulk / a.bulk, std::sqrt(8.0), 1e-9 * std::sqrt(8.0));
   EXPECT_NEAR(b.shear / a.shear, std::sqrt(8.0), 1e-9 * std::sqrt(8.0));
   EXPECT_NEAR(b.pressure / a.pressure, std::pow(8.0, 1.5), 1e-9 * std::pow(8.0, 1.5));
-  // On the self-similar path e_i = lambda_i e*, and Eq. inclusion gives
+  // On the self-similar path e_i = lambda_i e*, and Eq. (44) gives
   // lambda_i = (K* + 4mu*/3)/(K_i + 4mu*/3) with K_i at e_i.
   const double kb = 0.64 * kGlass.k_n() / (12.0 * 3.14159265358979323846);
   for (std::size_t i = 0; i < b.distribution.size(); ++i) {

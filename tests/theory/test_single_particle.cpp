@@ -1,4 +1,4 @@
-// Single-particle relaxation (single_particle.h, Eqs. D1-D7): hand-checkable
+// Single-particle relaxation (single_particle.h, Eqs. (53)-(60)): hand-checkable
 // grains, force and torque balance after relaxation, EMT recovered without
 // relaxation on an isotropic contact set, relaxation only lowers the moduli
 // and the moduli grow with alpha.
@@ -55,9 +55,9 @@ TEST(RelaxGrain, OneContactRelaxesCompletely) {
 }
 
 TEST(RelaxGrain, RelaxedGrainIsInEquilibrium) {
-  // After the 6x6 solve the D6 forces on the grain sum to zero, and so do
+  // After the 6x6 solve the Eq. (59) forces on the grain sum to zero, and so do
   // their torques about its centre; W_a equals the spring energy at the
-  // relaxed position (Eq. D7 is the energy of the minimum).
+  // relaxed position (Eq. (60) is the energy of the minimum).
   Random rng(7);
   GrainContacts g;
   for (int q = 0; q < 7; ++q) {
@@ -72,7 +72,7 @@ TEST(RelaxGrain, RelaxedGrainIsInEquilibrium) {
     for (const auto& q : g) {
       const Vec3 n = q.branch.normalized(), c = q.lever * n;
       const Vec3 delta = eps * q.branch - r.X - r.omega.cross(c);
-      const Vec3 f = q.k_normal * n * n.dot(delta) + alpha * q.k_tangential * (delta - n * n.dot(delta));  // Eq. D6
+      const Vec3 f = q.k_normal * n * n.dot(delta) + alpha * q.k_tangential * (delta - n * n.dot(delta));  // Eq. (59)
       force += f;
       torque += c.cross(f);
       energy += 0.5 * delta.dot(f);

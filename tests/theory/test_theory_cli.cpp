@@ -36,8 +36,8 @@ TEST(TheoryCli, EmtPrintsJson) {
   const CommandResult r = run("theory emt --p 1e5 --phi 0.64 --Z 6 --alpha 1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
-  EXPECT_NEAR(j["moduli"]["K_over_mu"].get<double>(), 9.0 / 12.6, 1e-13);  // Eq. kovermu at nu_g = 0.2
-  EXPECT_NEAR(j["moduli"]["poisson"].get<double>(), 0.2 / 8.8, 1e-13);     // Eq. nu_e
+  EXPECT_NEAR(j["moduli"]["K_over_mu"].get<double>(), 9.0 / 12.6, 1e-13);  // Eq. (17) at nu_g = 0.2
+  EXPECT_NEAR(j["moduli"]["poisson"].get<double>(), 0.2 / 8.8, 1e-13);     // Eq. (18)
 }
 
 TEST(TheoryCli, BadInputExitsTwoNamingTheParameter) {
@@ -92,7 +92,7 @@ TEST(TheoryCli, InTakesTheStateFromAPacking) {
   ASSERT_EQ(sp.exit_code, 0) << sp.output;
   const auto j = nlohmann::json::parse(sp.output);
   EXPECT_EQ(j["contacts"]["grains_without_rattlers"].get<std::size_t>(), s.size() - m.coordination.rattlers);
-  // Relaxation can only lower the moduli (Sec. theory).
+  // Relaxation can only lower the moduli (Sec. V).
   for (const auto& row : j["results"]) EXPECT_LE(row["mu"].get<double>(), row["mu_affine"].get<double>() * (1 + 1e-12));
 
   const CommandResult sc = run("theory scema --in '" + (dir / "packing.h5").string() + "'");
