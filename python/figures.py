@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Figures and report of a `granpack reproduce` directory (issue 7, SPEC §8).
+"""Figures and report of a `granpack reproduce` directory (docs/reproduce.md).
 
     /usr/bin/python3 python/figures.py DIR
 
@@ -486,7 +486,7 @@ def nu_standard(k_over_mu):
 
 
 def nu_printed(k_over_mu):
-    """The paper's printed form (K - 2mu/3) / (2(K - mu/3)) (SPEC §6 misprint)."""
+    """The paper's printed form (K - 2mu/3) / (2(K - mu/3)) (a misprint: docs/physics.md)."""
     return (k_over_mu - 2 / 3) / (2 * (k_over_mu - 1 / 3))
 
 
@@ -512,7 +512,8 @@ def write_report(rep, rows):
         md.append(f"\nWall time of the previous `granpack reproduce` invocation into this directory: "
                   f"{summary['wall_s']:.0f} s.")
     md += ["", "## Paper vs granpack", "",
-           "Paper values: SPEC §8 (constants in python/paper_table.py). granpack values: read from this run's JSON "
+           "Paper values: docs/physics.md \"What the paper reports\" (constants in python/paper_table.py). "
+           "granpack values: read from this run's JSON "
            "(column 'from'); ± is the standard error over the seeds or the fit's 1-sigma. Deviation in units of the "
            "combined uncertainty; 'agree' means within 2 sigma. Rows without any uncertainty give the relative "
            "difference only.", "",
@@ -532,7 +533,8 @@ def write_report(rep, rows):
            "quotes no uncertainty the deviation uses granpack's alone, so 'disagree' there means 'differs by more than "
            "granpack's statistical error', and the relative difference is the better guide. Systematic differences "
            "from the paper's runs (N = 10000, damped dynamics, its pressure range) are not in any sigma."]
-    md += ["", "The Poisson ratio is shown with both formulas (SPEC §6): the standard isotropic relation "
+    md += ["", "The Poisson ratio is shown with both formulas (docs/physics.md \"The paper's misprints and how "
+           "granpack reads them\"): the standard isotropic relation "
            "nu = (3K - 2mu)/(2(3K + mu)) and the paper's printed form with K - mu/3 in the denominator. The paper's "
            f"nu ~ 0.27 at K/mu ~ 1.05 is consistent only with the printed (misprinted) form: at K/mu = {r_:g} the "
            f"standard relation gives {nu_standard(r_):.3f}, the printed one {nu_printed(r_):.3f}.", ""]

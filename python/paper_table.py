@@ -1,7 +1,8 @@
 """The table "paper vs granpack" of the report.
 
 PAPER below holds the numbers the paper reports (Makse, Gland, Johnson,
-Schwartz, PRE 70, 061302 (2004); SPEC §4, §6, §8), with where in the paper
+Schwartz, PRE 70, 061302 (2004); listed in docs/physics.md "What the paper
+reports"), with where in the paper
 each stands. These are the only typed-in numbers of the report; every
 granpack value is read from the run's own JSON by the functions further down.
 
@@ -16,13 +17,14 @@ import math
 from reproduce_data import mean_se
 
 # ---------------------------------------------------------------------------
-# THE PAPER'S REPORTED NUMBERS (SPEC §8). key: (quantity, value, sigma, kind, where)
+# THE PAPER'S REPORTED NUMBERS (docs/physics.md "What the paper reports").
+# key: (quantity, value, sigma, kind, where)
 # ---------------------------------------------------------------------------
 PAPER = {
     "Z_c_3d": ("Z_c of Z(p) = Z_c + (p/p0)^a, 3D frictionless", 6.0, None, "value", "Eq. (29), Fig. 3a"),
     "p0_3d": ("p0 of Z(p), 3D [Pa]", 10e6, None, "value", "Eq. (29)"),
     "a_3d": ("exponent a of Z(p), 3D", 0.30, 0.05, "value", "Eq. (29)"),
-    "phi_c_3d": ("phi_c of phi(p) = phi_c + (p/p1)^b, 3D", (0.63, 0.64), None, "range", "Eq. (30); SPEC §8"),
+    "phi_c_3d": ("phi_c of phi(p) = phi_c + (p/p1)^b, 3D", (0.63, 0.64), None, "range", "Eq. (30), Sec. IV B"),
     "p1_3d": ("p1 of phi(p), 3D [Pa]", 14e9, None, "value", "Eq. (30)"),
     "b_3d": ("exponent b of phi(p), 3D", 0.62, 0.06, "value", "Eq. (30)"),
     "Z_c_2d": ("Z_c of Z(p), 2D frictionless", 4.0, None, "value", "Eq. (E1), Fig. 3c"),
@@ -41,16 +43,16 @@ PAPER = {
     "K_over_mu_md": ("K/mu of the simulations (alpha = 1)", 1.05, 0.05, "value", "Fig. 6"),
     "K_over_mu_emt": ("K/mu of EMT (alpha = 1)", 0.714, None, "value", "Eq. (17) (0.714 for nu_g = 0.2)"),
     "poisson_md_standard": ("Poisson ratio of the simulations, nu = (3K - 2mu)/(2(3K + mu))", 0.27, None, "value",
-                            "Sec. IV D; SPEC §6"),
+                            "Sec. IV D"),
     "poisson_md_printed": ("Poisson ratio of the simulations, the paper's printed formula (K - mu/3 in the denominator)",
-                           0.27, None, "value", "Sec. IV D; SPEC §6 misprint"),
+                           0.27, None, "value", "Sec. IV D; Eq. (18) misprint"),
     "nu_e": ("EMT Poisson ratio nu_e = nu_g / (2(5 - 3 nu_g))", 0.0227, None, "value", "Eq. (18) (0.02 in the text)"),
     "affine_vs_emt": ("abs(mu_affine - mu_EMT) / mu_EMT at alpha = 1, 100 kPa ('MD AM' vs EMT)", 0.10, None, "value",
                       "Sec. IV F"),
     "single_particle_mu0": ("single-particle relaxation, mu(alpha = 0) at 100 kPa [Pa]", 100e6, None, "value",
                             "Sec. V, Fig. 12"),
     "emt_K_prefactor_alpha0": ("EMT K / (-eps*)^(1/2) at alpha = 0, 100 kPa [Pa]", 16.2e9, None, "value",
-                               "Eq. (46) (SPEC §6: ^(1/2), not ^(3/2))"),
+                               "Eq. (46) (read ^(1/2), not ^(3/2))"),
     "emt_mu_prefactor_alpha0": ("EMT mu / (-eps*)^(1/2) at alpha = 0, 100 kPa [Pa]", 9.7e9, None, "value", "Eq. (46)"),
     "scema_K_change": ("sc-EMA K* / K_EMT - 1 at alpha = 0, same strain", 15.8 / 16.2 - 1, None, "value",
                        "Eqs. (46), (48) (15.8 vs 16.2)"),
@@ -68,7 +70,7 @@ PAPER = {
 
 # What the report says about a row when it disagrees (text only; the numbers are the run's).
 NOTES = {
-    "poisson_md_standard": "the paper's nu ~ 0.27 goes with K/mu ~ 1.05 only through its misprinted formula (SPEC §6); "
+    "poisson_md_standard": "the paper's nu ~ 0.27 goes with K/mu ~ 1.05 only through its misprinted formula (Eq. (18)); "
                            "compare the printed-formula row",
     "poisson_md_printed": "same formula as the paper; the gap follows the gap in K/mu",
     "K_alpha_ratio": "the paper gives no number ('nearly independent'); at alpha = 0 the non-affine relaxation also "

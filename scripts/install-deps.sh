@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the Debian packages granpack needs (DESIGN.md "Dependencies").
+# Installs the Debian packages granpack needs (listed below).
 # Idempotent: checks each package with dpkg-query and installs only what is
 # missing. As root it runs apt-get; otherwise it prints the exact command.
 set -euo pipefail
