@@ -1,5 +1,5 @@
-// granpack analyze: the microstructure of a packing (SPEC §7, Sec.
-// "Microstructure and force chains"). Always: contacts per grain, the
+// granpack analyze: the microstructure of a packing (docs/analysis.md; the
+// paper's Sec. IV H). Always: contacts per grain, the
 // normal-force distribution P(f/<f>) and the fabric tensor (isotropy check).
 //   --zeta    the zeta-network (Eq. (52)): mu(zeta) and Z(zeta) from the
 //             exact linear response (response/contact_moduli.h), zeta.csv;
@@ -251,7 +251,7 @@ void run_analyze(const AnalyzeOptions& o) {
 
 void add_analyze_command(CLI::App& app) {
   auto o = std::make_shared<AnalyzeOptions>();
-  auto* cmd = app.add_subcommand("analyze", "Microstructure of a packing: contacts per grain, P(f/<f>), fabric, zeta-network, force chains (SPEC §7)");
+  auto* cmd = app.add_subcommand("analyze", "Microstructure of a packing: contacts per grain, P(f/<f>), fabric, zeta-network, force chains (docs/analysis.md)");
   cmd->add_option("--in", o->in, "packing.h5 (for a uniaxially compressed frictional packing, chains (a): prepare --protocol uniaxial)")->required();
   cmd->add_option("--out", o->out, "output directory (summary.json, contacts_per_grain.csv, force_distribution.csv, ...)")->required();
   cmd->add_flag("--zeta", o->zeta, "zeta-network: mu(zeta) and Z(zeta) vs zeta/<F> (Eq. (52)) from the exact linear response -> zeta.csv");

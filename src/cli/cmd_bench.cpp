@@ -1,6 +1,6 @@
 // granpack bench: particle-steps per second of the damped Hertz–Mindlin
 // dynamics on a dense frictional packing, with each requested thread count
-// (DESIGN.md "Performance design"). --N builds the SPEC's benchmark packing
+// (docs/performance.md). --N builds the benchmark packing
 // (glass, bidisperse, compressed frictionless to p about 1 MPa, phi about
 // 0.64, then friction switched on); --in times a given packing. Every
 // thread count starts from the same state; the final states are compared

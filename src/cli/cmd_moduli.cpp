@@ -1,4 +1,5 @@
-// granpack moduli: elastic moduli of an equilibrium packing.h5 (SPEC §5).
+// granpack moduli: elastic moduli of an equilibrium packing.h5 (docs/physics.md
+// "Elastic moduli by strain steps", docs/linear_response.md).
 //   --method dynamic  the paper's strain steps (protocol/elastic_moduli.h):
 //                     affine ("MD AM") and relaxed moduli of every test,
 //                     +d and -d, each amplitude of --strain;
@@ -337,7 +338,7 @@ void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
 
 void add_moduli_command(CLI::App& app) {
   auto o = std::make_shared<ModuliOptions>();
-  auto* cmd = app.add_subcommand("moduli", "Elastic moduli of a packing: strain steps (paper) and/or exact linear response (SPEC §5)");
+  auto* cmd = app.add_subcommand("moduli", "Elastic moduli of a packing: strain steps (paper) and/or exact linear response (docs/physics.md)");
   cmd->add_option("--in", o->in, "packing.h5 of an equilibrium state");
   cmd->add_option("--out", o->out, "output directory (summary.json, traces.csv, log.jsonl)");
   cmd->add_option("--alpha", o->alphas, "tangential stiffness scale(s) in [0, 1], e.g. 0,0.5,1")->delimiter(',');

@@ -1,5 +1,5 @@
-// granpack reproduce: the paper's figures and numbers end to end (issue 7,
-// SPEC §8). Runs the stages of cli/reproduce_plan.h (sweeps, moduli,
+// granpack reproduce: the paper's figures and numbers end to end
+// (docs/reproduce.md). Runs the stages of cli/reproduce_plan.h (sweeps, moduli,
 // theories, analysis) as child processes of this binary, then
 // python/figures.py, which writes DIR/figures/*.png and *.csv,
 // DIR/report.md and DIR/report.html from the stages' JSON and CSV.
@@ -258,7 +258,7 @@ void run_reproduce(const ReproduceOptions& o, bool has_analyze) {
 void add_reproduce_command(CLI::App& app) {
   auto o = std::make_shared<ReproduceOptions>();
   auto* cmd = app.add_subcommand("reproduce", "The paper's figures and numbers end to end: sweeps, moduli, theories, analysis, "
-                                              "then DIR/report.html and report.md (SPEC §8)");
+                                              "then DIR/report.html and report.md (docs/reproduce.md)");
   cmd->add_option("--scale", o->scale,
                   "quick (N = 1000, minutes; make demo) or paper (N = 10000, 8 pressures, 3 seeds: hours); tiny is for "
                   "tests (default: the scale DIR was made with, else quick)")

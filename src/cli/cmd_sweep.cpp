@@ -1,7 +1,8 @@
 // granpack sweep: `granpack prepare` over pressures x seeds (x dims, x
 // friction), the runs in parallel as separate processes of this binary
 // (K at a time, OMP_NUM_THREADS=1 each), then the table of means and
-// standard errors over seeds and the fits Z(p), phi(p) of SPEC §4
+// standard errors over seeds and the fits Z(p), phi(p) of the paper's
+// Eqs. (29), (30)
 // (protocol/sweep_table.h). Writes DIR/runs/<name>/ (each prepare's own
 // output, with output.log), DIR/runs.csv, DIR/sweep.csv, DIR/sweep.json,
 // DIR/summary.json and DIR/log.jsonl.
@@ -359,7 +360,7 @@ void run_sweep(const SweepOptions& o) {
 void add_sweep_command(CLI::App& app) {
   auto o = std::make_shared<SweepOptions>();
   auto* cmd = app.add_subcommand("sweep", "granpack prepare over pressures x seeds (x dims, x friction), in parallel; "
-                                          "table of means and standard errors, fits Z(p) and phi(p) (SPEC §4)");
+                                          "table of means and standard errors, fits Z(p) and phi(p) (the paper's Eqs. (29), (30))");
   cmd->add_option("--out", o->out, "output directory (sweep.csv, sweep.json, runs.csv, summary.json, runs/)");
   cmd->add_option("--pressures", o->pressures, "target pressures, comma-separated, e.g. 1e4,1e5,1e6 [Pa] (2D: [N/m])");
   cmd->add_option("--resume", o->resume,

@@ -1,5 +1,5 @@
 // granpack theory emt|gap|scema|single-particle|acoustics: the theories of
-// SPEC §6 from plain numbers, as JSON on stdout (src/theory, docs/theory.md).
+// the paper from plain numbers, as JSON on stdout (src/theory, docs/theory.md).
 // Every value is checked by the theory functions, which throw InputError
 // naming the parameter, its value and the allowed range (exit 2).
 // `--in packing.h5` (emt, scema, single-particle) takes the material, p,

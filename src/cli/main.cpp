@@ -1,4 +1,4 @@
-// granpack: one program, one subcommand per job (DESIGN.md "Command line").
+// granpack: one program, one subcommand per job (README.md "Commands").
 // Exit codes: 0 success, 2 bad usage or input, 1 physics failure.
 #include <fmt/core.h>
 

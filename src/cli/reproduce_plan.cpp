@@ -236,7 +236,7 @@ ReproduceScale reproduce_scale(const std::string& name) {
     s.note = "quick scale: N = 1000 (2D: 500), five pressures from 10 kPa, two seeds; a small frictional sweep "
              "(Fig. 3b: N = 300, two pressures); strain steps at alpha = 1 only (the paper's G(t) is at "
              "alpha = 0.2)";
-  } else if (name == "paper") {  // SPEC §8, issue 7: hours
+  } else if (name == "paper") {  // the paper's N (docs/physics.md): hours
     s.N = s.N_2d = s.N_friction = 10000;
     s.N_finite_size = 432;
     s.pressures = {1e4, 3e4, 1e5, 3e5, 1e6, 3e6, 1e7, 1e8};

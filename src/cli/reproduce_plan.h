@@ -1,10 +1,10 @@
-// The plan of `granpack reproduce` (issue 7, SPEC §8): what each --scale
+// The plan of `granpack reproduce` (docs/reproduce.md): what each --scale
 // simulates, and the stages that turn it into the paper's figures. A stage
 // is a list of granpack (or python) invocations run as child processes;
 // the jobs of the later stages are built from the files the earlier ones
 // wrote (the moduli run on the packings the sweeps converged).
 // Every job says which file marks it finished, so a rerun into the same
-// DIR skips finished jobs (and whole stages, cli/reproduce_stages.h).
+// DIR skips finished jobs (and whole stages, cmd_reproduce.cpp).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -33,7 +33,8 @@ struct ReproduceScale {
   std::string note;                    // what this scale leaves out and why
 };
 
-// "tiny" (the test), "quick" (make demo), "paper" (SPEC §8); InputError otherwise.
+// "tiny" (the test), "quick" (make demo), "paper" (the paper's N,
+// docs/physics.md "What the paper reports"); InputError otherwise.
 ReproduceScale reproduce_scale(const std::string& name);
 nlohmann::json scale_json(const ReproduceScale& s);
 

@@ -1,8 +1,8 @@
-// What every command writes into its --out directory (DESIGN.md "Command
-// line"): summary.json (named fields, SI units), log.jsonl (one JSON object
-// per line as the run goes), and, on a terminal, a progress line. The
-// directory is created only when the first file is written, after all
-// input has been checked, so bad input leaves nothing behind.
+// What every command writes into its --out directory (README.md "Commands"):
+// summary.json (named fields, SI units), log.jsonl (one JSON object per line
+// as the run goes), and, on a terminal, a progress line. The directory is
+// created only when the first file is written, after all input has been
+// checked, so bad input leaves nothing behind.
 #pragma once
 
 #include <nlohmann/json.hpp>

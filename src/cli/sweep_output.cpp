@@ -20,7 +20,8 @@ nlohmann::json stat_json(const MeanSE& s) {
   return {{"mean", number(s.mean)}, {"standard_error", number(s.standard_error)}, {"n", s.n}};
 }
 
-// The paper's fit (SPEC §4) with the 1-sigma of its exponent, where given.
+// The paper's fit (Eqs. (29), (30), (E1), (E2)) with the 1-sigma of its
+// exponent, where given.
 struct PaperFit {
   theory::OffsetPowerLaw law;
   double sigma_exponent;
@@ -59,7 +60,7 @@ nlohmann::json curve_json(const CurveFit& c, int dim, bool frictional, bool z) {
   const auto paper = paper_fit(dim, frictional, z);
   if (!paper) {
     j["paper"] = nullptr;
-    j["paper_note"] = "SPEC §4 quotes the paper's fits for frictionless packings only";
+    j["paper_note"] = "the paper gives fits for frictionless packings only";
     return j;
   }
   j["paper"] = {{offset, paper->law.offset},

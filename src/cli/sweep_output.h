@@ -1,9 +1,9 @@
 // The files of `granpack sweep` (cmd_sweep.cpp): runs.csv (one row per
 // prepare run), sweep.csv and the "rows" of sweep.json (mean and standard
 // error over the converged seeds per (dim, friction, p_target)), and the
-// fits with the paper's values beside them (SPEC §4). Pressures in Pa (3D)
-// or N/m (2D); NaN (a standard error of one seed) is "nan" in CSV and null
-// in JSON.
+// fits with the paper's values beside them (Eqs. (29), (30), (E1), (E2)).
+// Pressures in Pa (3D) or N/m (2D); NaN (a standard error of one seed) is
+// "nan" in CSV and null in JSON.
 #pragma once
 
 #include <nlohmann/json.hpp>

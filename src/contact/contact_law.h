@@ -1,4 +1,5 @@
-// The contact law's parameters (SPEC §1). A law is composed of named parts,
+// The contact law's parameters (docs/physics.md "The contact law"). A law
+// is composed of named parts,
 // evaluated for each contact in this fixed order (see pair_kernel.h):
 //   1. geometry          n, r, half overlap xi, reduced radius R
 //   2. relative motion   displacement of j's contact point relative to i's

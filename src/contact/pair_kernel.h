@@ -1,4 +1,5 @@
-// The contact law for one pair, written once (STYLE.md habit 1). It never
+// The contact law for one pair, written once, as a stateless function of
+// one contact that returns force and stiffness. It never
 // sees the neighbour list: the caller supplies the geometry, the motion of
 // the pair over the step, and the pair's tangential history, and gets back
 // the force, the torque arm and the stiffnesses. Conventions (docs/
@@ -51,7 +52,8 @@ inline NormalForce normal_elastic(const ContactLaw& law, double xi, double sqrt_
 }
 
 // Carries the stored spring force into the plane normal to the current n,
-// keeping its magnitude (SPEC §1: rotate, do not just project).
+// keeping its magnitude (rotate, do not just project: docs/physics.md
+// "The contact law").
 inline Vec3 rotate_into_tangent_plane(const Vec3& ft, const Vec3& n) {
   const double along = ft.dot(n);
   if (along == 0.0) return ft;

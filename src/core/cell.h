@@ -1,4 +1,5 @@
-// Periodic parallelepiped (SPEC §2). The cell matrix H holds the cell
+// Periodic parallelepiped (docs/conventions.md "Cell and strain"). The
+// cell matrix H holds the cell
 // vectors as columns; reduced coordinates are s = H^-1 x. In 2D mode the
 // cell is periodic in x and y only, H is block-diagonal with H_zz = 1 and
 // all grains lie in the plane z = 0; "volume" is then the area.

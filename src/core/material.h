@@ -1,4 +1,5 @@
-// Grain material (SPEC §1). Default: glass, mu_g = 29 GPa, nu_g = 0.2,
+// Grain material (docs/physics.md "Grains"). Default: glass,
+// mu_g = 29 GPa, nu_g = 0.2,
 // rho_g = 2600 kg/m^3. The paper's contact stiffnesses are derived here:
 //   k_n = 4 mu_g / (1 - nu_g)   (Eq. (3))
 //   k_t = 8 mu_g / (2 - nu_g)   (Eq. (4))

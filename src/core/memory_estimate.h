@@ -1,4 +1,5 @@
-// Resource limits (issue 8): a run that would need more memory than the
+// Resource limits (docs/robustness-input.md "Resource limits"): a run that
+// would need more memory than the
 // machine has is refused before it allocates anything (exit 2), with the
 // estimate. The estimates are upper-end figures for a jammed packing,
 // calibrated on measured peak RSS (docs/robustness-input.md: `granpack

@@ -1,7 +1,8 @@
-// Grain state as a struct of arrays (DESIGN.md "Performance design").
+// Grain state as a struct of arrays (one contiguous array per field).
 // velocity is the peculiar velocity, relative to the affine flow of the
-// cell (SPEC §1 "Damping"); force and torque hold the contact forces of the
-// last evaluation (damping is applied by the integrator, not stored).
+// cell (docs/physics.md "Damping"); force and torque hold the contact
+// forces of the last evaluation (damping is applied by the integrator, not
+// stored).
 #pragma once
 
 #include <cstddef>

@@ -1,5 +1,5 @@
-// Grain radius distributions (SPEC §1). Default: bidisperse, half the
-// grains R1 = 0.105 mm and half R2 = 0.095 mm (the paper's choice).
+// Grain radius distributions (docs/physics.md "Grains"). Default: bidisperse,
+// half the grains R1 = 0.105 mm and half R2 = 0.095 mm (the paper's choice).
 #pragma once
 
 #include <string>

@@ -5,7 +5,7 @@
 // block order. Pass 2 (parallel over grains) gathers each grain's force in
 // a fixed order (its own row, then the pairs where it is the partner).
 // Neither pass depends on the thread count, so results are bitwise
-// reproducible with any number of threads (DESIGN.md "Performance design").
+// reproducible with any number of threads: same seed, same bits.
 #include <algorithm>
 #include <array>
 #include <cmath>

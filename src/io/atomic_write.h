@@ -1,7 +1,7 @@
 // Writes a file so that readers never see a partial one: the writer fills
 // a temporary file beside the target, which is renamed over the target
-// only once it is complete (DESIGN.md "Checkpoints"). If the writer throws,
-// the temporary file is removed and the target is left as it was.
+// only once it is complete (docs/robustness.md "Checkpoints"). If the writer
+// throws, the temporary file is removed and the target is left as it was.
 #pragma once
 
 #include <filesystem>

@@ -1,4 +1,4 @@
-// A run's checkpoint on disk (DESIGN.md "Files", docs/robustness.md), in
+// A run's checkpoint on disk (docs/robustness.md "Checkpoints"), in
 // DIR/checkpoint/:
 //   state.h5            the live state, a packing.h5 (io/state_file.h) whose
 //                       `protocol` attribute names the generation g

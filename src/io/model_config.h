@@ -1,5 +1,6 @@
 // The model a run simulates, read from a configuration (TOML keys below; SI
-// units) with SPEC §1 defaults. The command line overrides what it names.
+// units) with the defaults of docs/physics.md "Grains" and "The contact law".
+// The command line overrides what it names.
 //   [material]  shear_modulus [Pa], poisson, density [kg/m^3]
 //   [contact]   normal = "hertz"|"power", normal_coefficient [N/m^b], normal_exponent,
 //               tangential = "mindlin"|"none", alpha, friction,

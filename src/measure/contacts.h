@@ -1,5 +1,5 @@
 // The contacts of a configuration as a plain list, evaluated statically from
-// the System's current state (SPEC §9: diagnostics never change history:
+// the System's current state (diagnostics never change the history:
 // the tangential forces are read from a copy). Everything the measurements,
 // the force-chain analysis and the linear response need about one contact.
 #pragma once

@@ -1,4 +1,5 @@
-// Coordination number and rattlers (SPEC §3). Z = 2 N_c / N over all grains;
+// Coordination number and rattlers (docs/conventions.md
+// "Measurements"). Z = 2 N_c / N over all grains;
 // Z without rattlers removes, repeatedly, grains with fewer than D + 1
 // contacts (frictionless) or fewer than 2 (frictional) together with their
 // contacts, until none is left: Z_nr = 2 N_c' / N' over the remaining grains.

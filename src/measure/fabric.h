@@ -1,5 +1,5 @@
-// Fabric tensor of the contact network (isotropy check, SPEC §7 /
-// issue 6): F = (1/N_c) sum_c n n^T over all contacts (tr F = 1), and its
+// Fabric tensor of the contact network (isotropy check, docs/analysis.md):
+// F = (1/N_c) sum_c n n^T over all contacts (tr F = 1), and its
 // anisotropy |F - (1/D) I| / tr F (Frobenius norm of the deviator; D = 2:
 // in-plane block). For N_c independent, isotropically distributed normals
 // E|dev F|^2 = (1 - 1/D) / N_c, since |n n^T - I/D|^2 = 1 - 1/D per

@@ -1,4 +1,4 @@
-// Distribution of the normal contact forces P(f / <f>) (SPEC §7), as a
+// Distribution of the normal contact forces P(f / <f>) (docs/analysis.md), as a
 // normalised histogram: density[k] for f/<f> in [k w, (k + 1) w); forces
 // beyond the last bin are counted in `overflow`.
 #pragma once

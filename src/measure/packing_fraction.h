@@ -1,5 +1,6 @@
-// Volume fraction phi (SPEC §3): sum of grain volumes (cross-section areas
-// in 2D) over the cell volume (area); overlaps are not subtracted.
+// Volume fraction phi (docs/conventions.md "Measurements"): sum of grain
+// volumes (cross-section areas in 2D) over the cell volume (area); overlaps
+// are not subtracted.
 #pragma once
 
 #include "dynamics/system.h"

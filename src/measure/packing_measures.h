@@ -1,4 +1,5 @@
-// The static measurements of a configuration (SPEC §3) in one place:
+// The static measurements of a configuration (docs/conventions.md
+// "Measurements") in one place:
 // Love–Weber stress (Eq. (27), compressive positive) from the contact
 // list, p = tr(sigma)/D, phi, Z with and without rattlers, the unbalanced-
 // force ratio and the contact-force statistics. It reads the System and

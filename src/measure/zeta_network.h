@@ -1,4 +1,4 @@
-// The zeta-network (Sec. "Microstructure and force chains", Eq. (52),
+// The zeta-network (Sec. IV H, Eq. (52),
 // following Radjai et al.): only the contacts with |F| < zeta, the cut-off,
 // take part. For a list of cut-offs this sums, over those contacts, a
 // per-contact quantity (e.g. each contact's share of the stress–strain

@@ -1,5 +1,6 @@
 // Cell binning in reduced coordinates + Verlet list with a skin
-// (DESIGN.md "neighbor"). The list is built from a reference configuration
+// (ARCHITECTURE.md, layer `neighbor`). The list is built from a reference
+// configuration
 // (reduced positions s0 in [0,1) and the cell H0 at build time); it stays
 // valid while no pair can have come closer than contact. With F = H H0^-1
 // and delta the largest non-affine displacement |x - H s0|, a pair outside

@@ -1,4 +1,5 @@
-// Isotropic compression to a target pressure under the servo of SPEC §4:
+// Isotropic compression to a target pressure under the paper's servo,
+// Eq. (28):
 // d(eps)/dt = g (p - p_t), tension positive, so the cell shrinks while
 // p < p_t and expands when p > p_t. The strain per step is bounded by
 // max_strain_per_step, which is also the compression rate of the dilute

@@ -1,4 +1,5 @@
-// The paper's elastic moduli by strain steps (SPEC §5, Eqs. (31), (32), (33);
+// The paper's elastic moduli by strain steps (docs/physics.md
+// "Elastic moduli by strain steps"; Eqs. (31), (32), (33);
 // one step: strain_step.h), for one alpha and a list of amplitudes d.
 //
 // The equilibrium state gets the moduli law (fresh springs alpha k_t, large
@@ -11,7 +12,7 @@
 //   simple shear ab de_ab = de_ba = d:      mu = Dtau_ab / (2d)         (Eq. (31))
 //   pure shear      de_xx = -de_yy = d:     mu = (Dtau_xx - Dtau_yy)/(4d) (Eq. (32))
 // The D uniaxial and D(D-1)/2 simple shears are the columns of the Voigt
-// tensor B (the stress–strain coefficients a step measures; SPEC §5 Wallace:
+// tensor B (the stress–strain coefficients a step measures; Wallace:
 // it is B, not the energy's C). K and mu are read from it exactly as the
 // linear response reads its B (response/voigt.h `moduli_of`: K the
 // isotropic projection (1/D^2) sum M_iikk, mu the isotropic shear average,

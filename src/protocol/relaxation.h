@@ -1,4 +1,5 @@
-// Relaxation at fixed cell (SPEC §4 protocol 3, and the relaxation between
+// Relaxation at fixed cell (the paper's second protocol, compress past
+// jamming and relax; docs/preparation.md), and the relaxation between
 // compression steps): damped dynamics (the paper's) or FIRE 2.0 at fixed
 // cell (dynamics/enthalpy_fire.h with CellFreedom::Fixed; spins included
 // where tangential forces act) until mechanical equilibrium, i.e. the

@@ -1,5 +1,5 @@
-// One strain test of the paper's moduli protocol (SPEC §5, Sec. "Calculation
-// of elastic moduli with MD"), on a copy of an equilibrium state:
+// One strain test of the paper's moduli protocol (Sec. IV C, docs/physics.md
+// "Elastic moduli by strain steps"), on a copy of an equilibrium state:
 //   1. the moduli law: tangential stiffness alpha k_t restored with fresh
 //      springs (F_t = 0) and a large mu_f (no contact slides; alpha = 0:
 //      no tangential force at all), grains at rest (`moduli_state`);

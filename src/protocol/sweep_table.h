@@ -1,6 +1,6 @@
 // The table of a sweep over pressures x seeds (x dims, x friction): mean and
 // standard error over seeds per (dim, friction, p_target), and the fits of
-// SPEC §4 per (dim, friction):
+// the paper per (dim, friction):
 //   Z_nonrattler(p) = Z_c + (p/p0)^a      (the paper's Eq. (29); 2D Eq. (E1))
 //   phi(p)          = phi_c + (p/p1)^b    (Eq. (30); 2D Eq. (E2))
 // Pure functions on vectors of run results: no processes, no files. The

@@ -1,5 +1,5 @@
-// The exact static (t -> infinity) linear response of a packing (SPEC §5
-// "Beyond the paper"; derivation in docs/linear_response.md).
+// The exact static (t -> infinity) linear response of a packing (beyond the
+// paper; derivation in docs/linear_response.md).
 //
 // At the reference state, with fresh tangential springs (F_t = 0, the
 // paper's moduli protocol) of stiffness alpha k_t (R xi)^(1/2) / 2:
@@ -66,7 +66,7 @@ struct LinearResponse {
   // held at the affine positions (all contacts, rattlers included).
   VoigtMatrix C, C_affine, B, B_affine;
   Moduli C_moduli, C_affine_moduli, B_moduli, B_affine_moduli;
-  bool has_negative_modulus = false;  // B_moduli.has_negative (SPEC §5: flagged, not hidden)
+  bool has_negative_modulus = false;  // B_moduli.has_negative (flagged, not hidden)
 
   Mat3 stress = Mat3::Zero();  // prestress, Love–Weber with F_t = 0, compressive positive
   double pressure = 0.0;

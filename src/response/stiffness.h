@@ -14,7 +14,8 @@
 //   E = 1/2 dd.K.dd + k_T dd.[n]x.(phi_i + phi_j) + 1/2 k_T |P (phi_i + phi_j)|^2,
 //   dd = u_j - u_i + e d,   K = k_N n n + (k_T - F_n / r) P,
 // with k_N = -dF_n/dr = (1/2) dF_n/dxi and k_T = alpha k_t (R xi)^(1/2) / 2.
-// F_t = 0 in the reference state (fresh springs, SPEC §5): the stored
+// F_t = 0 in the reference state (fresh springs, as in the paper's
+// strain steps): the stored
 // tangential history is ignored.
 #pragma once
 

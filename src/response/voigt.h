@@ -1,6 +1,7 @@
 // Voigt notation for the elastic tensors of the linear response, the
 // prestress correction that turns the energy's second derivative C into the
-// stress–strain coefficients B a strain step measures (SPEC §5, Wallace),
+// stress–strain coefficients B a strain step measures (Wallace;
+// docs/linear_response.md "5. C and B"),
 // and the moduli read from a tensor (isotropic K and mu, every shear
 // direction the dynamic method can apply, the softest shear).
 //
@@ -45,13 +46,13 @@ struct ShearDirection {
 struct Moduli {
   double bulk = 0.0;   // K, isotropic (Voigt) average: (1/D^2) sum_ij M_iijj
   double shear = 0.0;  // mu, isotropic (Voigt) average over the deviatoric strains
-  // The shear moduli of the dynamic method's tests (SPEC §5): simple shear
+  // The shear moduli of the dynamic method's tests (Eqs. (31), (32)): simple shear
   // mu = M_66-type diagonal, pure shear mu = (M_11 + M_22 - M_12 - M_21)/4.
   std::vector<ShearDirection> directions;
   // Softest shear: half the smallest eigenvalue of the (symmetrised) tensor
   // on the deviatoric strains, in Mandel form; <= every entry above.
   double min_shear = 0.0;
-  // K, a listed direction or the softest shear is negative (SPEC §5: flagged, not clipped).
+  // K, a listed direction or the softest shear is negative (flagged, not clipped).
   bool has_negative = false;
 };
 

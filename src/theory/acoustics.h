@@ -1,5 +1,5 @@
-// Sound speeds of the packing from its moduli and back (Eqs. (1), (2);
-// SPEC §5): rho = phi rho_g,
+// Sound speeds of the packing from its moduli and back (Eqs. (1), (2)):
+// rho = phi rho_g,
 //   v_p = sqrt((K + 4 mu / 3) / rho),   v_s = sqrt(mu / rho),
 // and the inverse mu = rho v_s^2, K = rho v_p^2 - 4 mu / 3, so that measured
 // velocities can be put on the plots of K(p) and mu(p). SI: Pa, kg/m^3, m/s.

@@ -1,5 +1,5 @@
-// Corrected EMT (paper Sec. "Discrepancies", Eqs. (29), (30), (34);
-// SPEC §6): Eqs. (12) and (14) (or their 2D form, emt.h) evaluated with
+// Corrected EMT (paper Sec. IV D, Eqs. (29), (30), (34);
+// docs/theory.md): Eqs. (12) and (14) (or their 2D form, emt.h) evaluated with
 // the pressure-dependent coordination and volume fraction
 //   Z(p)   = Z_c   + (p / p_0)^a     (Eq. (29);  paper 3D: 6, 10 MPa, 0.30(5))
 //   phi(p) = phi_c + (p / p_1)^b     (Eq. (30);  paper 3D: 0.63, 14 GPa, 0.62(6))

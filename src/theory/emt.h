@@ -1,6 +1,6 @@
 // Effective medium theory (EMT) of a Hertz-Mindlin packing under isotropic
 // confinement: affine strain, isotropic contact directions, every grain the
-// same (paper Sec. "Effective medium theories", SPEC §6).
+// same (paper Sec. II B; docs/theory.md).
 //
 // 3D, Eqs. (12), (14) with k_t -> alpha k_t (Eq. (13) is alpha = 0):
 //   K_e  = k_n / (12 pi) (phi Z)^(2/3) (6 pi p / k_n)^(1/3)

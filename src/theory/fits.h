@@ -1,4 +1,5 @@
-// Fits of measured curves (SPEC §4, §6; Eqs. (29), (30), (49)):
+// Fits of measured curves (Eqs. (29), (30), (49); docs/theory.md
+// "Fits"):
 //  - the scaling exponent eta of mu ~ k_n A (p / k_n)^eta (or of K) over a
 //    pressure window: a straight line ln(mu/k_n) = ln A + eta ln(p/k_n)
 //    (GSL gsl_fit_linear), with 1-sigma errors from the scatter;

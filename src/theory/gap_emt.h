@@ -1,4 +1,5 @@
-// EMT with a distribution of gaps (paper Eqs. (35), (36), (37); SPEC §6).
+// EMT with a distribution of gaps (paper Eqs. (35), (36), (37);
+// docs/theory.md).
 // At zero pressure each grain has Z_c touching neighbours and a density a_1
 // of neighbours per unit half-gap h (Eq. (35): P(h) = Z_c delta(h) + a_1 + ...,
 // a_2 and higher neglected). Under the static compressive strain eps < 0 a

@@ -1,6 +1,6 @@
 // Self-consistent effective medium approximation (sc-EMA) over the
 // distribution of contacts per grain (paper Sec. IV E, Eqs. (39)-(44);
-// SPEC §6).
+// docs/theory.md "sc-EMA").
 //
 // The packing is a composite of spherical inclusions; class i (fraction
 // c_i, Z_i contacts per grain) has the EMT moduli at its own static

@@ -1,5 +1,5 @@
-// Single-particle relaxation theory (paper Sec. "Theory: single particle
-// relaxation", Eqs. (53)-(60); SPEC §6).
+// Single-particle relaxation theory (paper Sec. V, Eqs. (53)-(60);
+// docs/theory.md).
 //
 // Each grain a (centre at the origin) sees its neighbours move affinely,
 // u^(q) = eps . d^(q), d^(q) the branch vector to neighbour q; the grain

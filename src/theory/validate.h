@@ -1,4 +1,4 @@
-// Input checks for the theory functions (SPEC §6). Each check throws
+// Input checks for the theory functions (docs/theory.md). Each check throws
 // granpack::InputError whose message names the parameter, its value and the
 // allowed range, e.g. "phi = 1.2: must lie in (0, 1) [volume fraction]".
 // The theory functions call these at their boundary, so the CLI and any
