@@ -1,6 +1,6 @@
-// Runs Debian's LAMMPS (`lmp`, the peer of DESIGN.md) on a configuration
+// Runs Debian's LAMMPS (`lmp`, granpack's peer) on a configuration
 // granpack wrote as a LAMMPS data file, with the contact law that matches
-// granpack's (SPEC §1; docs/validation.md):
+// granpack's (docs/validation.md):
 //   pair granular hertz/material E 0 nu  (E = 2 mu_g (1 + nu_g), no damping)
 //   tangential mindlin/force NULL 0 mu_f (history stored as a force, like Eq. (38))
 // and returns the per-atom state of a dump written at the end of the run.

@@ -1,4 +1,4 @@
-// Bad input (issue 2, DESIGN.md "Command line"): exit 2, a message that
+// Bad input (README.md "Commands"): exit 2, a message that
 // names the key or file and what is allowed, and no partial output.
 #include <gtest/gtest.h>
 

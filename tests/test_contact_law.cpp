@@ -1,4 +1,4 @@
-// The one-contact law against closed forms (SPEC §1): Hertz (Eq. (3)),
+// The one-contact law against closed forms (docs/physics.md): Hertz (Eq. (3)),
 // Mindlin loading (Eq. (38)), the Coulomb cap, the history rotation and
 // the torques.
 #include <gtest/gtest.h>

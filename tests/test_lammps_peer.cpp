@@ -1,4 +1,4 @@
-// granpack against Debian's LAMMPS on identical configurations (issue 2):
+// granpack against Debian's LAMMPS on identical configurations:
 // the static forces and stress of `granpack forces` on a LAMMPS dump, and a
 // short frictional run. See docs/validation.md for the law mapping and
 // for why the dynamic comparison has a tolerance above round-off.

@@ -1,4 +1,4 @@
-// Malformed input (issue 8, deliverables 3 and 4): every reader (TOML
+// Malformed input (docs/robustness-input.md): every reader (TOML
 // configuration, packing.h5, LAMMPS dump) refuses a bad file with exit 2
 // and a message naming the file, the place (line, key, dataset, grain) and
 // the problem; a run that needs more memory than the machine has is

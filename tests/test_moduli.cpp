@@ -1,5 +1,5 @@
 // The paper's strain-step moduli (protocol/elastic_moduli.h) on a small
-// jammed packing, against the exact linear response (issue 4 checks):
+// jammed packing, against the exact linear response:
 // dynamic and linear agree, the affine parts are the same numbers, the
 // frictionless shear modulus is the stress–strain B (Wallace) and not the
 // energy's C, +d and -d agree, and K barely changes with alpha while mu
@@ -91,14 +91,14 @@ TEST(Moduli, RelaxationsConverge) {
 TEST(Moduli, DynamicAgreesWithLinearResponse) {
   const Measured& m = measured();
   // alpha = 1: no soft modes, the relaxation converges quickly; measured
-  // differences are a few 1e-6. Bound: the issue's 1 %.
+  // differences are a few 1e-6. Bound: 1 %.
   EXPECT_LT(rel(m.dyn1.main().relaxed.bulk, m.lin1.B_moduli.bulk), 0.01);
   EXPECT_LT(rel(m.dyn1.main().relaxed.shear, m.lin1.B_moduli.shear), 0.01);
   // alpha = 0: mu is only ~15 p and its soft modes relax slowest; the
   // relaxation stops at 1e-5 of the initial unbalanced force, which can
   // leave a shear modulus up to ~0.5 % high (strain_step.h; on the CLI's
   // seed-1 packing mu came out 0.2 % high). Measured here: K 6e-8, mu 7e-6.
-  // Bound 1 % for both (tighter than the issue's 5 %).
+  // Bound 1 % for both (tighter than the 5 % first asked for).
   EXPECT_LT(rel(m.dyn0.main().relaxed.bulk, m.lin0.B_moduli.bulk), 0.01);
   EXPECT_LT(rel(m.dyn0.main().relaxed.shear, m.lin0.B_moduli.shear), 0.01);
   // Every direction, not only the averages (simple and pure shears).
@@ -149,7 +149,7 @@ TEST(Moduli, PlusAndMinusAgreeInTheLinearWindow) {
 }
 
 TEST(Moduli, ShearCollapsesWithoutTangentialStiffness) {
-  // The paper's central finding; loose thresholds on purpose (issue 4).
+  // The paper's central finding; loose thresholds on purpose.
   const Measured& m = measured();
   const double K0 = m.dyn0.main().relaxed.bulk, K1 = m.dyn1.main().relaxed.bulk;
   EXPECT_LT(m.dyn0.main().relaxed.shear / m.dyn1.main().relaxed.shear, 0.5);

@@ -1,4 +1,4 @@
-// Neighbour list against brute force (DESIGN.md tests): exactly the same
+// Neighbour list against brute force: exactly the same
 // contact set for random configurations in cells sheared up to tilt 0.5, in
 // 2D and 3D, also after the grains and the cell have moved as long as the
 // list says it is still valid.

@@ -1,4 +1,4 @@
-// packing.h5 restart (issue 2): 1000 steps straight versus 500 steps, write,
+// packing.h5 restart: 1000 steps straight versus 500 steps, write,
 // read, 500 more must give the same bits, with 1 and with 2 threads, with the
 // no-slip and with the microslip law (Appendix A, whose per-contact state
 // the file must carry too); and the LAMMPS dump round trip keeps every

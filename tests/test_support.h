@@ -11,8 +11,8 @@
 
 namespace granpack::testing {
 
-// A System of n glass grains (bidisperse, SPEC defaults) placed by `spec`'s
-// random gas, with neighbour skin skin_fraction R_min.
+// A System of n glass grains (bidisperse, the default material) placed by
+// `spec`'s random gas, with neighbour skin skin_fraction R_min.
 inline System system_from_gas(GasSpec spec, std::uint64_t seed, const ContactLaw& law, double skin_fraction = 0.1) {
   Random rng(seed);
   Gas gas = random_gas(spec, Material{}, rng);

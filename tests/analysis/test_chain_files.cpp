@@ -1,4 +1,4 @@
-// The files of issue 6 read back: the VTK line files through an
+// The files of `granpack analyze` read back: the VTK line files through an
 // independent legacy-VTK POLYDATA parser written here (Python's vtk is not
 // installed), the LAMMPS dump through io/lammps_dump.h's reader, the LAMMPS
 // bond data through its Atoms/Bonds sections.

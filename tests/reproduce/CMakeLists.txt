@@ -1,4 +1,4 @@
-# granpack reproduce (issue 7): the tiny scale end to end, the report
+# granpack reproduce (docs/reproduce.md): the tiny scale end to end, the report
 # redrawn from the run's JSON, resume after a kill. Needs the figures
 # interpreter (GRANPACK_PYTHON, python3-matplotlib).
 if(GRANPACK_PYTHON)

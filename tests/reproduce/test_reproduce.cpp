@@ -1,4 +1,4 @@
-// granpack reproduce (interface, issue 7) at --scale tiny (N of a few
+// granpack reproduce (interface) at --scale tiny (N of a few
 // hundred, two pressures, one seed): the run goes end to end and writes
 // every figure its stages can make and a table row for every number of
 // python/paper_table.py; the report is redrawn from the run's JSON (edit a

@@ -129,7 +129,7 @@ struct JammedPacking {
   std::uint64_t fire_steps = 0;
 };
 
-// A frictionless bidisperse glass packing (SPEC defaults) of n grains:
+// A frictionless bidisperse glass packing (default material) of n grains:
 // random overlapping positions at packing fraction phi (just above
 // jamming), relaxed with FIRE, then the cell is rescaled isotropically and
 // relaxed again until |p / p_target - 1| < 0.1 (a few rounds).

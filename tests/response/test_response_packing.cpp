@@ -1,5 +1,5 @@
 // Linear response of small jammed random packings (frictionless
-// preparation, fresh springs for the moduli as in SPEC §5): symmetries of the
+// preparation, fresh springs for the moduli as in the paper): symmetries of the
 // tensors, relaxation lowers the moduli, the affine part equals the engine's
 // instantaneous stress change, and the paper's central finding (K barely
 // depends on alpha, mu drops strongly towards alpha = 0).
@@ -118,7 +118,7 @@ TEST(Packing, AffinePartEqualsTheEngineStrainStep) {
   // change under +-h, h = 1e-9: the smallest overlaps in a jammed packing
   // are tiny, so h must stay below them (no contact may open or close);
   // the truncation is then (h R / xi)^2 per contact, round-off ~1e-16 p /
-  // (B h) ~ 1e-10. Tolerance 1e-6 relative (the bound).
+  // (B h) ~ 1e-10. Tolerance 1e-6 relative.
   for (int dim : {3, 2})
     for (double alpha : {0.0, 1.0}) {
       const LinearResponse r = respond(dim, alpha);
@@ -136,7 +136,7 @@ TEST(Packing, AffinePartEqualsTheEngineStrainStep) {
 }
 
 TEST(Packing, ShearModulusDropsWithoutTangentialStiffnessWhileKBarelyChanges) {
-  // The paper's central finding, with the loose thresholds.
+  // The paper's central finding, with loose thresholds.
   for (int dim : {3, 2}) {
     const LinearResponse r0 = respond(dim, 0.0), r1 = respond(dim, 1.0);
     ASSERT_TRUE(r0.ok()) << r0.message;

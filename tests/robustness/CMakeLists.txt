@@ -1,4 +1,4 @@
-# Robustness (issue 8, docs/robustness.md): checkpoints, --resume after
+# Robustness (docs/robustness.md): checkpoints, --resume after
 # kill -9 and SIGTERM (bitwise), blow-up detection.
 granpack_test(test_resume_prepare interface)
 granpack_test(test_resume_moduli interface)

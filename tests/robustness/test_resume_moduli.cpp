@@ -1,9 +1,9 @@
-// granpack moduli --method dynamic survives faults (issue 8): killed with
-// SIGKILL at several steps (in the strain steps of both alphas) and
-// continued with --resume, it writes exactly what the uninterrupted run
+// granpack moduli --method dynamic survives faults (docs/robustness.md):
+// killed with SIGKILL at several steps (in the strain steps of both alphas)
+// and continued with --resume, it writes exactly what the uninterrupted run
 // writes (summary.json but its wall times, traces.csv, log.jsonl); SIGTERM
-// checkpoints and exits 0. A 2D packing of 200 grains (4 strain tests, 8
-// steps per alpha) with a loose relaxation tolerance (1e-2) and alpha 1 and
+// checkpoints and exits 0. A 2D packing of 200 grains (4 strain tests, 8 steps
+// per alpha) with a loose relaxation tolerance (1e-2) and alpha 1 and
 // 0.5 (alpha 0 relaxes ten times slower) keeps each run to ~40000 steps.
 #include <random>
 

@@ -1,8 +1,8 @@
-// granpack sweep --resume (issue 8): a sweep stopped by SIGTERM while its
-// second run is under way (the run checkpoints and exits 0, the sweep
-// passes the signal on) continues: the finished run is kept, the stopped
-// one resumes from its checkpoint, and every packing and the fits equal
-// those of an uninterrupted sweep.
+// granpack sweep --resume (docs/robustness.md): a sweep stopped by SIGTERM
+// while its second run is under way (the run checkpoints and exits 0, the
+// sweep passes the signal on) continues: the finished run is kept, the stopped
+// one resumes from its checkpoint, and every packing and the fits equal those
+// of an uninterrupted sweep.
 #include "robustness_support.h"
 
 namespace granpack {

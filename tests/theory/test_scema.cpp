@@ -46,7 +46,7 @@ TEST(ScemaSolve, ResidualsVanish) {
 TEST(Scema, SingleContactNumberIsEmt) {
   // One class: every inclusion is the host, e_i = e*, K* = K_i. The only
   // numerical error is the integrated pressure (rk8pd at 1e-13 per step in
-  // ln p) and the pressure iteration (1e-12): 1e-10 is the bound.
+  // ln p) and the pressure iteration (1e-12): bound 1e-10.
   for (double alpha : {0.0, 1.0}) {
     const ScemaResult r = scema_at_pressure(kGlass, {{6.0, 1.0}}, 0.64, alpha, 1e5);
     const EmtModuli e = emt_3d(kGlass, {1e5, 0.64, 6.0, alpha});

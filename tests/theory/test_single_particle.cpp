@@ -92,8 +92,8 @@ TEST(SingleParticle, NoRelaxationOnIsotropicContactsIsEmt) {
   // set of directions (n.n = 1 makes the traces of sum nnnn exact), so they
   // check the normalisation (stiffnesses, volume, the 1/2 per contact) to
   // rounding, 1e-12. The single direction mu_xy depends on how well the
-  // directions are spread: 1.2e-4 at most over seeds 1, 2, 5, 11, so the
-  // issue's 1 % bound has a wide margin.
+  // directions are spread: 1.2e-4 at most over seeds 1, 2, 5, 11, so a
+  // 1 % bound has a wide margin.
   const double p = 1e5, phi = 0.64;
   const int z = 48;
   const SyntheticPacking s = synthetic_packing(kGlass, 400, z, R, p, phi, ContactDirections::Spread, 11);

@@ -1,5 +1,5 @@
 // `granpack theory ...` (src/cli/cmd_theory.cpp): JSON on stdout, and bad
-// values exit 2 naming the parameter (issue 5). Runs the binary named by
+// values exit 2 naming the parameter. Runs the binary named by
 // GRANPACK_BIN (set by ctest); skipped when it is not there.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Bad input (issue 5): negative p, phi outside (0, 1), Z <= 0, nu_g outside
+// Bad input: negative p, phi outside (0, 1), Z <= 0, nu_g outside
 // (-1, 0.5) throw InputError whose message names the parameter, its value
 // and the allowed range (the CLI turns it into exit 2).
 #include <gtest/gtest.h>
