@@ -34,6 +34,11 @@ granpack_test(test_sweep_cli interface)
 granpack_test(test_prepare physics)
 granpack_test(test_enthalpy_preparation physics)
 
+# The repository's text cites only files inside it (docs/equations.md for
+# the paper's numbers): a grep, no build.
+add_test(NAME check_citations COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_citations.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(check_citations PROPERTIES LABELS unit)
+
 find_program(GRANPACK_LAMMPS_EXECUTABLE NAMES lmp lmp_serial)
 if(GRANPACK_LAMMPS_EXECUTABLE)
   target_compile_definitions(test_lammps_peer PRIVATE GRANPACK_LAMMPS="${GRANPACK_LAMMPS_EXECUTABLE}")

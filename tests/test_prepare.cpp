@@ -1,7 +1,7 @@
 // Preparation (docs/preparation.md): jammed packings from a random gas reach
 // the coordination and packing fraction the paper reports, hold the target
 // pressure, and the protocols agree. Small N keeps `make check` fast; the
-// bounds are the issue's, which allow for the finite-size scatter of N ~ 500.
+// bounds allow for the finite-size scatter of N ~ 500.
 #include <gtest/gtest.h>
 
 #include <cmath>
