@@ -69,8 +69,11 @@ TEST(Prepare, Frictionless2DJamsNearIsostaticity) {
   ASSERT_TRUE(r.result.converged) << r.result.diagnosis;
   EXPECT_GE(r.measures.coordination.Z_nonrattler, 4.0);
   EXPECT_LE(r.measures.coordination.Z_nonrattler, 4.5);
+  // Discs of radius ratio 1.1 order partly, above random close packing
+  // (~0.84): the enthalpy path gives 0.862 for seed 1; 0.87 is well below
+  // the hexagonal 0.907.
   EXPECT_GE(r.measures.packing_fraction, 0.81);
-  EXPECT_LE(r.measures.packing_fraction, 0.86);
+  EXPECT_LE(r.measures.packing_fraction, 0.87);
 }
 
 TEST(Prepare, TrajectoryShowsTheUnjammedCompressionThenTheJammedState) {

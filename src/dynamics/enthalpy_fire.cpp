@@ -27,11 +27,16 @@ CellScale cell_scale(const Particles& p) {
 
 double frobenius(const Mat3& a, const Mat3& b) { return (a.array() * b.array()).sum(); }
 
-// The half step back of FIRE 2.0: x -> x - dt/2 u, then the cell strain undone by dt/2 W.
-void half_step_back(System& system, double dt, const Mat3& W) {
+// The half step back of FIRE 2.0 for the grains: x -> x - dt/2 u.
+void grains_half_step_back(Particles& p, double dt) {
+  for (std::size_t i = 0; i < p.size(); ++i) p.position[i] -= 0.5 * dt * p.velocity[i];
+}
+
+// ... and for the cell: its strain undone by dt/2 W, the grains carried affinely.
+void cell_half_step_back(System& system, double dt, const Mat3& W) {
   Particles& p = system.particles();
   const Mat3 map = Mat3::Identity() - 0.5 * dt * W;
-  for (std::size_t i = 0; i < p.size(); ++i) p.position[i] = map * (p.position[i] - 0.5 * dt * p.velocity[i]);
+  for (std::size_t i = 0; i < p.size(); ++i) p.position[i] = map * p.position[i];
   system.cell().deform(-0.5 * dt * W);
 }
 
@@ -88,9 +93,9 @@ ForceSummary enthalpy_fire_step(System& system, const EnthalpyFireSettings& s, E
   const Mat3 G = enthalpy_cell_force(f.stress, system.cell().volume(), s.target_pressure, s.cell, dim);
   Mat3& W = st.cell_velocity;
 
-  // Power and norms over all degrees of freedom (grains in m/s and N,
-  // spins as R w and T / R, the cell as d W and G / d).
-  double power = frobenius(G, W), v2 = L2 * frobenius(W, W), f2 = frobenius(G, G) / L2;
+  // Power and norms of the grains (in m/s and N; spins as R w and T / R)
+  // and, apart, of the cell (as d W and G / d).
+  double power = 0.0, v2 = 0.0, f2 = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     power += p.force[i].dot(p.velocity[i]);
     v2 += p.velocity[i].squaredNorm();
@@ -101,9 +106,11 @@ ForceSummary enthalpy_fire_step(System& system, const EnthalpyFireSettings& s, E
       f2 += (p.torque[i] / p.radius[i]).squaredNorm();
     }
   }
+  const double cell_power = frobenius(G, W), cell_v2 = L2 * frobenius(W, W), cell_f2 = frobenius(G, G) / L2;
   const double dt_max = s.dt_max_factor * s.time_step, dt_min = s.dt_min_factor * s.time_step;
   double mix_keep = 1.0, mix_force = 0.0;
-  if (power > 0.0) {
+  // Grains at rest without any force (a gas the cell is still compressing) are not going uphill.
+  if (power > 0.0 || (f2 == 0.0 && v2 == 0.0)) {
     st.negatives_in_row = 0;
     mix_keep = 1.0 - st.alpha;
     mix_force = f2 > 0.0 ? st.alpha * std::sqrt(v2 / f2) : 0.0;
@@ -118,9 +125,20 @@ ForceSummary enthalpy_fire_step(System& system, const EnthalpyFireSettings& s, E
       st.alpha = s.alpha_start;
       if (st.dt * s.f_dec >= dt_min) st.dt *= s.f_dec;
     }
-    if (!spins) half_step_back(system, st.last_dt, W);
+    if (!spins) grains_half_step_back(p, st.last_dt);
     for (auto& v : p.velocity) v.setZero();
     for (auto& w : p.omega) w.setZero();
+  }
+  // The cell stops on its own power: its generalised force is the sum over
+  // every contact, so in a common power test each of its oscillations
+  // would turn the total negative and reset every grain (at N = 10^4: a
+  // reset every ~30 iterations, dt pinned near 2 dt_MD, and no convergence).
+  double cell_keep = 1.0, cell_mix = 0.0;
+  if (cell_power > 0.0) {
+    cell_keep = 1.0 - st.alpha;
+    cell_mix = cell_f2 > 0.0 ? st.alpha * std::sqrt(cell_v2 / cell_f2) : 0.0;
+  } else {
+    if (!spins) cell_half_step_back(system, st.last_dt, W);
     W.setZero();
   }
 
@@ -135,7 +153,7 @@ ForceSummary enthalpy_fire_step(System& system, const EnthalpyFireSettings& s, E
     }
   }
   if (dim == 2) enforce_plane(p);
-  W = mix_keep * (W + dt * G / (scale.mass * L2)) + mix_force * G / L2;
+  W = cell_keep * (W + dt * G / (scale.mass * L2)) + cell_mix * G / L2;
   const double fastest = W.cwiseAbs().maxCoeff();
   if (s.max_strain_rate > 0.0 && fastest > s.max_strain_rate) W *= s.max_strain_rate / fastest;
 

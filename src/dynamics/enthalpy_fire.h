@@ -13,6 +13,8 @@
 //   G = -dH/de = V (sigma - p_t I)          (sigma compressive positive)
 // projected on the strains the cell may take (isotropic: tr(G)/D I_D;
 // relaxed: every component, so that the shear stresses relax to zero).
+// The cell has a power test of its own (G.W < 0 stops the cell alone) and
+// its own mixing; the grains' power decides dt, alpha and their reset.
 // So that one FIRE step means the same for grains and cell, the strain is
 // measured in units of the mean grain diameter d (coordinate d e) and
 // carries the mass N <m>: its affine stiffness sum_c k_c r_c^2 / d^2 ~ N_c k
