@@ -15,8 +15,6 @@ cd "$root" || exit 2
 
 scan=(src tests python docs scripts bench fuzz cmake README.md ARCHITECTURE.md CMakeLists.txt Makefile)
 self=tests/check_citations.sh
-# Being rewritten elsewhere; each entry goes once its citations are fixed.
-pending=(docs/performance.md docs/preparation.md src/protocol/preparation.h)
 
 files=()
 while IFS= read -r f; do
@@ -28,15 +26,10 @@ done < <(find "${scan[@]}" -type f \( -name '*.h' -o -name '*.cpp' -o -name '*.p
 
 failures=0
 report() {  # report WHAT < grep -n output (file:line:text)
-  local what=$1 line f
+  local what=$1 line
   while IFS= read -r line; do
-    f=${line%%:*}
-    if [[ " ${pending[*]} " == *" $f "* ]]; then
-      echo "pending ($what): $line"
-    else
-      echo "FAIL ($what): $line"
-      failures=$((failures + 1))
-    fi
+    echo "FAIL ($what): $line"
+    failures=$((failures + 1))
   done
 }
 

@@ -1,4 +1,4 @@
-// The default preparation (docs/preparation.md "Enthalpy minimisation"):
+// The default preparation (docs/preparation.md "Default: enthalpy minimisation"):
 // FIRE on H = U + p_t V from the gas, the Newton polish of frictionless
 // packings, frictional packings balanced in force and torque, and the
 // verdict that never calls a state without a backbone balanced. N <= 150

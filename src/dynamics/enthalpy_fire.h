@@ -1,6 +1,6 @@
 // Jamming at a fixed pressure by minimising the enthalpy H = U + p_t V over
 // the grain positions (and spins, where tangential forces act) and the cell
-// (docs/preparation.md "Enthalpy minimisation"). The minimiser is FIRE 2.0
+// (docs/preparation.md "Default: enthalpy minimisation"). The minimiser is FIRE 2.0
 // (Guénolé, Nöhring, Vaid, Houllé, Xie, Prakash & Bitzek, Comput. Mater.
 // Sci. 175, 109584, 2020: semi-implicit Euler, a delay of N_delay steps
 // before dt grows, a half step back and a velocity reset when the power

@@ -1,5 +1,5 @@
 // Newton polish of a frictionless packing at fixed pressure
-// (docs/preparation.md "Newton polish"): Newton's method on the enthalpy
+// (docs/preparation.md "Default: enthalpy minimisation", step 3): Newton's method on the enthalpy
 // H = U + p_t V over the network grains' displacements u and the cell
 // strains e the cell may take, with the exact stiffness matrix of the
 // contact network (response/stiffness.h; rattlers removed, one grain's

@@ -15,7 +15,7 @@
 // Stage 1, quasi-static compression: starting from a random gas, the cell is
 // compressed in increments (each applied at a constant strain rate, then
 // relaxed at fixed cell). Below jamming the relaxation returns p and Z to
-// zero (point A of Fig. coord a); above it p > 0. The increment follows the
+// zero (point A of Fig. 3a); above it p > 0. The increment follows the
 // Hertz scaling p^(2/3) ~ (phi - phi_J) once two jammed points exist, and an
 // increment that overshoots p_t by more than overshoot_factor is undone and
 // retried smaller, so the packing reaches p_t from below.
