@@ -27,6 +27,13 @@ CellScale cell_scale(const Particles& p) {
 
 double frobenius(const Mat3& a, const Mat3& b) { return (a.array() * b.array()).sum(); }
 
+// FIRE's mixing while the power is positive: u -> keep u + force F, with
+// keep = 1 - alpha and force = alpha |u| / |F| (|u|^2 = v2, |F|^2 = f2).
+struct Mixing {
+  double keep = 1.0, force = 0.0;
+};
+Mixing mixing(double alpha, double v2, double f2) { return {1.0 - alpha, f2 > 0.0 ? alpha * std::sqrt(v2 / f2) : 0.0}; }
+
 // The half step back of FIRE 2.0 for the grains: x -> x - dt/2 u.
 void grains_half_step_back(Particles& p, double dt) {
   for (std::size_t i = 0; i < p.size(); ++i) p.position[i] -= 0.5 * dt * p.velocity[i];
@@ -108,12 +115,11 @@ ForceSummary enthalpy_fire_step(System& system, const EnthalpyFireSettings& s, E
   }
   const double cell_power = frobenius(G, W), cell_v2 = L2 * frobenius(W, W), cell_f2 = frobenius(G, G) / L2;
   const double dt_max = s.dt_max_factor * s.time_step, dt_min = s.dt_min_factor * s.time_step;
-  double mix_keep = 1.0, mix_force = 0.0;
+  Mixing grains;
   // Grains at rest without any force (a gas the cell is still compressing) are not going uphill.
   if (power > 0.0 || (f2 == 0.0 && v2 == 0.0)) {
     st.negatives_in_row = 0;
-    mix_keep = 1.0 - st.alpha;
-    mix_force = f2 > 0.0 ? st.alpha * std::sqrt(v2 / f2) : 0.0;
+    grains = mixing(st.alpha, v2, f2);
     if (st.iteration - st.last_negative > static_cast<std::uint64_t>(s.delay)) {
       st.dt = std::min(st.dt * s.f_inc, dt_max);
       st.alpha *= s.f_alpha;
@@ -133,10 +139,9 @@ ForceSummary enthalpy_fire_step(System& system, const EnthalpyFireSettings& s, E
   // every contact, so in a common power test each of its oscillations
   // would turn the total negative and reset every grain (at N = 10^4: a
   // reset every ~30 iterations, dt pinned near 2 dt_MD, and no convergence).
-  double cell_keep = 1.0, cell_mix = 0.0;
+  Mixing cell;
   if (cell_power > 0.0) {
-    cell_keep = 1.0 - st.alpha;
-    cell_mix = cell_f2 > 0.0 ? st.alpha * std::sqrt(cell_v2 / cell_f2) : 0.0;
+    cell = mixing(st.alpha, cell_v2, cell_f2);
   } else {
     if (!spins) cell_half_step_back(system, st.last_dt, W);
     W.setZero();
@@ -146,14 +151,14 @@ ForceSummary enthalpy_fire_step(System& system, const EnthalpyFireSettings& s, E
   const double dt = st.dt;
 #pragma omp parallel for schedule(static) if (n >= parallel_min_grains())
   for (std::size_t i = 0; i < n; ++i) {
-    p.velocity[i] = mix_keep * (p.velocity[i] + dt * p.force[i] / p.mass[i]) + mix_force * p.force[i];
+    p.velocity[i] = grains.keep * (p.velocity[i] + dt * p.force[i] / p.mass[i]) + grains.force * p.force[i];
     if (spins) {
       const double R2 = p.radius[i] * p.radius[i];
-      p.omega[i] = mix_keep * (p.omega[i] + dt * p.torque[i] / p.inertia[i]) + mix_force * p.torque[i] / R2;
+      p.omega[i] = grains.keep * (p.omega[i] + dt * p.torque[i] / p.inertia[i]) + grains.force * p.torque[i] / R2;
     }
   }
   if (dim == 2) enforce_plane(p);
-  W = cell_keep * (W + dt * G / (scale.mass * L2)) + cell_mix * G / L2;
+  W = cell.keep * (W + dt * G / (scale.mass * L2)) + cell.force * G / L2;
   const double fastest = W.cwiseAbs().maxCoeff();
   if (s.max_strain_rate > 0.0 && fastest > s.max_strain_rate) W *= s.max_strain_rate / fastest;
 
