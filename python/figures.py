@@ -152,6 +152,7 @@ def fig_exp(rep):
             ax.plot([c[0] for c in corr], [c[idx] for c in corr], "-", label="corrected EMT (run's Z(p), phi(p))")
         if corr_p:
             ax.plot([c[0] for c in corr_p], [c[idx] for c in corr_p], "-.", label="corrected EMT (paper's fits)")
+        gap_text = draw_gap_emt(rep, ax, md) if field == "K" else ""
         xs = [r[1] for r in md]
         guide(ax, xs, 1 / 3, md[0][3] * 0.5, "p^(1/3)")
         guide(ax, xs, 5 / 9, md[0][3] * 0.25, "p^(5/9)")
@@ -163,8 +164,55 @@ def fig_exp(rep):
         rows = [r + [e[3] if e else ""] for r, e in zip(stat_rows(md), emt + [None] * (len(md) - len(emt)))]
         rep.save(fig, panel, f"{'Bulk' if field == 'K' else 'Shear'} modulus versus pressure (Fig. 4"
                  f"{'a' if field == 'K' else 'b'}), alpha = 1, with EMT (Eqs. (12), (14)) and corrected EMT. "
-                 "The paper's experimental points are not part of this reproduction. " + moduli_caption(run),
+                 + gap_text + "The paper's experimental points are not part of this reproduction. " + moduli_caption(run),
                  STAT_HEADER + ["emt"], rows)
+
+
+def loglog_interpolate(points, x):
+    """y at x on the polyline through points [(x, y)] (sorted by x) in ln-ln, clamped to its ends."""
+    x = min(max(x, points[0][0]), points[-1][0])
+    for (x0, y0), (x1, y1) in zip(points, points[1:]):
+        if x <= x1:
+            t = math.log(x / x0) / math.log(x1 / x0) if x1 > x0 else 0.0
+            return y0 * (y1 / y0) ** t
+    return points[-1][1]
+
+
+def gap_side(curve, md):
+    """Where the gap-EMT curve lies against the MD K: 'above' or 'below' at every pressure, else 'on both sides'."""
+    pts = [(j["inputs"]["p"], j["moduli"]["K"]) for j in curve]
+    above = [loglog_interpolate(pts, r[1]) > r[3] for r in md]
+    return "above" if all(above) else ("below" if not any(above) else "on both sides of")
+
+
+def draw_gap_emt(rep, ax, md):
+    """The gap EMT's K(p) (Eqs. (36), (37)) with a_1 R fitted to the MD K of md (rows of moduli_by_pressure), and
+    the caption's sentence on it: how well the one-parameter fit follows the MD points and the Z it implies."""
+    run = rep.run
+    curve = run.gap_curve()
+    if not curve:
+        few = len(md) < 2
+        rep.skip("exp_a (gap EMT curve)",
+                 f"the fit of a_1 R needs linear-response K at two pressures or more; this run has it at {len(md)}"
+                 if few else "the theory stage has no gap-EMT result (theory/gap_3d)")
+        return ""
+    fit, top = curve[0]["fit"], curve[-1]
+    ax.plot([j["inputs"]["p"] for j in curve], [j["moduli"]["K"] for j in curve], "--", color="C5",
+            label=f"gap EMT, a_1 R = {fit['a1R']:.3g} (fitted to MD K)")
+    packings = sum(r[5] for r in md)
+    rms = math.sqrt(fit["chi2_relative"] / packings)
+    sigma = fit["sigma_a1"] * top["inputs"]["radius"]
+    # a_1 >= 0: an MD K below the Z_c curve leaves the fit at the bound, where it has no 1-sigma
+    value = f"{fit['a1R']:.3g} ± {sigma:.2g}" if sigma > 0 else f"{fit['a1R']:.3g} (no 1-sigma: at the bound a_1 R >= 0)"
+    text = (f"Gap EMT (Eqs. (35)-(37); Z_c = {top['inputs']['Z_c']:g} and phi = {top['inputs']['phi']:.4f} held "
+            f"fixed): a_1 R = {value} fitted to the MD K of {packings} packings"
+            f"{'' if fit['converged'] else ' (the fit did not converge)'}; rms relative deviation {100 * rms:.1f} %, "
+            f"the curve lies {gap_side(curve, md)} the MD K at the {len(md)} pressures")
+    z_md = run.by_pressure("sweep3d", lambda r: r["Z_nonrattler"])
+    if z_md and math.isclose(z_md[-1][0], top["inputs"]["p"], rel_tol=1e-6):  # the model's Z against the packings'
+        text += (f"; the fitted gaps imply Z = {top['Z']:.2f} at {top['inputs']['p']:g} Pa, where the packings have "
+                 f"Z = {z_md[-1][3]:.2f} (without rattlers)")
+    return text + ". "
 
 
 def fig_mu13(rep, name, sweep, dim, field, unit):

@@ -96,17 +96,24 @@ class Run:
     def emt(self, sweep, name, alpha):
         return self.theory(sweep, name, "emt_alpha%s.json" % alpha_key(alpha))
 
-    def corrected_curve(self, dim, source, alpha):
-        """[(p, K, mu)] of the corrected EMT with the run's own fits (source "own_fit") or the paper's ("paper_fit")."""
-        folder = self.path("theory", "corrected_%dd" % dim, source)
+    def theory_series(self, folder, prefix):
+        """The theory results in theory/<folder> whose file names start with prefix, sorted by their input p."""
+        folder = self.path("theory", folder)
         if not os.path.isdir(folder):
             return []
-        pts = []
-        for f in sorted(os.listdir(folder)):
-            if f.startswith("alpha%s_p" % alpha_key(alpha)) and f.endswith(".json"):
-                j = read_json(os.path.join(folder, f))
-                pts.append((j["inputs"]["p"], j["moduli"]["K"], j["moduli"]["mu"]))
-        return sorted(pts)
+        found = [read_json(os.path.join(folder, f)) for f in os.listdir(folder)
+                 if f.startswith(prefix) and f.endswith(".json")]
+        return sorted(found, key=lambda j: j["inputs"]["p"])
+
+    def corrected_curve(self, dim, source, alpha):
+        """[(p, K, mu)] of the corrected EMT with the run's own fits (source "own_fit") or the paper's ("paper_fit")."""
+        series = self.theory_series(os.path.join("corrected_%dd" % dim, source), "alpha%s_p" % alpha_key(alpha))
+        return [(j["inputs"]["p"], j["moduli"]["K"], j["moduli"]["mu"]) for j in series]
+
+    def gap_curve(self):
+        """The gap-EMT results along p (theory/gap_3d, Eqs. (36), (37)); each carries the fit of a_1 R to the
+        run's K(p) ("fit") and the model's Z at its p."""
+        return self.theory_series("gap_3d", "p")
 
     # --- aggregation over seeds ---------------------------------------------
     def by_pressure(self, sweep, value_of):

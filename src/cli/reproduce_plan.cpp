@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 
 #include "core/error.h"
 
@@ -143,6 +145,79 @@ std::vector<double> curve_pressures(const std::vector<double>& pressures, int po
   return out;
 }
 
+// The moduli stage's linear-response K at alpha = 1 of one packing (an MD
+// point of Fig. 4a), with the p and phi it was measured at.
+struct MeasuredBulk {
+  double p_target = 0.0, p = 0.0, phi = 0.0, K = 0.0;
+};
+
+std::optional<MeasuredBulk> measured_bulk(const fs::path& dir, const Packing& packing) {
+  const fs::path file = dir / "moduli" / packing.sweep / packing.name / "summary.json";
+  if (!fs::exists(file)) return std::nullopt;  // the moduli job failed (exit 1): no K
+  const json m = read_json(file);
+  if (!m.contains("linear")) return std::nullopt;
+  const json& linear = m.at("linear");
+  // Keyed by alpha when the job measured several (cmd_moduli.cpp).
+  const bool keyed = m.at("alphas").size() > 1;
+  if (!keyed && m.at("alphas").at(0).get<double>() != 1.0) return std::nullopt;
+  const json& at_one = keyed ? linear.value("1", json()) : linear;
+  if (!at_one.is_object() || !at_one.value("K", json()).is_number()) return std::nullopt;
+  const double K = at_one.at("K").get<double>();
+  if (!(K > 0.0) || !std::isfinite(K)) return std::nullopt;
+  return MeasuredBulk{packing.p_target, m.at("p").get<double>(), m.at("phi").get<double>(), K};
+}
+
+std::vector<MeasuredBulk> measured_bulk_moduli(const fs::path& dir, const std::string& sweep) {
+  std::vector<MeasuredBulk> out;
+  for (const Packing& p : converged_packings(dir, sweep))
+    if (const auto b = measured_bulk(dir, p)) out.push_back(*b);
+  return out;
+}
+
+// "p1:K1,p2:K2,...", the input of `theory gap --fit`.
+std::string fit_pairs(const std::vector<MeasuredBulk>& measured) {
+  std::string out;
+  for (const MeasuredBulk& b : measured) out += fmt::format("{}{}:{}", out.empty() ? "" : ",", number(b.p), number(b.K));
+  return out;
+}
+
+std::vector<double> distinct_targets(const std::vector<MeasuredBulk>& measured) {
+  std::vector<double> out;
+  for (const MeasuredBulk& b : measured)
+    if (std::none_of(out.begin(), out.end(), [&](double t) { return same_pressure(t, b.p_target); })) out.push_back(b.p_target);
+  return out;
+}
+
+double mean_phi_at(const std::vector<MeasuredBulk>& measured, double p_target) {
+  double sum = 0.0;
+  int count = 0;
+  for (const MeasuredBulk& b : measured)
+    if (same_pressure(b.p_target, p_target)) sum += b.phi, ++count;
+  return sum / count;
+}
+
+// Gap EMT (Eqs. (35)-(37)): a_1 R fitted to the run's own K(p) of the 3D
+// frictionless packings, evaluated along p. Z_c = 6 as in Eq. (35); phi is
+// held fixed, as in the model, at the mean of the lowest-pressure packings
+// (the nearest to the p -> 0 state the gaps are counted in). One parameter
+// needs K at two pressures at least, else no jobs (the report says why).
+// Each job repeats the fit (cheap) so that every point carries it.
+std::vector<StageJob> gap_emt_jobs(const fs::path& dir, const ReproduceScale& s) {
+  constexpr double kZeroPressureContacts = 6.0;
+  const std::vector<MeasuredBulk> measured = measured_bulk_moduli(dir, "sweep3d");
+  const std::vector<double> targets = distinct_targets(measured);
+  if (targets.size() < 2) return {};
+  const double phi = mean_phi_at(measured, *std::min_element(targets.begin(), targets.end()));
+  const std::string fit = fit_pairs(measured);
+  const std::vector<double> grid = curve_pressures(s.pressures, s.curve_points);
+  std::vector<StageJob> jobs;
+  for (std::size_t k = 0; k < grid.size(); ++k)
+    jobs.push_back(theory_job({"gap", "--fit", fit, "--p", number(grid[k]), "--phi", number(phi), "--Zc",
+                               number(kZeroPressureContacts)},
+                              dir / "theory" / "gap_3d" / fmt::format("p{:02d}.json", k)));
+  return jobs;
+}
+
 std::vector<StageJob> theory_jobs(const fs::path& dir, const ReproduceScale& s) {
   std::vector<StageJob> jobs;
   const fs::path root = dir / "theory";
@@ -180,6 +255,7 @@ std::vector<StageJob> theory_jobs(const fs::path& dir, const ReproduceScale& s) 
         }
     }
   }
+  for (StageJob& j : gap_emt_jobs(dir, s)) jobs.push_back(std::move(j));
   return jobs;
 }
 
@@ -303,7 +379,7 @@ std::vector<Stage> reproduce_stages(const ReproduceScale& s, bool has_analyze, c
       [s](const fs::path& d) { return moduli_jobs(d, s); };
   add("moduli_dynamic", "the paper's strain steps at the reference pressure (Figs. 7, 8)", false).jobs =
       [s](const fs::path& d) { return dynamic_jobs(d, s); };
-  add("theory", "EMT, corrected EMT, sc-EMA, single-particle relaxation (Figs. 4, 5, 7, 12)", true).jobs =
+  add("theory", "EMT, corrected and gap EMT, sc-EMA, single-particle relaxation (Figs. 4, 5, 7, 12)", true).jobs =
       [s](const fs::path& d) { return theory_jobs(d, s); };
   Stage& analyze = add("analyze", "zeta-network and force chains (Figs. 10, 11)", true);
   analyze.jobs = [s](const fs::path& d) { return analyze_jobs(d, s); };
