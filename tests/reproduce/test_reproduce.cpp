@@ -150,9 +150,10 @@ TEST_F(ReproduceTiny, WritesEveryFigureAndATableRowPerPaperNumber) {
     EXPECT_NE(md.find("zeta: the analyze stage is not available"), std::string::npos);
   }
   // Fig. 4a carries the gap EMT with a_1 R fitted to the run's own K(p)
-  // (two pressures at this scale).
+  // (two pressures at this scale); Fig. 11a is absent, with the reason.
   EXPECT_TRUE(fs::exists(dir_ / "theory" / "gap_3d" / "p00.json"));
   EXPECT_NE(md.find("Gap EMT (Eqs. (35)-(37)"), std::string::npos);
+  EXPECT_NE(md.find("- chains_a: Fig. 11a"), std::string::npos);
   // Coord b is not planned at this scale: absent, with the reason.
   EXPECT_FALSE(fs::exists(dir_ / "figures" / "coord_b.png"));
   EXPECT_NE(md.find("- coord_b: sweep_friction was not run"), std::string::npos);
