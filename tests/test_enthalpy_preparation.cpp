@@ -99,6 +99,33 @@ TEST(EnthalpyPreparation, AnElongatedCellKeepsItsShapeUnderTheIsotropicCell) {
   EXPECT_NEAR(H(2, 2) / H(1, 1), 1.0, 1e-12);
 }
 
+TEST(EnthalpyPreparation, UniaxialCellLoadsTheLastAxisOnly) {
+  // Fig. 11a's protocol: only the last side strains, until sigma_zz = p_t.
+  // The other sides keep the gas's lengths to round-off, and the lateral
+  // stresses are whatever the packing carries: below sigma_zz (a packing
+  // compressed along z only), not p_t. Frictional, as in the figure.
+  ContactLaw law = ContactLaw::from_material(Material{});
+  System s = testing::dilute_gas_system(200, 3, 3, law);
+  const Mat3 gas = s.cell().matrix();
+  PreparationSettings ps = fire_settings(s, kPressure);
+  ps.cell = CellFreedom::Uniaxial;
+  ps.force_tolerance = 1e-6;  // frictional: FIRE alone, forces and torques
+  ps.pressure_tolerance = 1e-4;
+  const PreparationResult r = prepare_packing(s, ps);
+  ASSERT_TRUE(r.converged) << r.diagnosis;
+  ASSERT_NE(r.verdict.find("axial_stress"), nullptr);
+  EXPECT_EQ(r.verdict.find("pressure"), nullptr);
+  const Mat3& H = s.cell().matrix();
+  EXPECT_NEAR(H(0, 0), gas(0, 0), 1e-12 * gas(0, 0));
+  EXPECT_NEAR(H(1, 1), gas(1, 1), 1e-12 * gas(1, 1));
+  EXPECT_LT(H(2, 2), 0.6 * gas(2, 2)) << "phi 0.3 -> above 0.55 along z alone";
+  const PackingMeasures m = measure_packing(s);
+  EXPECT_LE(std::abs(m.stress(2, 2) - kPressure) / kPressure, 1e-4);
+  EXPECT_LE(m.unbalanced_force_ratio, 1e-6);
+  EXPECT_LE(m.torque_ratio, 1e-6);
+  EXPECT_LT(0.5 * (m.stress(0, 0) + m.stress(1, 1)), m.stress(2, 2)) << "lateral stresses below the axial one";
+}
+
 TEST(EnthalpyPreparation, FrictionalPackingsBalanceForcesAndTorques) {
   System frictionless = testing::dilute_gas_system(150, 3, 7, ContactLaw::frictionless(Material{}));
   ASSERT_TRUE(prepare_packing(frictionless, fire_settings(frictionless, kPressure)).converged);

@@ -110,12 +110,16 @@ TEST(Moduli, DynamicAgreesWithLinearResponse) {
 TEST(Moduli, AffineEqualsLinearAffine) {
   // The affine step and B_affine are the same first derivative; the step is
   // a central difference at d, so they differ by O(d^2) and round-off of
-  // stress changes ~1e-4 p: measured 2e-10 (alpha = 0), 9e-8 (alpha = 1).
+  // stress changes ~1e-4 p, plus the contacts whose overlap is not much
+  // larger than the step (their Hertz force is far from quadratic there).
+  // Measured on this packing: moduli 1e-7 .. 2e-7, the largest matrix
+  // element 2.0e-6 (alpha = 1; on the packing of an earlier preparation
+  // path 9e-8). Bounds: 1e-6 on the moduli, 5e-6 (2.5x) on the matrix.
   const Measured& m = measured();
   for (const auto& pair : {std::pair{&m.dyn0, &m.lin0}, std::pair{&m.dyn1, &m.lin1}}) {
     const VoigtMatrix& a = pair.first->main().B_affine;
     const VoigtMatrix& b = pair.second->B_affine;
-    EXPECT_LT((a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff(), 1e-6) << "alpha " << pair.first->alpha;
+    EXPECT_LT((a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff(), 5e-6) << "alpha " << pair.first->alpha;
     EXPECT_LT(rel(pair.first->main().affine.bulk, pair.second->B_affine_moduli.bulk), 1e-6);
     EXPECT_LT(rel(pair.first->main().affine.shear, pair.second->B_affine_moduli.shear), 1e-6);
   }
@@ -139,13 +143,16 @@ TEST(Moduli, FrictionlessShearIsBNotC) {
 
 TEST(Moduli, PlusAndMinusAgreeInTheLinearWindow) {
   // |X(+d) - X(-d)| / X over K and mu. alpha = 1 at d = 1e-6: measured
-  // 3.4e-4 (the quadratic term of the response), bound 1e-3. alpha = 0 at
-  // d = 1e-7: measured 1.1e-4; the soft shears feel contact changes first
-  // (about 1 % at d = 1e-6), bound 1 %.
+  // 3.7e-4 (the quadratic term of the response), bound 1e-3; single
+  // directions up to 1.3e-3 (uniaxial zz; one direction carries more of
+  // the quadratic term than the average; 2.5x the measured), bound 3e-3.
+  // alpha = 0 at d = 1e-7: measured
+  // 1.1e-4; the soft shears feel contact changes first (about 1 % at
+  // d = 1e-6), bound 1 %.
   const Measured& m = measured();
   EXPECT_LT(m.dyn1.main().plus_minus_difference, 1e-3);
   EXPECT_LT(m.dyn0.main().plus_minus_difference, 1e-2);
-  for (const auto& t : m.dyn1.main().tests) EXPECT_LT(rel(t.plus, t.minus), 1e-3) << t.name;
+  for (const auto& t : m.dyn1.main().tests) EXPECT_LT(rel(t.plus, t.minus), 3e-3) << t.name;
 }
 
 TEST(Moduli, ShearCollapsesWithoutTangentialStiffness) {

@@ -188,7 +188,7 @@ void run_analyze(const AnalyzeOptions& o) {
   const std::vector<ContactRecord> records = contact_records(packing);
   const PackingMeasures m = measure_packing(packing, records);
   const EquilibriumVerdict verdict =
-      equilibrium_verdict(packing, m, recorded_target_pressure(loaded.record, o.in), o.equilibrium.tolerances);
+      recorded_verdict(packing, m, loaded.record, o.in, o.equilibrium.tolerances);
   // The zeta network is the linear response from fresh springs (F_t = 0).
   const ResponseGate gate =
       o.zeta ? check_response_gate(o.in, verdict, current_unbalanced_force_ratio(moduli_state(packing, 0.0)), o.max_unbalanced,

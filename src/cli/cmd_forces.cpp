@@ -51,7 +51,7 @@ void run_forces(const ForcesOptions& o) {
   const auto contacts = contact_records(system);
   const PackingMeasures m = measure_packing(system, contacts);
   const EquilibriumVerdict verdict =
-      equilibrium_verdict(system, m, recorded_target_pressure(state.record, o.in), o.equilibrium.tolerances);
+      recorded_verdict(system, m, state.record, o.in, o.equilibrium.tolerances);
 
   RunOutput out(o.out, "forces");
   io::write_text_atomically(out.file("grains.csv"), grains_csv(system.particles()));

@@ -212,7 +212,7 @@ void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
   const Material& material = loaded.record.material;
   const PackingMeasures measures = measure_packing(packing);
   const EquilibriumVerdict verdict =
-      equilibrium_verdict(packing, measures, recorded_target_pressure(loaded.record, o.in), o.equilibrium.tolerances);
+      recorded_verdict(packing, measures, loaded.record, o.in, o.equilibrium.tolerances);
   // The moduli start from fresh springs (F_t = 0): that state must balance too.
   const System fresh = moduli_state(packing, 0.0);
   const ResponseGate gate = check_response_gate(o.in, verdict, current_unbalanced_force_ratio(fresh), o.max_unbalanced, o.force,

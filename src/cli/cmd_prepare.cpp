@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "cli/commands.h"
+#include "cli/equilibrium_options.h"
 #include "cli/checkpointer.h"
 #include "cli/measures_json.h"
 #include "cli/model_options.h"
@@ -31,7 +32,7 @@ struct PrepareOptions {
   std::size_t n = 10000;
   int dim = 3;
   double pressure = 1e5;
-  std::string protocol = "servo", friction = "off", relaxer, cell = "isotropic";  // relaxer "": fire (uniaxial: damped)
+  std::string protocol = "servo", friction = "off", relaxer = "fire", cell = "isotropic";  // cell "uniaxial": set by the protocol
   std::uint64_t seed = 1;
   double initial_phi = 0.0;  // 0: 0.3 in 3D, 0.5 in 2D
   std::vector<double> aspect;  // side ratios of the cell (empty: a cube)
@@ -94,15 +95,20 @@ Vec3 aspect_of(const PrepareOptions& o) {
 
 void check_feasible(const PrepareOptions& o, const System& gas, const PreparationSettings& s) {
   // The neighbour list needs a cell at least two cut-offs wide, along its
-  // shortest side, at the densest state.
+  // shortest side, at the densest state (uniaxial: only the last side
+  // shrinks, by phi_gas / phi_densest).
   const Vec3 aspect = aspect_of(o);
-  double product = 1.0, shortest = INFINITY;
+  double product = 1.0;
+  for (int k = 0; k < o.dim; ++k) product *= aspect[k];
+  const double unit_side = std::pow(gas.particles().solid_volume(o.dim) / product, 1.0 / o.dim);
+  auto side_at = [&](int k, double phi) { return aspect[k] * unit_side * std::pow(phi, -1.0 / o.dim); };
+  double side = INFINITY;
   for (int k = 0; k < o.dim; ++k) {
-    product *= aspect[k];
-    shortest = std::min(shortest, aspect[k]);
+    const double densest = o.protocol != "uniaxial" ? side_at(k, densest_phi(o.dim))
+                           : k == o.dim - 1         ? side_at(k, o.initial_phi) * o.initial_phi / densest_phi(o.dim)
+                                                    : side_at(k, o.initial_phi);
+    side = std::min(side, densest);
   }
-  const double side =
-      shortest * std::pow(gas.particles().solid_volume(o.dim) / densest_phi(o.dim) / product, 1.0 / o.dim);
   const double cutoff = 2.0 * gas.particles().max_radius() + gas.neighbors().skin();
   if (side < 2.0 * cutoff) {
     const double needed = static_cast<double>(o.n) * std::pow(2.0 * cutoff / side, o.dim);
@@ -170,9 +176,9 @@ void run_prepare(PrepareOptions o) {
   if (o.max_steps == 0) throw InputError("--max-steps 0: the step budget must be at least one step");
   if (!(o.max_time >= 0.0) || !std::isfinite(o.max_time))
     throw InputError(fmt::format("--max-time {}: the wall-time budget must be a finite number of seconds >= 0 (0: none)", o.max_time));
-  if (o.relaxer.empty()) o.relaxer = o.protocol == "uniaxial" ? "damped" : "fire";
-  if (o.protocol == "uniaxial" && o.relaxer == "fire")
-    throw InputError("--protocol uniaxial --relaxer fire: the uniaxial compression runs the damped dynamics only");
+  if (o.protocol == "uniaxial" && o.cell != "isotropic")
+    throw InputError(fmt::format("--cell {}: the uniaxial protocol strains the last axis only", o.cell));
+  if (o.protocol == "uniaxial" && o.relaxer == "fire") o.cell = "uniaxial";
   if (o.initial_phi == 0.0) o.initial_phi = o.dim == 3 ? 0.3 : 0.5;
   if (!(o.initial_phi > 0.0 && o.initial_phi <= (o.dim == 3 ? 0.35 : 0.55)))
     throw InputError(fmt::format("--initial-phi {}: must lie in (0, {}] (random sequential addition of the gas)", o.initial_phi,
@@ -192,7 +198,7 @@ void run_prepare(PrepareOptions o) {
   System system = make_gas_system(model, o.n, o.dim, o.initial_phi, o.seed, law, aspect_of(o));
   PreparationSettings s;
   s.target_pressure = o.pressure;
-  s.protocol = o.protocol == "relax" ? PrepProtocol::Relax : PrepProtocol::Servo;
+  s.protocol = o.protocol == "relax" ? PrepProtocol::Relax : PrepProtocol::Servo;  // uniaxial + fire: a servo on sigma_zz
   s.relaxer = o.relaxer == "fire" ? Relaxer::Fire : Relaxer::Damped;
   if (o.time_step < 0.0 || !std::isfinite(o.time_step))
     throw InputError(fmt::format("--time-step {}: must be > 0 [s] (or 0: the model's)", o.time_step));
@@ -205,7 +211,7 @@ void run_prepare(PrepareOptions o) {
   s.pressure_tolerance = o.pressure_tolerance;
   s.force_tolerance = o.force_tolerance;
   s.fire_force_tolerance = o.fire_tolerance;
-  s.cell = o.cell == "relaxed" ? CellFreedom::Relaxed : CellFreedom::Isotropic;
+  s.cell = cell_freedom_from(o.cell);
   s.max_steps = o.max_steps;
   check_feasible(o, system, s);
   parse_cadence(o.robustness.checkpoint_every);
@@ -250,8 +256,8 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, doubl
   PreparationResult r;
   bool budget_spent = false;
   try {
-    // The uniaxial protocol has no checkpoints (yet); it does get the blow-up detection.
-    r = o.protocol == "uniaxial" ? prepare_uniaxially(system, s, out) : prepare_packing(
+    // The damped uniaxial protocol has no checkpoints (yet); it does get the blow-up detection.
+    r = o.protocol == "uniaxial" && o.relaxer == "damped" ? prepare_uniaxially(system, s, out) : prepare_packing(
         system, s,
         [&](const TrajectoryPoint& t) {
           out.log({{"step", t.step}, {"stage", t.stage}, {"p", t.pressure}, {"phi", t.phi}, {"Z", t.Z},
@@ -269,9 +275,8 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, doubl
     r.converged = false;
     r.diagnosis = e.what();
     r.steps = system.step;
-    const std::optional<double> target = o.protocol == "servo" ? std::optional<double>(o.pressure) : std::nullopt;
-    r.verdict = equilibrium_verdict(system, measure_packing(system), target,
-                                    {s.pressure_tolerance, s.force_tolerance, s.force_tolerance, s.backbone_floor});
+    r.verdict = recorded_verdict(system, measure_packing(system), record, o.out,
+                                 {s.pressure_tolerance, s.force_tolerance, s.force_tolerance, s.backbone_floor});
     budget_spent = true;
   } catch (const BlowUpError& e) {
     out.end_progress();
@@ -337,14 +342,15 @@ void add_prepare_command(CLI::App& app) {
   cmd->add_option("--dim", o->dim, "2 or 3")->check(CLI::IsMember({2, 3}));
   cmd->add_option("--p", o->pressure, "target pressure p_t [Pa] (2D: [N/m])");
   cmd->add_option("--protocol", o->protocol,
-                  "servo (hold p_t until equilibrium), relax (relax at fixed cell) or uniaxial (compress along the last "
-                  "axis in relaxed increments until its relaxed stress reaches --p, damped dynamics: force chains, Fig. 11a)")
+                  "servo (hold p_t until equilibrium), relax (relax at fixed cell) or uniaxial (only the last axis strains, "
+                  "until its stress sigma_zz is --p at equilibrium: force chains, Fig. 11a; fire: the enthalpy minimisation "
+                  "with that cell, damped: relaxed compression increments)")
       ->check(CLI::IsMember({"servo", "relax", "uniaxial"}));
   cmd->add_option("--friction", o->friction, "tangential forces and friction during preparation: off or on")
       ->check(CLI::IsMember({"off", "on"}));
   cmd->add_option("--relaxer", o->relaxer,
                   "fire (enthalpy minimisation by FIRE 2.0 from the gas, then a Newton polish where frictionless) or "
-                  "damped (the paper's damped dynamics and servo); default fire (uniaxial: damped)")
+                  "damped (the paper's damped dynamics and servo); default fire")
       ->check(CLI::IsMember({"damped", "fire"}));
   cmd->add_option("--seed", o->seed, "seed of the random gas");
   cmd->add_option("--aspect", o->aspect,

@@ -26,13 +26,16 @@ struct EquilibriumOptions {
   void from_json(const nlohmann::json& j);   // validated (InputError)
 };
 
-// The target pressure p_t a packing was held at, from packing.h5's
-// record.protocol ("p_target" of a prepared packing), or none: no record, a
-// LAMMPS dump, or a protocol whose p_target is no pressure the packing is
-// held at (uniaxial: a target axial stress; relax: fixed cell after reaching
-// p_t, p ends only near it). `file` names the packing in the InputError for
-// a record that is not JSON or a p_target that is not a number > 0.
-std::optional<double> recorded_target_pressure(const io::RunRecord& record, const std::string& file);
+// The verdict on a packing read from `file`, with the stress target it was
+// held at from packing.h5's record.protocol ("p_target" of a prepared
+// packing): the pressure, or sigma_zz where the cell was uniaxial ("cell":
+// "uniaxial", the enthalpy path), or none: no record, a LAMMPS dump, or a
+// protocol whose p_target is not held (the damped uniaxial compression
+// stops within a factor of it; relax: fixed cell after reaching p_t, p ends
+// only near it). InputError, naming `file`, for a record that is not JSON
+// or a p_target that is not a number > 0.
+EquilibriumVerdict recorded_verdict(const System& system, const PackingMeasures& m, const io::RunRecord& record,
+                                    const std::string& file, const EquilibriumTolerances& tolerances);
 
 // "<command>: at equilibrium" or "<command>: NOT at equilibrium: <reasons>".
 std::string verdict_line(const std::string& command, const EquilibriumVerdict& verdict);

@@ -54,8 +54,15 @@ const char* to_string(CellFreedom c) {
     case CellFreedom::Fixed: return "fixed";
     case CellFreedom::Isotropic: return "isotropic";
     case CellFreedom::Relaxed: return "relaxed";
+    case CellFreedom::Uniaxial: return "uniaxial";
   }
   return "?";
+}
+
+CellFreedom cell_freedom_from(const std::string& name) {
+  for (CellFreedom c : {CellFreedom::Fixed, CellFreedom::Isotropic, CellFreedom::Relaxed, CellFreedom::Uniaxial})
+    if (name == to_string(c)) return c;
+  throw InputError(fmt::format("cell '{}': allowed are fixed, isotropic, relaxed, uniaxial", name));
 }
 
 void EnthalpyFireSettings::validate() const {
@@ -65,6 +72,9 @@ void EnthalpyFireSettings::validate() const {
   if (!(max_strain_rate >= 0.0)) throw InputError(fmt::format("strain-rate cap {}: must be >= 0 [1/s]", max_strain_rate));
   if (!(dt_min_factor > 0.0 && dt_min_factor <= 1.0 && dt_max_factor >= 1.0))
     throw InputError("FIRE: dt_min must lie in (0, dt] and dt_max at or above dt");
+  if (!(max_step_times_frequency > 0.0 && max_step_times_frequency < 2.0))
+    throw InputError(fmt::format("FIRE: the cap on dt omega, {}, must lie in (0, 2) (semi-implicit Euler is unstable beyond)",
+                                 max_step_times_frequency));
 }
 
 EnthalpyFireState EnthalpyFireState::start(const EnthalpyFireSettings& s) {
@@ -86,6 +96,11 @@ Mat3 enthalpy_cell_force(const Mat3& stress, double volume, double target_pressu
     case CellFreedom::Fixed: return Mat3::Zero();
     case CellFreedom::Isotropic: return (G.trace() / dim) * unit;
     case CellFreedom::Relaxed: return 0.5 * (G + G.transpose());
+    case CellFreedom::Uniaxial: {
+      Mat3 axial = Mat3::Zero();
+      axial(dim - 1, dim - 1) = G(dim - 1, dim - 1);
+      return axial;
+    }
   }
   return Mat3::Zero();
 }
@@ -166,7 +181,7 @@ ForceSummary enthalpy_fire_step(System& system, const EnthalpyFireSettings& s, E
   st.last_dt = dt;
   ++st.iteration;
   // Never let the growing step outrun the stiffest contact.
-  const TimeStepCheck check = check_time_step(st.dt, next);
+  const TimeStepCheck check = check_time_step(st.dt, next, s.max_step_times_frequency);
   if (!check.ok) st.dt = std::max(check.safe_dt, dt_min);
   end_step(system, next, dt);
   return next;

@@ -12,7 +12,8 @@
 // H -> (I + W dt) H each step); its generalised force is
 //   G = -dH/de = V (sigma - p_t I)          (sigma compressive positive)
 // projected on the strains the cell may take (isotropic: tr(G)/D I_D;
-// relaxed: every component, so that the shear stresses relax to zero).
+// relaxed: every component, so that the shear stresses relax to zero;
+// uniaxial: G_aa of the last axis a).
 // The cell has a power test of its own (G.W < 0 stops the cell alone) and
 // its own mixing; the grains' power decides dt, alpha and their reset.
 // So that one FIRE step means the same for grains and cell, the strain is
@@ -24,10 +25,11 @@
 // is skipped: the springs have integrated the step and cannot be unwound.
 // The cell's strain rate is capped (the compression rate, a parameter: it
 // changes Z of frictional packings); dt is capped by the stiffest contact
-// (dynamics/time_step.h).
+// (dynamics/time_step.h; see max_step_times_frequency).
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "dynamics/system.h"
 
@@ -38,8 +40,11 @@ enum class CellFreedom {
   Fixed,      // the cell is held (energy minimisation at fixed volume)
   Isotropic,  // uniform scaling: the shape is kept, p -> p_t
   Relaxed,    // every strain component: sigma -> p_t I (no shear stress)
+  Uniaxial,   // the last axis only (the others keep their lengths): sigma_aa -> p_t on it (Fig. 11a)
 };
 const char* to_string(CellFreedom c);
+// The inverse of to_string; throws InputError naming an unknown name.
+CellFreedom cell_freedom_from(const std::string& name);
 
 struct EnthalpyFireSettings {
   double target_pressure = 0.0;  // p_t [Pa] (2D: [N/m])
@@ -51,6 +56,14 @@ struct EnthalpyFireSettings {
   double f_inc = 1.1, f_dec = 0.5, alpha_start = 0.25, f_alpha = 0.99;
   double dt_max_factor = 100.0;  // dt_max / dt_MD; the stiffest-contact cap usually binds first
   double dt_min_factor = 0.02;   // dt_min / dt_MD
+  // The cap dt omega <= this, omega the stiffest contact's frequency
+  // (dynamics/time_step.h). FIRE needs a stable step, not an accurate one:
+  // semi-implicit Euler is stable while dt omega_max < 2, and the network's
+  // omega_max was measured at 1.7x the stiffest pair's (N = 1000, 10 kPa:
+  // 0.3 took 28 thousand iterations from 100 kPa to a force ratio of 1e-7,
+  // 0.6 took 14 thousand, 0.9 12 thousand, 1.2 diverged). 0.6 keeps a
+  // factor 2 from that edge.
+  double max_step_times_frequency = 0.6;
   void validate() const;
 };
 

@@ -13,16 +13,16 @@ double paper_time_step(double a, double min_radius, const Material& material) {
   return a * min_radius * std::sqrt(material.density / material.shear_modulus);
 }
 
-TimeStepCheck check_time_step(double dt, const ForceSummary& forces) {
+TimeStepCheck check_time_step(double dt, const ForceSummary& forces, double limit) {
   TimeStepCheck c;
   const double omega = std::sqrt(forces.max_contact_frequency2);
   c.dt_omega = dt * omega;
-  c.safe_dt = omega > 0.0 ? kMaxStepTimesFrequency / omega : std::numeric_limits<double>::infinity();
-  c.ok = c.dt_omega <= kMaxStepTimesFrequency;
+  c.safe_dt = omega > 0.0 ? limit / omega : std::numeric_limits<double>::infinity();
+  c.ok = c.dt_omega <= limit;
   c.message = c.ok ? fmt::format("time step {:.4g} s resolves the stiffest contact (dt*omega = {:.3g})", dt, c.dt_omega)
                    : fmt::format("time step {:.4g} s is too large for the stiffest contact (dt*omega = {:.3g} > {}); "
                                  "use dt <= {:.4g} s",
-                                 dt, c.dt_omega, kMaxStepTimesFrequency, c.safe_dt);
+                                 dt, c.dt_omega, limit, c.safe_dt);
   return c;
 }
 

@@ -24,6 +24,8 @@ struct TimeStepCheck {
 
 inline constexpr double kMaxStepTimesFrequency = 0.3;
 
-TimeStepCheck check_time_step(double dt, const ForceSummary& forces);
+// `limit`: the bound on dt omega (a minimiser, which needs stability but
+// not accuracy, may allow more: dynamics/enthalpy_fire.h).
+TimeStepCheck check_time_step(double dt, const ForceSummary& forces, double limit = kMaxStepTimesFrequency);
 
 }  // namespace granpack

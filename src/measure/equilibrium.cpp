@@ -33,7 +33,7 @@ std::string EquilibriumVerdict::summary() const {
 }
 
 EquilibriumVerdict equilibrium_verdict(const System& system, const PackingMeasures& m, std::optional<double> target_pressure,
-                                       const EquilibriumTolerances& t) {
+                                       const EquilibriumTolerances& t, int target_axis) {
   EquilibriumVerdict v;
   auto add = [&](std::string name, double value, double limit, bool at_most, const std::string& why) {
     const bool ok = at_most ? value <= limit : value >= limit;  // NaN fails both
@@ -43,7 +43,13 @@ EquilibriumVerdict equilibrium_verdict(const System& system, const PackingMeasur
   };
   const int dim = system.dim();
   const bool frictional = system.law().has_tangential();
-  if (target_pressure) {
+  if (target_pressure && target_axis >= 0) {
+    const double axial = m.stress(target_axis, target_axis);
+    const double deviation = std::abs(axial - *target_pressure) / *target_pressure;
+    add("axial_stress", deviation, t.pressure, true,
+        fmt::format("|sigma_aa - p_t|/p_t = {:.3g} above its tolerance {:.3g} (sigma_aa = {:.6g} on axis {}, p_t = {:.6g})",
+                    deviation, t.pressure, axial, target_axis, *target_pressure));
+  } else if (target_pressure) {
     const double deviation = std::abs(m.pressure - *target_pressure) / *target_pressure;
     add("pressure", deviation, t.pressure, true,
         fmt::format("|p - p_t|/p_t = {:.3g} above its tolerance {:.3g} (p = {:.6g}, p_t = {:.6g})", deviation, t.pressure,

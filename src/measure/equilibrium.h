@@ -49,7 +49,9 @@ struct EquilibriumVerdict {
 };
 
 // target_pressure: p_t [Pa] (2D: N/m), or none (no pressure criterion).
+// target_axis >= 0: p_t is the target of sigma_aa on that axis instead
+// (a uniaxial cell; criterion "axial_stress", with the pressure tolerance).
 EquilibriumVerdict equilibrium_verdict(const System& system, const PackingMeasures& m, std::optional<double> target_pressure,
-                                       const EquilibriumTolerances& tolerances);
+                                       const EquilibriumTolerances& tolerances, int target_axis = -1);
 
 }  // namespace granpack

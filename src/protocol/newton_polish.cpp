@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include "core/error.h"
 #include "dynamics/integrator.h"
@@ -28,6 +30,11 @@ std::vector<Mat3> cell_strains(CellFreedom cell, int dim) {
   if (dim == 2) unit(2, 2) = 0.0;
   std::vector<Mat3> out;
   if (cell == CellFreedom::Isotropic) out.push_back(unit);
+  if (cell == CellFreedom::Uniaxial) {
+    Mat3 e = Mat3::Zero();
+    e(dim - 1, dim - 1) = 1.0;
+    out.push_back(e);
+  }
   if (cell == CellFreedom::Relaxed)
     for (int a = 0; a < dim; ++a)
       for (int b = a; b < dim; ++b) {
@@ -100,6 +107,7 @@ double stress_deviation(const Mat3& stress, double p_t, CellFreedom cell, int di
   switch (cell) {
     case CellFreedom::Fixed: return 0.0;
     case CellFreedom::Isotropic: return std::abs(stress.trace() / dim - p_t) / p_t;
+    case CellFreedom::Uniaxial: return std::abs(stress(dim - 1, dim - 1) - p_t) / p_t;
     case CellFreedom::Relaxed: {
       double worst = 0.0;
       for (int a = 0; a < dim; ++a)
@@ -137,6 +145,12 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
   const double force_target = std::max(s.force_tolerance, r.floor);
   double previous_ratio = INFINITY;
   double lm_shift = 0.0;  // Levenberg–Marquardt shift to start the next factorisation from
+  // best[k]: the lowest force ratio and stress deviation up to iteration k (for the stall test).
+  std::vector<std::pair<double, double>> best;
+  // The lowest-ratio state within the round-off floor seen so far: near the
+  // floor the steps only shuffle round-off, and a stall ends there.
+  std::optional<System> within_floor;
+  double within_floor_ratio = INFINITY;
   for (int it = 0;; ++it) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<ContactRecord> records = contact_records(system);
@@ -153,11 +167,28 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
       r.converged = r.at_floor = true;
       return r;
     }
-    if (it >= s.max_iterations) {
-      r.diagnosis = fmt::format("Newton polish: {} iterations left the force ratio at {:.3g} (target {:.3g}) and the stress "
-                                "deviation at {:.3g} (target {:.3g})",
-                                it, r.force_ratio, force_target, r.stress_deviation, s.pressure_tolerance);
-      return r;
+    if (r.force_ratio <= force_target && stress_ok && r.force_ratio < within_floor_ratio) {
+      within_floor = system;
+      within_floor_ratio = r.force_ratio;
+    }
+    best.emplace_back(std::min(r.force_ratio, best.empty() ? INFINITY : best.back().first),
+                      std::min(r.stress_deviation, best.empty() ? INFINITY : best.back().second));
+    if (it >= s.stall_iterations) {
+      const auto& [ratio_then, stress_then] = best[static_cast<std::size_t>(it - s.stall_iterations)];
+      if (r.force_ratio > 0.1 * ratio_then && r.stress_deviation > 0.1 * stress_then) {
+        if (within_floor) {
+          system = std::move(*within_floor);
+          r.force_ratio = within_floor_ratio;
+          r.stress_deviation = stress_deviation(system.last_forces().stress, s.target_pressure, s.cell, dim);
+          r.converged = r.at_floor = true;
+          return r;
+        }
+        r.stalled = true;
+        r.diagnosis = fmt::format("Newton polish stalled: {} iterations took the force ratio from {:.3g} to {:.3g} and the "
+                                  "stress deviation from {:.3g} to {:.3g} (no tenfold fall)",
+                                  s.stall_iterations, ratio_then, r.force_ratio, stress_then, r.stress_deviation);
+        return r;
+      }
     }
     previous_ratio = r.force_ratio;
 

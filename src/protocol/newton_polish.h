@@ -20,7 +20,8 @@
 // carry no load: each iteration moves them along their force by F_i / k_i
 // (k_i the sum of their normal contact stiffnesses) until their contacts open.
 // A matrix that is not positive definite (the state is not yet near a
-// stable minimum) ends the polish with `indefinite`; the caller relaxes
+// stable minimum) ends the polish with `indefinite`, and steps that stop
+// converging (see stall_iterations) end it as `stalled`; the caller relaxes
 // further with FIRE and tries again.
 #pragma once
 
@@ -39,7 +40,15 @@ struct NewtonSettings {
   double pressure_tolerance = 1e-8;   // on |sigma - p_t I| / p_t (the components the cell may take)
   // From a force ratio of 1e-6 a stable packing needs 1-4 iterations; far
   // from the minimum LM steps crawl, and FIRE is the faster way back.
-  int max_iterations = 20;
+  // Newton converges quadratically or not at all: when neither the force
+  // ratio nor the stress deviation has fallen tenfold below its best of
+  // stall_iterations iterations earlier, the polish stops (`stalled`). At
+  // N = 10^4, 100 kPa, from a force ratio of 3e-6, each step made new
+  // contacts (Z 6.081 -> 6.083) and the ratio wandered in 5e-7 .. 5e-6 for
+  // 20 iterations (150 s); FIRE then took 10^4 iterations to 1e-8, where
+  // two Newton steps finished. A stall after a state within the round-off
+  // floor returns that state, at the floor.
+  int stall_iterations = 3;
 };
 
 struct NewtonIteration {
@@ -57,6 +66,7 @@ struct NewtonResult {
   bool converged = false;
   bool indefinite = false;    // the stiffness matrix could not be factorised
   bool at_floor = false;      // stopped at the round-off floor above the tolerance
+  bool stalled = false;       // stopped: no tenfold progress in stall_iterations iterations
   double floor = 0.0;         // estimated round-off floor of the force ratio
   double force_ratio = 0.0, stress_deviation = 0.0;
   std::string diagnosis;

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "core/error.h"
 #include "contact/pair_kernel.h"
@@ -23,7 +22,6 @@ constexpr double kMinIncrement = 1e-8;        // smallest compression increment 
 constexpr double kUnjammedPressure = 0.1;
 constexpr std::uint64_t kServoCheck = 100;    // steps between servo convergence checks
 constexpr std::uint64_t kFireRecordEvery = 1000;  // FIRE iterations between trajectory points
-constexpr int kPolishAttempts = 4;             // FIRE + Newton rounds before giving up
 // The quench (docs/preparation.md "Why a quench"): near jamming, FIRE at
 // fixed pressure creeps for 10^5 steps as the packing compacts; a packing
 // jammed deep (mean xi / R = kQuenchOverlap) and then decompressed by
@@ -31,7 +29,8 @@ constexpr int kPolishAttempts = 4;             // FIRE + Newton rounds before gi
 // near its minimum when p reaches p_t.
 constexpr double kQuenchOverlap = 5e-3;
 constexpr double kDecompression = 10.0;
-constexpr double kDecompressionTolerance = 1e-3, kDecompressionStressTolerance = 1e-2;
+constexpr double kQuenchTolerance = 1e-3, kQuenchStressTolerance = 1e-2;
+constexpr double kDecompressionTolerance = 1e-5, kDecompressionStressTolerance = 1e-3;
 constexpr double kTighterFire = 100.0;         // FIRE tolerance divisor after an indefinite matrix
 
 Mat3 isotropic(int dim) {
@@ -77,6 +76,8 @@ class Preparation {
       throw InputError("tolerances must be > 0");
     if (!(s_.fire_force_tolerance > 0.0) || !(s_.fire_stress_tolerance > 0.0)) throw InputError("FIRE tolerances must be > 0");
     tolerances().validate();
+    if (s_.cell == CellFreedom::Uniaxial && !enthalpy_path())
+      throw InputError("the uniaxial cell belongs to the enthalpy minimisation (relaxer fire, protocol servo)");
   }
 
   // The progress as a checkpoint stores it, entering at `stage` (inside a
@@ -117,7 +118,7 @@ class Preparation {
     const PackingMeasures m = measure_packing(system_);
     const std::optional<double> target =
         s_.protocol == PrepProtocol::Servo ? std::optional<double>(s_.target_pressure) : std::nullopt;
-    r_.verdict = equilibrium_verdict(system_, m, target, tolerances());
+    r_.verdict = equilibrium_verdict(system_, m, target, tolerances(), s_.cell == CellFreedom::Uniaxial ? dim_ - 1 : -1);
     r_.pressure = m.pressure;
     r_.unbalanced_force_ratio = m.unbalanced_force_ratio;
     r_.converged = r_.diagnosis.empty() && r_.verdict.at_equilibrium;
@@ -135,16 +136,17 @@ class Preparation {
   // unjammed_fraction: a relaxed p below this fraction of p_t ends the
   // relaxation as unjammed (0: never). `stage` names the checkpoints taken
   // inside it (with `accepted` as extra state: a trial increment).
+  // `settles`: the relaxation may also end once p has settled (RelaxSettings::settle_window).
   RelaxResult relax_here(System& sys, double tolerance, double unjammed_fraction, const char* stage,
-                         const System* accepted = nullptr,
-                         std::uint64_t max_steps = std::numeric_limits<std::uint64_t>::max()) {
+                         const System* accepted = nullptr, bool settles = false) {
     RelaxSettings rs;
     rs.method = s_.relaxer;
     rs.time_step = s_.time_step;
     rs.damping = s_.damping;
     rs.force_tolerance = tolerance;
     rs.pressure_floor = unjammed_fraction * s_.target_pressure;
-    rs.max_steps = std::min(budget_left(), max_steps);
+    rs.max_steps = budget_left();
+    if (settles) settle_over_four_damping_times(rs, s_.settle_tolerance);
     rs.resume = take_resumed_relaxation(stage);
     const ExtraStates extras = accepted ? ExtraStates{{"accepted", accepted}} : ExtraStates{};
     rs.at_check = [&](const RelaxProgress& rp) { checkpoint_if_due(sink_, sys, [&] { return progress(stage, &rp); }, extras); };
@@ -175,9 +177,9 @@ class Preparation {
         compress_by(trial, st_.increment);
         record(trial, "compress");
       }
-      // A relaxation cut short by stage_max_steps still tells whether the
-      // increment overshot; slow compression only needs the trend.
-      const RelaxResult rr = relax_here(trial, s_.stage_force_tolerance, kUnjammedPressure, "trial", &system_, s_.stage_max_steps);
+      // A relaxation whose pressure has settled tells whether the increment
+      // overshot; slow compression only needs the trend.
+      const RelaxResult rr = relax_here(trial, s_.stage_force_tolerance, kUnjammedPressure, "trial", &system_, true);
       st_.stage = "compress";
       record(trial, "relaxed");
       const double p = rr.unjammed ? 0.0 : rr.pressure;
@@ -310,10 +312,11 @@ class Preparation {
   }
 
   // Newton polish at pressure p; FIRE (to a tolerance kTighterFire times
-  // smaller each time) wherever the matrix is indefinite or Newton stalls.
+  // smaller each time, down to the round-off floor, where FIRE can get no
+  // further either) wherever the matrix is indefinite or Newton stalls.
   bool polish_at(double p) {
     double fire_tolerance = s_.fire_force_tolerance;
-    for (int attempt = 0;; ++attempt) {
+    for (;;) {
       NewtonSettings ns;
       ns.target_pressure = p;
       ns.cell = s_.cell;
@@ -325,8 +328,9 @@ class Preparation {
       });
       r_.round_off_floor = nr.at_floor ? nr.floor : 0.0;
       if (nr.converged) return true;
-      if (attempt + 1 >= kPolishAttempts) return fail(nr.diagnosis);
-      fire_tolerance /= kTighterFire;
+      if (fire_tolerance <= nr.floor)
+        return fail(fmt::format("{} (after FIRE to the round-off floor {:.2g} of the force ratio)", nr.diagnosis, nr.floor));
+      fire_tolerance = std::max(fire_tolerance / kTighterFire, nr.floor);
       if (!fire_to(p, fire_tolerance, std::max(s_.fire_stress_tolerance, s_.pressure_tolerance), false)) return false;
     }
   }
@@ -341,8 +345,12 @@ class Preparation {
     for (std::size_t k = resumed ? st_.fire_stage : 0; k < pressures.size(); ++k) {
       st_.fire_stage = k;
       const bool last = k + 1 == pressures.size();
-      const double force = !last ? kDecompressionTolerance : polishes() ? s_.fire_force_tolerance : s_.force_tolerance;
-      const double stress = !last ? kDecompressionStressTolerance
+      const double force = k == 0 && !last ? kQuenchTolerance
+                           : !last         ? kDecompressionTolerance
+                           : polishes()    ? s_.fire_force_tolerance
+                                           : s_.force_tolerance;
+      const double stress = k == 0 && !last ? kQuenchStressTolerance
+                            : !last         ? kDecompressionStressTolerance
                             : polishes() ? std::max(s_.fire_stress_tolerance, s_.pressure_tolerance)
                                          : s_.pressure_tolerance;
       if (!fire_to(pressures[k], force, stress, true)) return false;

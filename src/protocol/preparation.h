@@ -55,8 +55,8 @@ struct PreparationSettings {
   double compression_rate = 0.0;       // strain rate of the compression increments; FIRE: cap on the cell's [1/s]
   double initial_increment = 5e-3;     // first compression increment (linear strain)
   double overshoot_factor = 2.0;       // an increment may overshoot p_t by this factor
-  double stage_force_tolerance = 1e-3; // relaxation between increments...
-  std::uint64_t stage_max_steps = 20000;  // ...and its longest duration
+  double stage_force_tolerance = 1e-3; // relaxation between increments, or until p settles...
+  double settle_tolerance = 1e-2;      // ...within this fraction over four damping times
   double pressure_tolerance = 1e-3;    // final |p - p_t| / p_t (servo; relaxed cell: every stress component)
   double force_tolerance = 1e-5;       // final force ratio (and torque ratio)
   double backbone_floor = 0.5;         // final: non-rattler fraction at least this

@@ -51,7 +51,7 @@ json progress_json(const PreparationProgress& p) {
          {"in_relaxation", p.in_relaxation}};
   if (p.in_relaxation)
     j["relaxation"] = {{"steps", p.relaxation.steps}, {"fire", fire_json(p.relaxation.fire)},
-                       {"forces", forces_json(p.relaxation.forces)}};
+                       {"forces", forces_json(p.relaxation.forces)}, {"settle_reference", p.relaxation.settle_reference}};
   return j;
 }
 
@@ -81,6 +81,7 @@ PreparationProgress preparation_progress_from(const json& j) {
     p.relaxation.steps = r.at("steps");
     p.relaxation.fire = fire_from(r.at("fire"));
     p.relaxation.forces = forces_from(r.at("forces"));
+    p.relaxation.settle_reference = r.at("settle_reference");
   }
   return p;
 }
@@ -100,7 +101,7 @@ json settings_json(const PreparationSettings& s) {
           {"initial_increment", s.initial_increment},
           {"overshoot_factor", s.overshoot_factor},
           {"stage_force_tolerance", s.stage_force_tolerance},
-          {"stage_max_steps", s.stage_max_steps},
+          {"settle_tolerance", s.settle_tolerance},
           {"pressure_tolerance", s.pressure_tolerance},
           {"force_tolerance", s.force_tolerance},
           {"servo_closure_per_step", s.servo_closure_per_step},
@@ -112,7 +113,7 @@ PreparationSettings preparation_settings_from(const json& j) {
   s.target_pressure = j.at("target_pressure");
   s.protocol = j.at("protocol") == "relax" ? PrepProtocol::Relax : PrepProtocol::Servo;
   s.relaxer = j.at("relaxer") == "fire" ? Relaxer::Fire : Relaxer::Damped;
-  s.cell = j.at("cell") == "relaxed" ? CellFreedom::Relaxed : CellFreedom::Isotropic;
+  s.cell = cell_freedom_from(j.at("cell"));
   s.backbone_floor = j.at("backbone_floor");
   s.fire_force_tolerance = j.at("fire_force_tolerance");
   s.fire_stress_tolerance = j.at("fire_stress_tolerance");
@@ -123,7 +124,7 @@ PreparationSettings preparation_settings_from(const json& j) {
   s.initial_increment = j.at("initial_increment");
   s.overshoot_factor = j.at("overshoot_factor");
   s.stage_force_tolerance = j.at("stage_force_tolerance");
-  s.stage_max_steps = j.at("stage_max_steps");
+  s.settle_tolerance = j.at("settle_tolerance");
   s.pressure_tolerance = j.at("pressure_tolerance");
   s.force_tolerance = j.at("force_tolerance");
   s.servo_closure_per_step = j.at("servo_closure_per_step");

@@ -33,13 +33,15 @@ UniaxialResult compress_uniaxially(System& system, const UniaxialSettings& s, co
 
   UniaxialResult r;
   auto budget = [&] { return s.max_steps > r.steps ? s.max_steps - r.steps : 0; };
-  auto relax_here = [&](System& sys, double tolerance, std::uint64_t cap) {
+  // `settles`: the relaxation may also end once p has settled (RelaxSettings::settle_window).
+  auto relax_here = [&](System& sys, double tolerance, bool settles) {
     RelaxSettings rs;
     rs.time_step = s.time_step;
     rs.damping = s.damping;
     rs.force_tolerance = tolerance;
     rs.pressure_floor = 1e-3 * s.target_stress / system.dim();  // a gas: nothing left to relax
-    rs.max_steps = std::min(budget(), cap);
+    rs.max_steps = budget();
+    if (settles) settle_over_four_damping_times(rs, s.settle_tolerance);
     const RelaxResult rr = relax(sys, rs);
     r.steps += rr.steps;
     return rr;
@@ -54,11 +56,11 @@ UniaxialResult compress_uniaxially(System& system, const UniaxialSettings& s, co
       const Mat3 de = -(increment / static_cast<double>(n)) * unit;
       for (std::uint64_t k = 0; k < n; ++k) velocity_verlet_step(trial, s.time_step, de, s.damping);
       r.steps += n;
-      // A stage cut short still carries collisional stress: at the target it
-      // must relax to the stage tolerance before it counts.
-      if (!relax_here(trial, s.stage_force_tolerance, s.stage_max_steps).converged &&
+      // A settled stage is not yet balanced: at the target it must relax to
+      // the stage tolerance before it counts.
+      if (relax_here(trial, s.stage_force_tolerance, true).settled &&
           trial.last_forces().stress(s.axis, s.axis) >= s.target_stress)
-        relax_here(trial, s.stage_force_tolerance, budget());
+        relax_here(trial, s.stage_force_tolerance, false);
       const double relaxed = trial.last_forces().stress(s.axis, s.axis);
       const bool accept = !(relaxed > s.overshoot_factor * s.target_stress) || increment <= kMinAxialIncrement;
       if (observer) observer(r.steps, relaxed, accept);
@@ -79,7 +81,7 @@ UniaxialResult compress_uniaxially(System& system, const UniaxialSettings& s, co
     }
     // Balance; a frictional packing just above jamming may still creep and
     // unjam here: then the compression goes on.
-    const RelaxResult rr = relax_here(system, s.force_tolerance, budget());
+    const RelaxResult rr = relax_here(system, s.force_tolerance, false);
     r.converged = rr.converged && !rr.unjammed;
     if (!r.converged && !rr.unjammed) {
       r.diagnosis = fmt::format("step budget {} spent in the final relaxation (unbalanced-force ratio {:.3g}, tolerance {:.3g})",

@@ -31,8 +31,8 @@ struct UniaxialSettings {
   double overshoot_factor = 3.0;
   double time_step = 0.0;             // dt [s]
   GlobalDamping damping;
-  double stage_force_tolerance = 1e-2;   // relaxation after each increment...
-  std::uint64_t stage_max_steps = 5000;  // ...and its longest duration
+  double stage_force_tolerance = 1e-2;   // relaxation after each increment, or until the stress settles...
+  double settle_tolerance = 1e-2;        // ...within this fraction over four damping times
   double force_tolerance = 1e-4;      // final unbalanced-force ratio (rattlers excluded)
   std::uint64_t max_steps = 5000000;  // budget over all stages
 };

@@ -100,12 +100,33 @@ TEST_F(AnalyzeCli, BadInputExitsTwoAndWritesNothing) {
   }
 }
 
-TEST_F(AnalyzeCli, UniaxialPreparationRefusesFire) {
-  const auto r = testing::run_granpack("prepare --protocol uniaxial --relaxer fire --friction on --N 100 --out '" +
-                                           (dir / "uni").string() + "'",
+TEST_F(AnalyzeCli, UniaxialPreparationIsJudgedOnItsAxialStressEverywhere) {
+  // Fig. 11a's packing: the enthalpy path with a uniaxial cell, frictional.
+  // prepare and analyze give the same verdict, with the axial-stress
+  // criterion and no pressure criterion (p is not held: the lateral
+  // stresses are what the packing carries).
+  const fs::path uni = dir / "uni";
+  const auto r = testing::run_granpack("prepare --protocol uniaxial --friction on --N 100 --p 1e5 --seed 2 --out '" +
+                                           uni.string() + "'",
                                        dir);
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("--protocol uniaxial"), std::string::npos) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json prepared = summary(uni).at("equilibrium");
+  EXPECT_EQ(prepared.at("verdict"), "equilibrium");
+  ASSERT_TRUE(prepared.at("criteria").contains("axial_stress"));
+  EXPECT_FALSE(prepared.at("criteria").contains("pressure"));
+  const fs::path out = dir / "uni_analyzed";
+  const auto a = testing::run_granpack("analyze --in '" + (uni / "packing.h5").string() + "' --chains --chain-axis z --out '" +
+                                           out.string() + "'",
+                                       dir);
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const json analyzed = summary(out).at("equilibrium");
+  EXPECT_EQ(analyzed.at("verdict"), prepared.at("verdict"));
+  EXPECT_TRUE(analyzed.at("criteria").contains("axial_stress")) << analyzed.dump();
+  const auto refused = testing::run_granpack("prepare --protocol uniaxial --cell relaxed --N 100 --out '" +
+                                                 (dir / "uni_relaxed").string() + "'",
+                                             dir);
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("--cell relaxed"), std::string::npos) << refused.output;
 }
 
 }  // namespace
