@@ -464,13 +464,12 @@ def fig_chains(rep):
             found = True
         else:
             rep.skip(name, analyze_absent(run))
-    rep.skip("chains_a", "Fig. 11a (frictional packing under uniaxial compression) is not in the reproduce plan: the "
-                          "damped frictional uniaxial preparation from a gas does not converge in minutes. Measured with "
-                          "granpack prepare --protocol uniaxial --friction on --p 1e4 --seed 1, one thread: at N = 300 "
-                          "the relaxed axial stress stayed below 80 Pa (target 1e4 Pa) from step 0.2 to 6.7 million "
-                          "(killed after 15 minutes); step budgets of 1e6, 1.5e6, 8e5, 5e5 steps ended N = 150, 300, 500, "
-                          "1000 after 42, 122, 122, 185 s still compressing, at phi 0.552, 0.552, 0.541, 0.536 with "
-                          "unbalanced-force ratios 0.09, 0.05, 0.09, 0.10 (docs/reproduce.md \"Wall time\")")
+    rep.skip("chains_a", "Fig. 11a (frictional packing under uniaxial compression) is not in the reproduce plan yet. "
+                          "The uniaxial preparation converges on the enthalpy path (granpack prepare --protocol uniaxial "
+                          "--friction on --p 1e4 --seed 1: N = 300 in 906 thousand FIRE iterations, 99 s on one thread; "
+                          "N = 1000 in 1.56 million, 491 s on two), but slowly and with a run time not yet measured "
+                          "over seeds; with the damped increments (--relaxer damped) it does not converge in minutes "
+                          "(docs/reproduce.md)")
     return found
 
 

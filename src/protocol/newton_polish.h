@@ -45,7 +45,7 @@ struct NewtonSettings {
   // stall_iterations iterations earlier, the polish stops (`stalled`). At
   // N = 10^4, 100 kPa, from a force ratio of 3e-6, each step made new
   // contacts (Z 6.081 -> 6.083) and the ratio wandered in 5e-7 .. 5e-6 for
-  // 20 iterations (150 s); FIRE then took 10^4 iterations to 1e-8, where
+  // 20 iterations (seconds each); FIRE then took 10^4 iterations to 1e-8, where
   // two Newton steps finished. A stall after a state within the round-off
   // floor returns that state, at the floor.
   int stall_iterations = 3;
