@@ -181,7 +181,7 @@ ForceSummary enthalpy_fire_step(System& system, const EnthalpyFireSettings& s, E
   st.last_dt = dt;
   ++st.iteration;
   // Never let the growing step outrun the stiffest contact.
-  const TimeStepCheck check = check_time_step(st.dt, next, s.max_step_times_frequency);
+  const TimeStepCheck check = check_time_step(st.dt, next, spins ? kMaxStepTimesFrequency : s.max_step_times_frequency);
   if (!check.ok) st.dt = std::max(check.safe_dt, dt_min);
   end_step(system, next, dt);
   return next;
