@@ -451,10 +451,30 @@ def analyze_absent(run):
     return "the analyze stage has no result for this packing"
 
 
+def uniaxial_absent(run):
+    """Why the run has no frictional packing under uniaxial compression."""
+    if not run.scale.get("N_uniaxial"):
+        return "this scale prepares no frictional packing under uniaxial compression"
+    s = run.uniaxial
+    if s is None:
+        return "the uniaxial stage has not finished"
+    if not s.get("converged"):
+        return (f"the uniaxial preparation did not converge ({s.get('diagnosis') or 'see logs/uniaxial.log'}), "
+                "so its chains are not drawn")
+    return analyze_absent(run)
+
+
 def fig_chains(rep):
     run = rep.run
     found = False
-    for sub, name, text in (("3d", "chains_b", "isotropic 3D packing, forces larger than the mean (Fig. 11b)"),
+    uniaxial = ""
+    u = run.uniaxial
+    if u is not None:
+        uniaxial = (f"N = {u['N']}, {u['contact_law']}, sigma_zz = {u['p_target']:g} Pa, phi = {u['phi']:.4f}, "
+                    f"Z without rattlers = {u['Z_nonrattler']:.2f}; ")
+    for sub, name, text in (("uniaxial", "chains_a", "frictional 3D packing under uniaxial compression near jamming, "
+                             f"{uniaxial}maximum-force paths spanning it along z (Fig. 11a)"),
+                            ("3d", "chains_b", "isotropic 3D packing, forces larger than the mean (Fig. 11b)"),
                             ("2d", "chains_c", "2D packing (Fig. 11c)")):
         src = run.path("analyze", sub, "chains.png")
         if os.path.exists(src):
@@ -463,13 +483,7 @@ def fig_chains(rep):
                                       f"(ParaView/OVITO files: analyze/{sub}/chains.vtk, network.vtk)."))
             found = True
         else:
-            rep.skip(name, analyze_absent(run))
-    rep.skip("chains_a", "Fig. 11a (frictional packing under uniaxial compression) is not in the reproduce plan yet. "
-                          "The uniaxial preparation converges on the enthalpy path (granpack prepare --protocol uniaxial "
-                          "--friction on --p 1e4 --seed 1: N = 300 in 906 thousand FIRE iterations, 99 s on one thread; "
-                          "N = 1000 in 1.56 million, 491 s on two), but slowly and with a run time not yet measured "
-                          "over seeds; with the damped increments (--relaxer damped) it does not converge in minutes "
-                          "(docs/reproduce.md)")
+            rep.skip(name, uniaxial_absent(run) if sub == "uniaxial" else analyze_absent(run))
     return found
 
 

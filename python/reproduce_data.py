@@ -54,6 +54,7 @@ class Run:
         self.scale = self.plan["scale"]
         self.sweeps = {s: read_json(self.path(s, "sweep.json")) for s in ("sweep3d", "sweep2d", "finite_size", "sweep_friction")}
         self.stages = {s: read_json(self.path("stages", s + ".json")) for s in self.plan["stages"]}
+        self.uniaxial = read_json(self.path("uniaxial", "summary.json"))  # prepare's summary (Fig. 11a), or None
 
     def path(self, *parts):
         return os.path.join(self.root, *parts)

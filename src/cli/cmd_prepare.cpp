@@ -297,8 +297,12 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, doubl
   const PackingMeasures m = measure_packing(system, contacts);
   const ForceDistribution fd = normal_force_distribution(contacts);
   nlohmann::json summary = measures_json(system, m);
+  // The stress --p sets: p, or sigma_zz (2D: sigma_yy) in a uniaxial cell.
+  const bool uniaxial = o.protocol == "uniaxial";
+  const double controlled = uniaxial ? m.stress(system.dim() - 1, system.dim() - 1) : m.pressure;
   summary.update({{"p_target", o.pressure},
-                  {"pressure_deviation", std::abs(m.pressure - o.pressure) / o.pressure},
+                  {"stress_controlled", uniaxial ? (system.dim() == 3 ? "sigma_zz" : "sigma_yy") : "p"},
+                  {"pressure_deviation", std::abs(controlled - o.pressure) / o.pressure},
                   {"pressure_tolerance", o.pressure_tolerance},
                   {"force_tolerance", o.force_tolerance},
                   {"converged", r.converged},

@@ -82,6 +82,21 @@ std::vector<StageJob> sweep_jobs(const fs::path& dir, const std::string& id, std
                        out, dir / "logs" / (id + ".log"))};
 }
 
+// The frictional packing under uniaxial compression, seed 1 (Fig. 11a).
+std::vector<StageJob> uniaxial_jobs(const fs::path& dir, const ReproduceScale& s) {
+  const fs::path out = dir / "uniaxial";
+  return {granpack_job({"prepare", "--protocol", "uniaxial", "--friction", "on", "--N", std::to_string(s.N_uniaxial), "--p",
+                        number(s.uniaxial_stress), "--seed", "1", "--out", out.string()},
+                       out, dir / "logs" / "uniaxial.log")};
+}
+
+// The uniaxial packing, when its preparation converged.
+std::optional<fs::path> converged_uniaxial_packing(const fs::path& dir) {
+  const fs::path summary = dir / "uniaxial" / "summary.json";
+  if (!fs::exists(summary) || !read_json(summary).at("converged").get<bool>()) return std::nullopt;
+  return dir / "uniaxial" / "packing.h5";
+}
+
 // (runs with summary.json, runs) of a sweep that is running or ran.
 std::pair<std::size_t, std::size_t> sweep_progress(const fs::path& sweep_dir) {
   std::size_t done = 0, total = 0;
@@ -274,6 +289,11 @@ std::vector<StageJob> analyze_jobs(const fs::path& dir, const ReproduceScale& s)
       jobs.push_back(granpack_job({"analyze", "--in", p.file.string(), "--out", out.string(), "--chains", "--chain-axis", "y"},
                                   out, dir / "logs" / "analyze_2d.log"));
     }
+  if (const std::optional<fs::path> packing = converged_uniaxial_packing(dir)) {
+    const fs::path out = dir / "analyze" / "uniaxial";
+    jobs.push_back(granpack_job({"analyze", "--in", packing->string(), "--out", out.string(), "--chains", "--chain-axis", "z"},
+                                out, dir / "logs" / "analyze_uniaxial.log"));
+  }
   return jobs;
 }
 
@@ -294,8 +314,9 @@ ReproduceScale reproduce_scale(const std::string& name) {
     s.dynamic_alphas = {1.0};
     s.dynamic_tolerance = 1e-2;
     s.curve_points = 6;
+    s.N_uniaxial = 150;
     s.note = "test scale: two pressures, one seed (no fits of Z(p), phi(p): they need three pressures); no frictional "
-             "preparation; strain steps at alpha = 1 only, relaxed to 1e-2 of the initial unbalanced force";
+             "sweep (one uniaxial frictional packing, N = 150, for Fig. 11a); strain steps at alpha = 1 only, relaxed to 1e-2 of the initial unbalanced force";
   } else if (name == "quick") {  // make demo: under 10 minutes on 2 cores
     s.N = 1000;
     s.N_2d = 500;
@@ -304,16 +325,18 @@ ReproduceScale reproduce_scale(const std::string& name) {
     s.pressures = {1e4, 1e5, 1e6, 1e7, 1e8};
     s.pressures_2d = {2.0, 20.0, 200.0, 2e3, 2e4};
     s.pressures_friction = {1e5, 1e6};
+    s.N_uniaxial = 1000;
     s.seeds = 2;
     s.alphas = {0.0, 1.0};
     s.reference_alphas = all_alphas;
     s.dynamic_alphas = {1.0};
     s.dynamic_tolerance = 1e-4;
     s.note = "quick scale: N = 1000 (2D: 500), five pressures from 10 kPa, two seeds; a small frictional sweep "
-             "(Fig. 3b: N = 300, two pressures); strain steps at alpha = 1 only (the paper's G(t) is at "
+             "(Fig. 3b: N = 300, two pressures); one frictional packing under uniaxial compression (Fig. 11a: N = "
+             "1000, sigma_zz = 10 kPa); strain steps at alpha = 1 only (the paper's G(t) is at "
              "alpha = 0.2)";
   } else if (name == "paper") {  // the paper's N (docs/physics.md): hours
-    s.N = s.N_2d = s.N_friction = 10000;
+    s.N = s.N_2d = s.N_friction = s.N_uniaxial = 10000;
     s.N_finite_size = 432;
     s.pressures = {1e4, 3e4, 1e5, 3e5, 1e6, 3e6, 1e7, 1e8};
     s.pressures_2d = {2.0, 6.0, 20.0, 60.0, 200.0, 600.0, 2e3, 2e4};
@@ -347,6 +370,8 @@ json scale_json(const ReproduceScale& s) {
           {"corrected_emt_curve_points", s.curve_points},
           {"reference_pressure_Pa", s.reference_pressure},
           {"reference_pressure_2d_N_per_m", s.reference_pressure_2d},
+          {"N_uniaxial", s.N_uniaxial},
+          {"uniaxial_stress_Pa", s.uniaxial_stress},
           {"preparation", "enthalpy minimisation by FIRE 2.0 (granpack prepare --relaxer fire, docs/preparation.md): "
                           "frictionless packings polished by Newton; frictional ones by FIRE over translations and spins"},
           {"note", s.note}};
@@ -375,6 +400,10 @@ std::vector<Stage> reproduce_stages(const ReproduceScale& s, bool has_analyze, c
         {s.reference_pressure}, 3, false);
   if (!s.pressures_friction.empty())
     sweep("sweep_friction", "3D frictional packings (Fig. 3b)", s.N_friction, s.pressures_friction, 3, true);
+  if (s.N_uniaxial > 0)
+    add("uniaxial", "a frictional packing under uniaxial compression (Fig. 11a)", false).jobs = [s](const fs::path& d) {
+      return uniaxial_jobs(d, s);
+    };
   add("moduli", "elastic moduli by linear response (Figs. 4-7, 9 and the velocities figure)", true).jobs =
       [s](const fs::path& d) { return moduli_jobs(d, s); };
   add("moduli_dynamic", "the paper's strain steps at the reference pressure (Figs. 7, 8)", false).jobs =

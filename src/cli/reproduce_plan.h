@@ -30,6 +30,8 @@ struct ReproduceScale {
   int curve_points = 25;               // pressures of the corrected-EMT curves
   double reference_pressure = 1e5;     // the paper's 100 kPa: Figs. 7, 8, 10, 11, 12
   double reference_pressure_2d = 20.0; // N/m: the 2D packing for the chains of Fig. 11c
+  std::size_t N_uniaxial = 0;          // the frictional packing under uniaxial compression (Fig. 11a); 0: none
+  double uniaxial_stress = 1e4;        // Pa: its sigma_zz, near jamming as in Fig. 11a
   std::string note;                    // what this scale leaves out and why
 };
 

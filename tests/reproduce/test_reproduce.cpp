@@ -136,7 +136,7 @@ TEST_F(ReproduceTiny, WritesEveryFigureAndATableRowPerPaperNumber) {
                                    "alpha",   "nonaffine", "gamma",  "theory",  "fig2d_K",  "fig2d_mu",  "velocities",
                                    "distributions"};
   const json analyze = read_json(dir_ / "stages" / "analyze.json");
-  if (analyze.value("completed", false)) figures.insert(figures.end(), {"zeta", "chains_b", "chains_c"});
+  if (analyze.value("completed", false)) figures.insert(figures.end(), {"zeta", "chains_a", "chains_b", "chains_c"});
   const std::string md = read_text(dir_ / "report.md");
   const std::string html = read_text(dir_ / "report.html");
   for (const auto& f : figures) {
@@ -150,10 +150,16 @@ TEST_F(ReproduceTiny, WritesEveryFigureAndATableRowPerPaperNumber) {
     EXPECT_NE(md.find("zeta: the analyze stage is not available"), std::string::npos);
   }
   // Fig. 4a carries the gap EMT with a_1 R fitted to the run's own K(p)
-  // (two pressures at this scale); Fig. 11a is absent, with the reason.
+  // (two pressures at this scale).
   EXPECT_TRUE(fs::exists(dir_ / "theory" / "gap_3d" / "p00.json"));
   EXPECT_NE(md.find("Gap EMT (Eqs. (35)-(37)"), std::string::npos);
-  EXPECT_NE(md.find("- chains_a: Fig. 11a"), std::string::npos);
+  // Fig. 11a's packing: frictional, under uniaxial compression, judged on
+  // sigma_zz at the preparation's tolerance.
+  const json uniaxial = read_json(dir_ / "uniaxial" / "summary.json");
+  EXPECT_TRUE(uniaxial.at("converged").get<bool>()) << uniaxial.at("diagnosis");
+  EXPECT_TRUE(uniaxial.at("friction").get<bool>());
+  EXPECT_EQ(uniaxial.at("stress_controlled"), "sigma_zz");
+  EXPECT_LE(uniaxial.at("pressure_deviation").get<double>(), uniaxial.at("pressure_tolerance").get<double>());
   // Coord b is not planned at this scale: absent, with the reason.
   EXPECT_FALSE(fs::exists(dir_ / "figures" / "coord_b.png"));
   EXPECT_NE(md.find("- coord_b: sweep_friction was not run"), std::string::npos);
