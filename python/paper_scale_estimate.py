@@ -15,6 +15,7 @@ PAPER_PRESSURES = 8
 PAPER_SEEDS = 3
 PAPER_ALPHAS = 6
 PAPER_DYNAMIC_ALPHAS = 3
+PAPER_FRICTION_PRESSURES = 4
 
 
 def _exponent(run, t_of):
@@ -43,6 +44,12 @@ def paper_estimate(run):
     prep = PAPER_PRESSURES * PAPER_SEEDS * t_prep * ratio ** x_prep / cores
     t2d = mean_se([r["wall_s"] for r in run.runs("sweep2d")])[0] or 0.0
     prep2d = PAPER_PRESSURES * PAPER_SEEDS * t2d * (PAPER_N / max(sc["N_2d"], 1)) ** x_prep / cores
+    t_fric = mean_se([r["wall_s"] for r in run.runs("sweep_friction")])[0] if run.sweeps.get("sweep_friction") else None
+    prep_fric = (PAPER_FRICTION_PRESSURES * PAPER_SEEDS * t_fric * (PAPER_N / max(sc["N_friction"], 1)) ** x_prep / cores
+                 if t_fric else 0.0)
+    u = run.uniaxial
+    t_uni = u["wall_s"] if u and u.get("converged") else None
+    prep_uni = t_uni * (PAPER_N / u["N"]) ** x_prep if t_uni else 0.0
 
     def linear_wall(sweep):
         def f(r):
@@ -64,21 +71,23 @@ def paper_estimate(run):
         vals = [d["wall_s"]] if "wall_s" in d else [v["wall_s"] for v in d.values()]
         t_dyn = sum(vals) / len(vals)
     dynamic = PAPER_DYNAMIC_ALPHAS * t_dyn * ratio ** x_prep
-    total = prep + prep2d + lin + dynamic
+    total = prep + prep2d + prep_fric + prep_uni + lin + dynamic
+    left_out = [what for what, t in (("frictional sweep", t_fric), ("uniaxial packing", t_uni)) if not t]
     def how(x, measured):
         source = f"measured from N = {sc['N_finite_size']} vs {sc['N']}" if measured else "assumed"
         return f"x = {x:.2f} ({source})"
+    fric_text = (f", frictional {prep_fric / 3600:.1f} h ({t_fric:.1f} s per run at N = {sc['N_friction']})" if t_fric else "")
+    uni_text = f", the uniaxial packing {prep_uni / 3600:.2f} h" if t_uni else ""
+    missing = f" This run has no {' and no '.join(left_out)} to scale, so the total leaves {'them' if len(left_out) > 1 else 'it'} out." if left_out else ""
     return (f"**Estimate** (extrapolated, not run): --scale paper prepares {PAPER_PRESSURES} pressures x {PAPER_SEEDS} seeds "
-            f"at N = {PAPER_N} in 3D and in 2D, {PAPER_ALPHAS} alphas of linear response per packing, strain steps at "
-            f"{PAPER_DYNAMIC_ALPHAS} alphas, and a frictional sweep. From this run's mean wall times per run "
+            f"at N = {PAPER_N} in 3D and in 2D, {PAPER_FRICTION_PRESSURES} frictional pressures x {PAPER_SEEDS} seeds and "
+            f"one uniaxial frictional packing, {PAPER_ALPHAS} alphas of linear response per packing, and strain steps at "
+            f"{PAPER_DYNAMIC_ALPHAS} alphas. From this run's mean wall times per run "
             f"(3D prepare {t_prep:.1f} s at N = {sc['N']}, 2D {t2d:.1f} s, linear response {t_lin:.2f} s per alpha, "
             f"strain steps {t_dyn:.0f} s per alpha) scaled as N^x, prepare {how(x_prep, prep_x is not None)}, linear "
             f"response {how(x_lin, lin_x is not None)}, on {cores} cores: 3D preparation {prep / 3600:.1f} h, 2D "
-            f"{prep2d / 3600:.1f} h, linear response {lin / 3600:.1f} h, strain steps {dynamic / 3600:.1f} h (alpha = 0 "
-            f"relaxes about 10x slower than alpha = 1, docs/performance.md, so this part is a lower bound); total about "
-            f"{total / 3600:.1f} h without the frictional sweep. The paper scale also prepares at "
-            f"pressures below this run's lowest ({min(sc['pressures_Pa']):g} Pa), closer to jamming, which relax more "
-            "slowly: read the preparation figures as lower bounds. The damped frictional preparation (Fig. 3b) is not "
-            "measured at this scale and is not included: docs/preparation.md measured 154-421 s per damped packing at "
-            "N = 300, and the damped relaxation time grows with N, so expect many hours more. The same caveats as for "
-            "any extrapolation over a factor of ten in N apply: treat this as an order of magnitude.")
+            f"{prep2d / 3600:.1f} h{fric_text}{uni_text}, linear response {lin / 3600:.1f} h, strain steps "
+            f"{dynamic / 3600:.1f} h (alpha = 0 relaxes about 10x slower than alpha = 1, docs/performance.md, so this part "
+            f"is a lower bound); total about {total / 3600:.1f} h.{missing} The same caveats as for any extrapolation over "
+            "a factor of ten in N apply: treat this as an order of magnitude; docs/performance.md has preparations "
+            "measured at N = 10000.")

@@ -58,6 +58,48 @@ TEST(EnthalpyPreparation, NewtonPolishReachesTheStatedResidualInFewIterations) {
   EXPECT_LE(std::abs(m.pressure - kPressure) / kPressure, 1e-8);
 }
 
+// The two linear solves of the polish (response/shifted_solve.h) are two
+// independent methods for the same Newton step: from the same state they
+// must reach the same minimum.
+TEST(EnthalpyPreparation, ConjugateGradientPolishMatchesCholesky) {
+  System start = testing::dilute_gas_system(150, 3, 4, ContactLaw::frictionless(Material{}));
+  PreparationSettings ps = fire_settings(start, kPressure);
+  ps.newton_polish = false;
+  ps.force_tolerance = 1e-6;
+  ps.pressure_tolerance = 1e-4;
+  ASSERT_TRUE(prepare_packing(start, ps).converged);
+  std::vector<System> polished;
+  std::vector<NewtonResult> results;
+  for (LinearSolver solver : {LinearSolver::cholesky, LinearSolver::conjugate_gradient}) {
+    System s = start;
+    NewtonSettings ns;
+    ns.target_pressure = kPressure;
+    ns.linear.solver = solver;
+    results.push_back(newton_polish(s, ns));
+    ASSERT_TRUE(results.back().converged) << linear_solver_name(solver) << ": " << results.back().diagnosis;
+    for (const NewtonIteration& it : results.back().iterations) {
+      EXPECT_EQ(it.solver, solver);
+      EXPECT_EQ(it.cg_iterations > 0, solver == LinearSolver::conjugate_gradient);
+    }
+    polished.push_back(std::move(s));
+  }
+  // The inexact steps may cost CG one Newton iteration more.
+  ASSERT_GE(results[0].iterations.size(), 1u);
+  EXPECT_LE(results[1].iterations.size(), results[0].iterations.size() + 1);
+  // Same minimum: a residual force ratio of 1e-10 leaves a grain about
+  // 1e-10 f / k ~ 1e-10 xi ~ 1e-13 R from it (xi/R ~ 1e-3 at 100 kPa),
+  // and the soft modes amplify a residual force: 10x that is allowed.
+  // Measured 1.0e-13 R between the two (CG solving each step only as far
+  // as it needs), 2.6e-16 R with CG at a fixed relative residual of 1e-8.
+  double worst = 0.0;
+  const Particles& a = polished[0].particles();
+  const Particles& b = polished[1].particles();
+  for (std::size_t i = 0; i < a.size(); ++i)
+    worst = std::max(worst, polished[0].cell().minimum_image(a.position[i] - b.position[i]).norm() / a.radius[i]);
+  EXPECT_LE(worst, 1e-12);
+  EXPECT_NEAR(polished[0].cell().volume(), polished[1].cell().volume(), 1e-9 * polished[0].cell().volume());
+}
+
 TEST(EnthalpyPreparation, DefaultPathEndsAtEquilibriumWithABackbone) {
   for (int dim : {3, 2}) {
     System s = testing::dilute_gas_system(150, dim, 5, ContactLaw::frictionless(Material{}));

@@ -309,6 +309,7 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, doubl
                   {"equilibrium", equilibrium_json(r.verdict)},
                   {"diagnosis", r.diagnosis},
                   {"newton_iterations", r.newton_iterations},
+                  {"newton_solver", r.newton_solver},
                   {"round_off_floor", r.round_off_floor},
                   {"cell", o.cell},
                   {"steps", r.steps},

@@ -12,7 +12,7 @@
 #include "core/error.h"
 #include "dynamics/integrator.h"
 #include "measure/packing_measures.h"
-#include "response/sparse_cholesky.h"
+#include "response/shifted_solve.h"
 #include "response/stiffness.h"
 
 namespace granpack {
@@ -23,6 +23,7 @@ constexpr int kLineSearchHalvings = 12;
 constexpr double kFirstShift = 1e-8, kLargestShift = 1e2;  // LM shifts of the unit-diagonal matrix
 constexpr double kEnthalpyRoundOff = 1e-13;  // relative change of H below which round-off decides
 constexpr int kRattlerSteps = 4;  // per iteration: each closes about 2/3 of a lone Hertz overlap
+constexpr double kTightestCg = 1e-12, kLoosestCg = 1e-2;  // CG's relative residual per Newton step
 
 // Unit strains the cell may take (empty: fixed).
 std::vector<Mat3> cell_strains(CellFreedom cell, int dim) {
@@ -218,23 +219,6 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
       r.diagnosis = "Newton polish: a network grain has no stiffness along one of its directions";
       return r;
     }
-    // Levenberg–Marquardt: the Jacobi-scaled matrix (unit diagonal) plus
-    // shift I, the smallest shift from the last one up that factorises.
-    const Eigen::SparseMatrix<double> Ks = scale.asDiagonal() * K * scale.asDiagonal();
-    Eigen::SparseMatrix<double> identity(dofs.count, dofs.count);
-    identity.setIdentity();
-    SparseCholesky chol;
-    double shift = lm_shift;
-    while (chol.factorize(shift > 0.0 ? Eigen::SparseMatrix<double>(Ks + shift * identity) : Ks) != SparseCholesky::Status::ok) {
-      shift = shift > 0.0 ? 10.0 * shift : kFirstShift;
-      if (shift > kLargestShift) {
-        r.indefinite = true;
-        r.diagnosis = fmt::format("Newton polish: the stiffness matrix ({} dofs) does not factorise even with a shift of {:.0g}",
-                                  dofs.count, kLargestShift);
-        return r;
-      }
-    }
-    log.shift = shift;
     // Right-hand sides: the grain forces and the unit-strain force fields.
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(dofs.count, 1 + nb);
     const Particles& p = system.particles();
@@ -242,7 +226,32 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
       for (int k = 0; k < 3; ++k)
         if (const int d = dofs.index[i][k]; d >= 0) rhs(d, 0) = p.force[i][k];
     if (nb > 0) rhs.rightCols(nb) = affine_forces(contacts, dofs, strains);
-    const Eigen::MatrixXd sol = scale.asDiagonal() * chol.solve(scale.asDiagonal() * rhs);
+    // Levenberg–Marquardt: the Jacobi-scaled matrix (unit diagonal) plus
+    // shift I, the smallest shift from the last one up that it solves.
+    const Eigen::SparseMatrix<double> Ks = scale.asDiagonal() * K * scale.asDiagonal();
+    const Eigen::MatrixXd scaled_rhs = scale.asDiagonal() * rhs;
+    // Inexact Newton: CG solves only as far as this step can use, a tenth
+    // of the fall the residuals still need (within [kTightestCg, kLoosestCg]).
+    ShiftedSolveSettings linear = s.linear;
+    linear.cg_tolerance = std::clamp(
+        0.1 * std::min(force_target / r.force_ratio, r.stress_deviation > 0.0 ? s.pressure_tolerance / r.stress_deviation : 1.0),
+        kTightestCg, kLoosestCg);
+    ShiftedSolveStats solve_stats;
+    double shift = lm_shift;
+    std::optional<Eigen::MatrixXd> solved;
+    while (!(solved = solve_shifted(Ks, shift, scaled_rhs, dim, linear, &solve_stats))) {
+      shift = shift > 0.0 ? 10.0 * shift : kFirstShift;
+      if (shift > kLargestShift) {
+        r.indefinite = true;
+        r.diagnosis = fmt::format("Newton polish: the stiffness matrix ({} dofs) is not solved even with a shift of {:.0g}",
+                                  dofs.count, kLargestShift);
+        return r;
+      }
+    }
+    log.shift = shift;
+    log.solver = solve_stats.solver;
+    log.cg_iterations = solve_stats.cg_iterations;
+    const Eigen::MatrixXd sol = scale.asDiagonal() * *solved;
     Eigen::VectorXd u = sol.col(0), e = Eigen::VectorXd::Zero(nb);
     if (nb > 0) {
       const Eigen::MatrixXd fE = rhs.rightCols(nb), B = sol.rightCols(nb);

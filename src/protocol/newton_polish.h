@@ -11,9 +11,11 @@
 // d2V/de_a de_b = V (tr E_a tr E_b - tr(E_a E_b)). The Schur complement on
 // the cell, A - f_E^T K^-1 f_E, is the relaxed (Wallace) stiffness of the
 // cell: positive at a stable packing. K is factorised once per iteration
-// (CHOLMOD, Jacobi-scaled). Far from a minimum the matrix may be
+// (CHOLMOD, Jacobi-scaled), or solved by preconditioned conjugate
+// gradients where the factor would not fit (response/shifted_solve.h).
+// Far from a minimum the matrix may be
 // indefinite: a Levenberg–Marquardt shift (K_s + lambda I, K_s with unit
-// diagonal) is then raised by decades until it factorises, and lowered
+// diagonal) is then raised by decades until it is solved, and lowered
 // again after each full step. A backtracking line search halves the step
 // until the enthalpy falls (or, once round-off hides its change, the
 // residual |F|^2 + |g / d|^2 over the network). The rattlers
@@ -30,6 +32,7 @@
 #include <vector>
 
 #include "dynamics/enthalpy_fire.h"
+#include "response/shifted_solve.h"
 
 namespace granpack {
 
@@ -49,6 +52,7 @@ struct NewtonSettings {
   // two Newton steps finished. A stall after a state within the round-off
   // floor returns that state, at the floor.
   int stall_iterations = 3;
+  ShiftedSolveSettings linear;  // the linear solve: Cholesky or conjugate gradients (cg_tolerance: set per iteration)
 };
 
 struct NewtonIteration {
@@ -58,6 +62,8 @@ struct NewtonIteration {
   double step_fraction = 0.0;     // accepted line-search fraction (0: none)
   double strain = 0.0;            // largest cell strain component applied
   double shift = 0.0;             // Levenberg–Marquardt shift of the unit-diagonal matrix (0: pure Newton)
+  LinearSolver solver = LinearSolver::cholesky;  // the linear solve used
+  int cg_iterations = 0;          // conjugate-gradient iterations of the solve (0: Cholesky)
   std::size_t dofs = 0, rattlers = 0;
   double seconds = 0.0;
 };

@@ -322,8 +322,9 @@ class Preparation {
       ns.cell = s_.cell;
       ns.force_tolerance = s_.force_tolerance;
       ns.pressure_tolerance = s_.pressure_tolerance;
-      const NewtonResult nr = newton_polish(system_, ns, [&](const NewtonIteration&) {
+      const NewtonResult nr = newton_polish(system_, ns, [&](const NewtonIteration& it) {
         ++r_.newton_iterations;
+        r_.newton_solver = linear_solver_name(it.solver);
         record(system_, "newton");
       });
       r_.round_off_floor = nr.at_floor ? nr.floor : 0.0;

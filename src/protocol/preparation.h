@@ -80,6 +80,7 @@ struct PreparationResult {
   double pressure = 0.0, unbalanced_force_ratio = 0.0;
   std::uint64_t compression_increments = 0, rejected_increments = 0;
   std::uint64_t newton_iterations = 0;
+  std::string newton_solver;  // the polish's linear solve (response/shifted_solve.h); empty: no polish
   double round_off_floor = 0.0;  // Newton: the estimated floor of the force ratio (0: not polished)
   std::vector<TrajectoryPoint> trajectory;
   EquilibriumVerdict verdict;    // of the final state
