@@ -300,8 +300,9 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, doubl
   // The stress --p sets: p, or sigma_zz (2D: sigma_yy) in a uniaxial cell.
   const bool uniaxial = o.protocol == "uniaxial";
   const double controlled = uniaxial ? m.stress(system.dim() - 1, system.dim() - 1) : m.pressure;
+  const std::string controlled_name = uniaxial ? (system.dim() == 3 ? "sigma_zz" : "sigma_yy") : "p";
   summary.update({{"p_target", o.pressure},
-                  {"stress_controlled", uniaxial ? (system.dim() == 3 ? "sigma_zz" : "sigma_yy") : "p"},
+                  {"stress_controlled", controlled_name},
                   {"pressure_deviation", std::abs(controlled - o.pressure) / o.pressure},
                   {"pressure_tolerance", o.pressure_tolerance},
                   {"force_tolerance", o.force_tolerance},
@@ -328,9 +329,9 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, doubl
                                           {"overflow", fd.overflow}}}});
   out.write_summary(summary);
   if (!budget_spent) checkpoints.store().remove();  // the run has ended
-  fmt::print("prepare: {} after {} steps ({:.1f} s): p = {:.6g} (target {:.6g}), phi = {:.4f}, Z = {:.3f}, Z without rattlers = "
+  fmt::print("prepare: {} after {} steps ({:.1f} s): {} = {:.6g} (target {:.6g}), phi = {:.4f}, Z = {:.3f}, Z without rattlers = "
              "{:.3f}, unbalanced force ratio {:.2e} -> {}\n",
-             r.converged ? "equilibrium" : "NOT converged", r.steps, wall, m.pressure, o.pressure, m.packing_fraction,
+             r.converged ? "equilibrium" : "NOT converged", r.steps, wall, controlled_name, controlled, o.pressure, m.packing_fraction,
              m.coordination.Z, m.coordination.Z_nonrattler, m.unbalanced_force_ratio, o.out);
   if (!r.converged)
     throw PhysicsError(fmt::format("{} (last state saved in {}/packing.h5; raise --max-steps or loosen the tolerances)", r.diagnosis,
