@@ -17,12 +17,19 @@ namespace {
 
 using PairSet = std::set<std::pair<std::uint32_t, std::uint32_t>>;
 
-PairSet brute_pairs(const Cell& cell, const std::vector<Vec3>& x, const std::vector<double>& R, double extra) {
-  PairSet out;
+// The pairs closer than R_i + R_j + extra, for each extra, from one pass
+// over all pairs (the minimum image is the cost: under the sanitizers this
+// test took 107 s when it made a pass per extra).
+std::vector<PairSet> brute_pairs(const Cell& cell, const std::vector<Vec3>& x, const std::vector<double>& R,
+                                 const std::vector<double>& extras) {
+  std::vector<PairSet> out(extras.size());
   for (std::uint32_t i = 0; i < x.size(); ++i)
     for (std::uint32_t j = i + 1; j < x.size(); ++j) {
-      const double reach = R[i] + R[j] + extra;
-      if (cell.minimum_image(x[j] - x[i]).squaredNorm() < reach * reach) out.insert({i, j});
+      const double d2 = cell.minimum_image(x[j] - x[i]).squaredNorm();
+      for (std::size_t k = 0; k < extras.size(); ++k) {
+        const double reach = R[i] + R[j] + extras[k];
+        if (d2 < reach * reach) out[k].insert({i, j});
+      }
     }
   return out;
 }
@@ -84,10 +91,9 @@ TEST(VerletList, ContactSetMatchesBruteForce) {
         const double skin = 0.2e-4;
         VerletList list(skin);
         list.build(c.cell, reduced_of(c.cell, c.x), c.R);
-        EXPECT_EQ(listed_pairs(c.cell, list, c.x, c.R, 0.0), brute_pairs(c.cell, c.x, c.R, 0.0))
-            << "contacts, dim " << dim << " tilt " << tilt;
-        EXPECT_EQ(listed_pairs(c.cell, list, c.x, c.R, skin), brute_pairs(c.cell, c.x, c.R, skin))
-            << "skin shell, dim " << dim << " tilt " << tilt;
+        const std::vector<PairSet> brute = brute_pairs(c.cell, c.x, c.R, {0.0, skin});
+        EXPECT_EQ(listed_pairs(c.cell, list, c.x, c.R, 0.0), brute[0]) << "contacts, dim " << dim << " tilt " << tilt;
+        EXPECT_EQ(listed_pairs(c.cell, list, c.x, c.R, skin), brute[1]) << "skin shell, dim " << dim << " tilt " << tilt;
       }
 }
 
@@ -110,7 +116,7 @@ TEST(VerletList, StaysCompleteUntilItAsksForARebuild) {
       c.cell.deform(de);
       if (list.needs_rebuild(c.cell, c.x)) break;
       ++valid_steps;
-      EXPECT_EQ(listed_pairs(c.cell, list, c.x, c.R, 0.0), brute_pairs(c.cell, c.x, c.R, 0.0)) << "step " << step;
+      EXPECT_EQ(listed_pairs(c.cell, list, c.x, c.R, 0.0), brute_pairs(c.cell, c.x, c.R, {0.0})[0]) << "step " << step;
     }
     EXPECT_GT(valid_steps, 0);
     EXPECT_LT(valid_steps, 200) << "the list should eventually ask for a rebuild";
