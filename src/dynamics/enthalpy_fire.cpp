@@ -72,9 +72,10 @@ void EnthalpyFireSettings::validate() const {
   if (!(max_strain_rate >= 0.0)) throw InputError(fmt::format("strain-rate cap {}: must be >= 0 [1/s]", max_strain_rate));
   if (!(dt_min_factor > 0.0 && dt_min_factor <= 1.0 && dt_max_factor >= 1.0))
     throw InputError("FIRE: dt_min must lie in (0, dt] and dt_max at or above dt");
-  if (!(max_step_times_frequency > 0.0 && max_step_times_frequency < 2.0))
-    throw InputError(fmt::format("FIRE: the cap on dt omega, {}, must lie in (0, 2) (semi-implicit Euler is unstable beyond)",
-                                 max_step_times_frequency));
+  for (double cap : {max_step_times_frequency, max_step_times_frequency_spins})
+    if (!(cap > 0.0 && cap < 2.0))
+      throw InputError(fmt::format("FIRE: the cap on dt omega, {}, must lie in (0, 2) (semi-implicit Euler is unstable beyond)",
+                                   cap));
 }
 
 EnthalpyFireState EnthalpyFireState::start(const EnthalpyFireSettings& s) {
@@ -181,7 +182,8 @@ ForceSummary enthalpy_fire_step(System& system, const EnthalpyFireSettings& s, E
   st.last_dt = dt;
   ++st.iteration;
   // Never let the growing step outrun the stiffest contact.
-  const TimeStepCheck check = check_time_step(st.dt, next, spins ? kMaxStepTimesFrequency : s.max_step_times_frequency);
+  const TimeStepCheck check =
+      check_time_step(st.dt, next, spins ? s.max_step_times_frequency_spins : s.max_step_times_frequency);
   if (!check.ok) st.dt = std::max(check.safe_dt, dt_min);
   end_step(system, next, dt);
   return next;

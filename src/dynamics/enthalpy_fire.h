@@ -32,6 +32,7 @@
 #include <string>
 
 #include "dynamics/system.h"
+#include "dynamics/time_step.h"
 
 namespace granpack {
 
@@ -62,12 +63,14 @@ struct EnthalpyFireSettings {
   // omega_max was measured at 1.7x the stiffest pair's (N = 1000, 10 kPa:
   // 0.3 took 28 thousand iterations from 100 kPa to a force ratio of 1e-7,
   // 0.6 took 14 thousand, 0.9 12 thousand, 1.2 diverged). 0.6 keeps a
-  // factor 2 from that edge. With spins the MD bound (0.3) stays: the
-  // spins' tangential springs oscillate faster than the normal ones that
-  // omega measures, and at 0.6 N = 10000 frictional at 100 kPa did not
-  // converge in 600 s (268 thousand iterations), against 37 thousand
-  // iterations and 49 s at 0.3.
+  // factor 2 from that edge.
   double max_step_times_frequency = 0.6;
+  // The same cap where spins move (tangential forces act): the MD bound
+  // (dynamics/time_step.h). The spins' tangential springs oscillate faster
+  // than the normal ones that omega measures, and at 0.6 N = 10000
+  // frictional at 100 kPa did not converge in 600 s (268 thousand
+  // iterations), against 37 thousand iterations and 49 s at 0.3.
+  double max_step_times_frequency_spins = kMaxStepTimesFrequency;
   void validate() const;
 };
 
