@@ -204,7 +204,7 @@ def draw_gap_emt(rep, ax, md):
     sigma = fit["sigma_a1"] * top["inputs"]["radius"]
     # a_1 >= 0: an MD K below the Z_c curve leaves the fit at the bound, where it has no 1-sigma
     value = f"{fit['a1R']:.3g} ± {sigma:.2g}" if sigma > 0 else f"{fit['a1R']:.3g} (no 1-sigma: at the bound a_1 R >= 0)"
-    text = (f"Gap EMT (Eqs. (35)-(37); Z_c = {top['inputs']['Z_c']:g} and phi = {top['inputs']['phi']:.4f} held "
+    text = (f"Gap EMT (Eqs. (35)-(37); Z_c = {top['inputs']['Z_c']:g} and phi_nr = {top['inputs']['phi']:.4f}, the non-rattlers' solid fraction, held "
             f"fixed): a_1 R = {value} fitted to the MD K of {packings} packings"
             f"{'' if fit['converged'] else ' (the fit did not converge)'}; rms relative deviation {100 * rms:.1f} %, "
             f"the curve lies {gap_side(curve, md)} the MD K at the {len(md)} pressures")

@@ -20,6 +20,7 @@ nlohmann::json measures_json(const System& system, const PackingMeasures& m) {
       {"p", m.pressure},
       {"stress", stress},
       {"phi", m.packing_fraction},
+      {"phi_nonrattler", m.packing_fraction_nonrattler},
       {"Z", m.coordination.Z},
       {"Z_nonrattler", m.coordination.Z_nonrattler},
       {"rattler_fraction", m.coordination.rattler_fraction},

@@ -161,9 +161,10 @@ std::vector<double> curve_pressures(const std::vector<double>& pressures, int po
 }
 
 // The moduli stage's linear-response K at alpha = 1 of one packing (an MD
-// point of Fig. 4a), with the p and phi it was measured at.
+// point of Fig. 4a), with the p it was measured at and the packing's phi_nr
+// (the theories' contact density is phi_nr Z_nr, docs/theory.md "Contact density").
 struct MeasuredBulk {
-  double p_target = 0.0, p = 0.0, phi = 0.0, K = 0.0;
+  double p_target = 0.0, p = 0.0, phi_nonrattler = 0.0, K = 0.0;
 };
 
 std::optional<MeasuredBulk> measured_bulk(const fs::path& dir, const Packing& packing) {
@@ -179,7 +180,8 @@ std::optional<MeasuredBulk> measured_bulk(const fs::path& dir, const Packing& pa
   if (!at_one.is_object() || !at_one.value("K", json()).is_number()) return std::nullopt;
   const double K = at_one.at("K").get<double>();
   if (!(K > 0.0) || !std::isfinite(K)) return std::nullopt;
-  return MeasuredBulk{packing.p_target, m.at("p").get<double>(), m.at("phi").get<double>(), K};
+  const json prepared = read_json(packing.file.parent_path() / "summary.json");
+  return MeasuredBulk{packing.p_target, m.at("p").get<double>(), prepared.at("phi_nonrattler").get<double>(), K};
 }
 
 std::vector<MeasuredBulk> measured_bulk_moduli(const fs::path& dir, const std::string& sweep) {
@@ -207,13 +209,13 @@ double mean_phi_at(const std::vector<MeasuredBulk>& measured, double p_target) {
   double sum = 0.0;
   int count = 0;
   for (const MeasuredBulk& b : measured)
-    if (same_pressure(b.p_target, p_target)) sum += b.phi, ++count;
+    if (same_pressure(b.p_target, p_target)) sum += b.phi_nonrattler, ++count;
   return sum / count;
 }
 
 // Gap EMT (Eqs. (35)-(37)): a_1 R fitted to the run's own K(p) of the 3D
-// frictionless packings, evaluated along p. Z_c = 6 as in Eq. (35); phi is
-// held fixed, as in the model, at the mean of the lowest-pressure packings
+// frictionless packings, evaluated along p. Z_c = 6 as in Eq. (35); phi (of
+// the non-rattlers) is held fixed, as in the model, at the mean of the lowest-pressure packings
 // (the nearest to the p -> 0 state the gaps are counted in). One parameter
 // needs K at two pressures at least, else no jobs (the report says why).
 // Each job repeats the fit (cheap) so that every point carries it.

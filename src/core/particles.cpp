@@ -25,9 +25,11 @@ void Particles::assign_mass(const Material& material) {
   }
 }
 
+double Particles::grain_volume(double R, int dim) { return dim == 3 ? 4.0 / 3.0 * kPi * R * R * R : kPi * R * R; }
+
 double Particles::solid_volume(int dim) const {
   double v = 0.0;
-  for (double R : radius) v += dim == 3 ? 4.0 / 3.0 * kPi * R * R * R : kPi * R * R;
+  for (double R : radius) v += grain_volume(R, dim);
   return v;
 }
 

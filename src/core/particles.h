@@ -22,6 +22,8 @@ struct Particles {
   void resize(std::size_t n);
   // m = rho 4/3 pi R^3 and I = 2/5 m R^2 (solid spheres, also in 2D mode).
   void assign_mass(const Material& material);
+  // Volume of a grain of radius R (3D) or its cross-section area (2D).
+  static double grain_volume(double R, int dim);
   // Sum of grain volumes (3D) or cross-section areas (2D); overlaps counted.
   double solid_volume(int dim) const;
   double min_radius() const;

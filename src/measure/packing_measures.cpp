@@ -21,6 +21,10 @@ PackingMeasures measure_packing(const System& system, const std::vector<ContactR
   m.pressure = m.stress.trace() / system.dim();
   m.packing_fraction = packing_fraction(system);
   m.coordination = coordination(system.size(), system.dim(), system.law().has_tangential(), contacts);
+  double load_bearing = 0.0;
+  for (std::size_t g = 0; g < system.size(); ++g)
+    if (!m.coordination.is_rattler[g]) load_bearing += Particles::grain_volume(R[g], system.dim());
+  m.packing_fraction_nonrattler = load_bearing / system.cell().volume();
   if (contacts.empty()) {
     m.unbalanced_force_ratio = m.torque_ratio = INFINITY;
     return m;

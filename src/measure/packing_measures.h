@@ -16,6 +16,10 @@ struct PackingMeasures {
   Mat3 stress = Mat3::Zero();  // [Pa] (2D: [N/m])
   double pressure = 0.0;
   double packing_fraction = 0.0;
+  // phi_nr: the solid fraction of the non-rattler grains; with Z_nonrattler
+  // the density of load-bearing contacts the theories use (docs/theory.md
+  // "Contact density").
+  double packing_fraction_nonrattler = 0.0;
   Coordination coordination;
   // mean |F_i| over all grains (rattlers included) / mean contact force;
   // infinite without contacts (measure/equilibrium.h).

@@ -1,7 +1,10 @@
 #include "theory/emt.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
+#include "core/error.h"
 #include "core/types.h"
 #include "theory/validate.h"
 
@@ -22,47 +25,39 @@ void validate(const EmtState& state) {
   require_common(state.phi, state.Z, state.alpha);
 }
 
-double emt_pressure_3d(const Material& material, double phi, double Z, double strain) {
+EmtCoefficients emt_coefficients(const Material& material, const EmtGeometry& geometry, double phi, double alpha) {
   require_material(material);
+  require_common(phi, 1.0, alpha);
+  const double kn = material.k_n(), kt = material.k_t();
+  if (geometry.dim == 3)
+    return {3, phi * kn / (6.0 * kPi), phi * kn / (12.0 * kPi), phi * (kn + 1.5 * alpha * kt) / (20.0 * kPi)};
+  if (geometry.dim != 2) throw InputError(fmt::format("dim = {}: must be 2 or 3", geometry.dim));
+  require_positive("radius", geometry.radius, "grain radius, m");
+  const double R = geometry.radius;
+  return {2, phi * kn * R / (3.0 * kPi), phi * kn * R / (4.0 * kPi), phi * (kn + alpha * kt) * R / (8.0 * kPi)};
+}
+
+double emt_pressure(const Material& material, const EmtGeometry& geometry, double phi, double Z, double strain) {
   require_common(phi, Z, 0.0);
   require_non_negative("strain", strain, "static compressive strain -eps");
-  return phi * Z * material.k_n() * std::pow(strain, 1.5) / (6.0 * kPi);
+  return emt_coefficients(material, geometry, phi, 0.0).pressure * Z * std::pow(strain, 1.5);
 }
 
-EmtModuli emt_3d_at_strain(const Material& material, double phi, double Z, double alpha, double strain) {
-  require_material(material);
+EmtModuli emt_at_strain(const Material& material, const EmtGeometry& geometry, double phi, double Z, double alpha,
+                        double strain) {
   require_common(phi, Z, alpha);
   require_non_negative("strain", strain, "static compressive strain -eps");
-  const double kn = material.k_n(), kt = material.k_t();
-  const double s = phi * Z * std::sqrt(strain);
-  return {kn * s / (12.0 * kPi), (kn + 1.5 * alpha * kt) * s / (20.0 * kPi), strain};
+  const EmtCoefficients c = emt_coefficients(material, geometry, phi, alpha);
+  const double root = std::sqrt(strain);
+  return {c.bulk * Z * root, c.shear * Z * root, strain};
 }
 
-EmtModuli emt_3d(const Material& material, const EmtState& state) {
-  require_material(material);
+// 3D: Eqs. (12), (14) with k_t -> alpha k_t (alpha = 0: Eq. (13)).
+EmtModuli emt(const Material& material, const EmtState& state, const EmtGeometry& geometry) {
   validate(state);
-  const double kn = material.k_n(), kt = material.k_t();
-  const double phiZ23 = std::pow(state.phi * state.Z, 2.0 / 3.0);
-  const double p13 = std::cbrt(6.0 * kPi * state.pressure / kn);
-  EmtModuli m;
-  m.bulk = kn / (12.0 * kPi) * phiZ23 * p13;                            // Eq. (12)
-  m.shear = (kn + 1.5 * state.alpha * kt) / (20.0 * kPi) * phiZ23 * p13;  // Eq. (14), k_t -> alpha k_t
-  m.strain = std::pow(6.0 * kPi * state.pressure / (state.phi * state.Z * kn), 2.0 / 3.0);
-  return m;
-}
-
-EmtModuli emt_2d(const Material& material, const EmtState& state, double radius) {
-  require_material(material);
-  validate(state);
-  require_positive("radius", radius, "grain radius, m");
-  const double knR = material.k_n() * radius, ktR = material.k_t() * radius;
-  const double phiZ23 = std::pow(state.phi * state.Z, 2.0 / 3.0);
-  const double p13 = std::cbrt(3.0 * kPi * state.pressure / knR);
-  EmtModuli m;
-  m.bulk = knR / (4.0 * kPi) * phiZ23 * p13;
-  m.shear = (knR + state.alpha * ktR) / (8.0 * kPi) * phiZ23 * p13;
-  m.strain = std::pow(3.0 * kPi * state.pressure / (state.phi * state.Z * knR), 2.0 / 3.0);
-  return m;
+  const EmtCoefficients c = emt_coefficients(material, geometry, state.phi, state.alpha);
+  const double strain = std::pow(state.pressure / (c.pressure * state.Z), 2.0 / 3.0);
+  return emt_at_strain(material, geometry, state.phi, state.Z, state.alpha, strain);
 }
 
 double emt_k_over_mu_3d(double nu_g, double alpha) {

@@ -20,6 +20,12 @@
 //
 // Both neglect terms of relative order p/K ~ e (the change of the branch
 // vectors and of the volume under the strain increment).
+//
+// In D dimensions every EMT-type theory (this one, the gap EMT, the sc-EMA)
+// is built from three per-contact coefficients (EmtCoefficients):
+//   p = P Z e^(3/2),  K = B Z e^(1/2),  mu = S Z e^(1/2),  K = dp/d(D e).
+// phi Z is the density of load-bearing contacts: on a packing, phi and Z
+// are both those of the non-rattler grains (docs/theory.md "Contact density").
 #pragma once
 
 #include "core/material.h"
@@ -33,23 +39,42 @@ struct EmtState {
   double alpha = 1.0;     // tangential stiffness scale, >= 0 (alpha > 1 allowed, as in Fig. 12)
 };
 
+// The dimension and, in 2D, the grain radius: the 2D moduli scale with k_n R.
+struct EmtGeometry {
+  int dim = 3;          // 2 or 3
+  double radius = 0.0;  // grain radius R [m]; 2D only (> 0 there)
+};
+
+struct EmtCoefficients {
+  int dim = 3;
+  double pressure = 0.0;  // P: 3D phi k_n/(6 pi) [Pa];        2D phi k_n R/(3 pi) [Pa m]
+  double bulk = 0.0;      // B: 3D phi k_n/(12 pi);            2D phi k_n R/(4 pi)
+  double shear = 0.0;     // S: 3D phi (k_n + 3/2 alpha k_t)/(20 pi); 2D phi (k_n + alpha k_t) R/(8 pi)
+};
+
+// Throws InputError for a bad material, dim, phi, alpha or (2D) radius.
+EmtCoefficients emt_coefficients(const Material& material, const EmtGeometry& geometry, double phi, double alpha);
+
 struct EmtModuli {
   double bulk = 0.0;    // K [Pa] or [Pa m]
   double shear = 0.0;   // mu [Pa] or [Pa m]
   double strain = 0.0;  // static compressive strain e = -eps >= 0 behind p
 };
 
-// 3D EMT at pressure p. Throws InputError for p < 0, phi outside (0, 1),
-// Z <= 0, alpha < 0 or a bad material.
-EmtModuli emt_3d(const Material& material, const EmtState& state);
-// 3D EMT at a given static compressive strain e >= 0 (the strain form used
-// by the gap EMT and the sc-EMA); .strain = e.
-EmtModuli emt_3d_at_strain(const Material& material, double phi, double Z, double alpha, double strain);
-// p(e) = phi Z k_n e^(3/2) / (6 pi) [Pa].
-double emt_pressure_3d(const Material& material, double phi, double Z, double strain);
-
+// EMT at pressure p. Throws InputError for p < 0, phi outside (0, 1),
+// Z <= 0, alpha < 0, a bad material or a bad geometry.
+EmtModuli emt(const Material& material, const EmtState& state, const EmtGeometry& geometry);
+inline EmtModuli emt_3d(const Material& material, const EmtState& state) { return emt(material, state, {3, 0.0}); }
 // 2D EMT at pressure p [Pa m] for grains of radius R [m].
-EmtModuli emt_2d(const Material& material, const EmtState& state, double radius);
+inline EmtModuli emt_2d(const Material& material, const EmtState& state, double radius) {
+  return emt(material, state, {2, radius});
+}
+// EMT at a given static compressive strain e >= 0 (the strain form used by
+// the gap EMT and the sc-EMA); .strain = e.
+EmtModuli emt_at_strain(const Material& material, const EmtGeometry& geometry, double phi, double Z, double alpha,
+                        double strain);
+// p(e) = P Z e^(3/2): 3D phi Z k_n e^(3/2)/(6 pi) [Pa], 2D phi Z k_n R e^(3/2)/(3 pi) [Pa m].
+double emt_pressure(const Material& material, const EmtGeometry& geometry, double phi, double Z, double strain);
 
 // Closed forms. 3D: K_e/mu_e = 5 k_n / (3 (k_n + 3/2 alpha k_t))
 //                            = 5 (2 - nu_g) / (3 ((2 - nu_g) + 3 alpha (1 - nu_g))),

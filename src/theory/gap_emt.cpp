@@ -28,29 +28,27 @@ double stiffness_bracket(const GapEmt& gap, double e) {
   return gap.Z_c * std::sqrt(e) + (2.0 / 3.0) * gap.a1R * e * std::sqrt(e);
 }
 
+EmtCoefficients coefficients(const Material& material, const GapEmt& gap) {
+  require_gap(gap);
+  return emt_coefficients(material, gap.geometry, gap.phi, gap.alpha);
+}
+
 }  // namespace
 
 double gap_pressure(const Material& material, const GapEmt& gap, double eps) {
-  require_material(material);
-  require_gap(gap);
   require_eps(eps);
   const double e = -eps;
-  return gap.phi * material.k_n() / (6.0 * kPi) *
-         (gap.Z_c * std::pow(e, 1.5) + 0.4 * gap.a1R * std::pow(e, 2.5));  // Eq. (36)
+  return coefficients(material, gap).pressure * (gap.Z_c * std::pow(e, 1.5) + 0.4 * gap.a1R * std::pow(e, 2.5));  // Eq. (36)
 }
 
 double gap_bulk(const Material& material, const GapEmt& gap, double eps) {
-  require_material(material);
-  require_gap(gap);
   require_eps(eps);
-  return gap.phi * material.k_n() / (12.0 * kPi) * stiffness_bracket(gap, -eps);  // Eq. (37)
+  return coefficients(material, gap).bulk * stiffness_bracket(gap, -eps);  // Eq. (37)
 }
 
 double gap_shear(const Material& material, const GapEmt& gap, double eps) {
-  require_material(material);
-  require_gap(gap);
   require_eps(eps);
-  return gap.phi * (material.k_n() + 1.5 * gap.alpha * material.k_t()) / (20.0 * kPi) * stiffness_bracket(gap, -eps);
+  return coefficients(material, gap).shear * stiffness_bracket(gap, -eps);
 }
 
 double gap_coordination(const GapEmt& gap, double eps) {
@@ -60,12 +58,11 @@ double gap_coordination(const GapEmt& gap, double eps) {
 }
 
 double gap_strain_at_pressure(const Material& material, const GapEmt& gap, double pressure) {
-  require_material(material);
-  require_gap(gap);
+  const EmtCoefficients c = coefficients(material, gap);
   require_positive("p", pressure, "confining pressure");
   // Solve in u = ln(-eps), where ln p is monotone; the a_1 = 0 (EMT) strain
   // e0 is an upper bound of -eps and the root lies in [1e-6 e0, e0].
-  const double e0 = std::pow(6.0 * kPi * pressure / (gap.phi * gap.Z_c * material.k_n()), 2.0 / 3.0);
+  const double e0 = std::pow(pressure / (c.pressure * gap.Z_c), 2.0 / 3.0);
   if (gap.a1R == 0.0) return -e0;
   const double u = brent_root([&](double x) { return std::log(gap_pressure(material, gap, -std::exp(x)) / pressure); },
                               std::log(e0) - std::log(1e6), std::log(e0), 1e-15);

@@ -14,11 +14,15 @@
 // Beyond the paper: the shear modulus with the same bracket,
 //   mu  = phi (k_n + 3/2 alpha k_t) / (20 pi) [Z_c (-eps)^(1/2) + (2/3)(a_1 R)(-eps)^(3/2)].
 // a_1 R (dimensionless) is the parameter the formulas need; a_1 [1/m].
+// In 2D the same sums give the same brackets with the 2D EMT coefficients
+// (emt.h): p = phi k_n R/(3 pi) [...], K = phi k_n R/(4 pi) [...],
+// mu = phi (k_n + alpha k_t) R/(8 pi) [...], K = dp/d(2e) (docs/theory.md).
 #pragma once
 
 #include <vector>
 
 #include "core/material.h"
+#include "theory/emt.h"
 
 namespace granpack::theory {
 
@@ -27,12 +31,14 @@ struct GapEmt {
   double a1R = 0.0;   // a_1 R, >= 0 (dimensionless)
   double phi = 0.64;  // volume fraction, in (0, 1)
   double alpha = 1.0; // tangential stiffness scale (shear modulus only)
+  EmtGeometry geometry;  // 3D, or 2D with the grain radius
 };
 
 // All take the static strain eps < 0 (the paper's sign: compression negative).
-double gap_pressure(const Material& material, const GapEmt& gap, double eps);  // [Pa]
-double gap_bulk(const Material& material, const GapEmt& gap, double eps);      // [Pa]
-double gap_shear(const Material& material, const GapEmt& gap, double eps);     // [Pa]
+// [Pa] in 3D, [Pa m] in 2D.
+double gap_pressure(const Material& material, const GapEmt& gap, double eps);
+double gap_bulk(const Material& material, const GapEmt& gap, double eps);
+double gap_shear(const Material& material, const GapEmt& gap, double eps);
 double gap_coordination(const GapEmt& gap, double eps);
 
 // The strain eps < 0 at which gap_pressure = p > 0 (GSL Brent root, to

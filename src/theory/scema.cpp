@@ -20,38 +20,37 @@ namespace {
 double min_of(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 double max_of(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
 
+// The shear part of the bulk equation's denominator, K_i + h(mu*):
+// 4 mu*/3 for spheres (Eq. (39)), mu* for disks.
+double bulk_host(double mu, int dim) { return dim == 3 ? 4.0 * mu / 3.0 : mu; }
+
 // Eq. (39) at fixed mu*: the K* in [min K_i, max K_i] where the sum vanishes.
-double solve_bulk(const std::vector<double>& c, const std::vector<double>& K, double mu) {
+double solve_bulk(const std::vector<double>& c, const std::vector<double>& K, double mu, int dim) {
+  const double h = bulk_host(mu, dim);
   return brent_root(
       [&](double k) {
         double s = 0.0;
-        for (std::size_t i = 0; i < c.size(); ++i) s += c[i] * (k - K[i]) / (K[i] + 4.0 * mu / 3.0);
+        for (std::size_t i = 0; i < c.size(); ++i) s += c[i] * (k - K[i]) / (K[i] + h);
         return s;
       },
       min_of(K), max_of(K));
 }
 
-double f_star(double k, double mu) { return mu * (9.0 * k + 8.0 * mu) / (6.0 * (k + 2.0 * mu)); }  // Eq. (41)
-
-// Per-class EMT prefactors: K_i = kb Z_i e_i^(1/2), mu_i = ks Z_i e_i^(1/2).
-struct Prefactors {
-  double kb, ks;
-};
-
-Prefactors prefactors(const Material& m, double phi, double alpha) {
-  return {phi * m.k_n() / (12.0 * kPi), phi * (m.k_n() + 1.5 * alpha * m.k_t()) / (20.0 * kPi)};
+// Eq. (41) for spheres; mu K / (K + 2 mu) for disks.
+double f_star(double k, double mu, int dim) {
+  return dim == 3 ? mu * (9.0 * k + 8.0 * mu) / (6.0 * (k + 2.0 * mu)) : mu * k / (k + 2.0 * mu);
 }
 
 struct Path {
   std::vector<double> c, Z;
-  Prefactors pre;
+  EmtCoefficients pre;  // K_i = pre.bulk Z_i e_i^(1/2), mu_i = pre.shear Z_i e_i^(1/2)
   std::vector<double> K, mu;  // scratch
   EffectiveMedium medium(const std::vector<double>& e) {
     for (std::size_t i = 0; i < c.size(); ++i) {
-      K[i] = pre.kb * Z[i] * std::sqrt(e[i]);
-      mu[i] = pre.ks * Z[i] * std::sqrt(e[i]);
+      K[i] = pre.bulk * Z[i] * std::sqrt(e[i]);
+      mu[i] = pre.shear * Z[i] * std::sqrt(e[i]);
     }
-    return scema_solve(c, K, mu);
+    return scema_solve(c, K, mu, pre.dim);
   }
 };
 
@@ -63,9 +62,10 @@ int path_rhs(double t, const double y[], double dydt[], void* params) {
   for (std::size_t i = 0; i < n; ++i) e[i] = std::exp(y[i]);
   const EffectiveMedium m = path->medium(e);
   const double e_star = std::exp(t);
-  const double host = m.bulk + 4.0 * m.shear / 3.0;
-  for (std::size_t i = 0; i < n; ++i) dydt[i] = e_star / e[i] * host / (path->K[i] + 4.0 * m.shear / 3.0);  // Eq. (44)
-  dydt[n] = 3.0 * m.bulk * e_star / std::exp(y[n]);  // dp = 3 K* de*
+  const int dim = path->pre.dim;
+  const double h = bulk_host(m.shear, dim);
+  for (std::size_t i = 0; i < n; ++i) dydt[i] = e_star / e[i] * (m.bulk + h) / (path->K[i] + h);  // Eq. (44)
+  dydt[n] = dim * m.bulk * e_star / std::exp(y[n]);  // dp = D K* de*
   return GSL_SUCCESS;
 }
 
@@ -74,7 +74,8 @@ constexpr double kStartRatio = 1e-40;  // e_start / e*: the affine start is forg
 }  // namespace
 
 EffectiveMedium scema_solve(const std::vector<double>& fractions, const std::vector<double>& bulk,
-                            const std::vector<double>& shear) {
+                            const std::vector<double>& shear, int dim) {
+  if (dim != 2 && dim != 3) throw InputError(fmt::format("dim = {}: must be 2 or 3", dim));
   if (fractions.empty() || fractions.size() != bulk.size() || fractions.size() != shear.size())
     throw InputError(fmt::format("scema_solve: {} fractions, {} bulk and {} shear moduli: need equal, non-zero counts",
                                  fractions.size(), bulk.size(), shear.size()));
@@ -87,23 +88,22 @@ EffectiveMedium scema_solve(const std::vector<double>& fractions, const std::vec
   // sign of mu* - mu_i there, since F* > 0).
   const double mu = brent_root(
       [&](double m) {
-        const double k = solve_bulk(fractions, bulk, m);
-        const double F = f_star(k, m);
+        const double k = solve_bulk(fractions, bulk, m, dim);
+        const double F = f_star(k, m, dim);
         double s = 0.0;
         for (std::size_t i = 0; i < fractions.size(); ++i) s += fractions[i] * (m - shear[i]) / (shear[i] + F);
         return s;
       },
       min_of(shear), max_of(shear));
-  return {solve_bulk(fractions, bulk, mu), mu};
+  return {solve_bulk(fractions, bulk, mu, dim), mu};
 }
 
 ScemaResult scema_at_strain(const Material& material, const ContactNumberDistribution& distribution, double phi,
-                            double alpha, double strain) {
-  require_material(material);
-  require_open_interval("phi", phi, 0.0, 1.0, "volume fraction");
-  require_non_negative("alpha", alpha, "tangential stiffness scale");
+                            double alpha, double strain, const EmtGeometry& geometry) {
+  const EmtCoefficients pre = emt_coefficients(material, geometry, phi, alpha);
   require_positive("strain", strain, "static compressive strain -eps*");
   ScemaResult out;
+  out.dim = pre.dim;
   out.distribution = normalised(distribution);
   out.mean_Z = mean_contact_number(out.distribution);
   const std::size_t n = out.distribution.size();
@@ -115,15 +115,15 @@ ScemaResult scema_at_strain(const Material& material, const ContactNumberDistrib
     path.c.push_back(cls.fraction);
     path.Z.push_back(cls.Z);
   }
-  path.pre = prefactors(material, phi, alpha);
+  path.pre = pre;
   path.K.resize(n);
   path.mu.resize(n);
 
-  // Affine start at e0: e_i = e0 and p(e0) = 2 K*(e0) e0 (K* ~ e^(1/2) below e0).
+  // Affine start at e0: e_i = e0 and p(e0) = (2D/3) K*(e0) e0 (K* ~ e^(1/2) below e0).
   const double e0 = strain * kStartRatio;
   std::vector<double> y(n + 1, std::log(e0));
   const EffectiveMedium m0 = path.medium(std::vector<double>(n, e0));
-  y[n] = std::log(2.0 * m0.bulk * e0);
+  y[n] = std::log(2.0 * pre.dim / 3.0 * m0.bulk * e0);
 
   gsl_odeiv2_system sys{path_rhs, nullptr, n + 1, &path};
   std::unique_ptr<gsl_odeiv2_driver, decltype(&gsl_odeiv2_driver_free)> driver(
@@ -141,25 +141,25 @@ ScemaResult scema_at_strain(const Material& material, const ContactNumberDistrib
   const EffectiveMedium m = path.medium(out.inclusion_strain);
   out.bulk = m.bulk;
   out.shear = m.shear;
-  out.emt_same_strain = emt_3d_at_strain(material, phi, out.mean_Z, alpha, strain);
-  out.emt_same_pressure = emt_3d(material, {out.pressure, phi, out.mean_Z, alpha});
+  out.emt_same_strain = emt_at_strain(material, geometry, phi, out.mean_Z, alpha, strain);
+  out.emt_same_pressure = emt(material, {out.pressure, phi, out.mean_Z, alpha}, geometry);
   return out;
 }
 
 ScemaResult scema_at_pressure(const Material& material, const ContactNumberDistribution& distribution,
-                              double phi, double alpha, double pressure) {
+                              double phi, double alpha, double pressure, const EmtGeometry& geometry) {
   require_positive("p", pressure, "confining pressure");
   // Start from the EMT strain at the mean Z; the path is self-similar,
   // p ~ e*^(3/2), so e* <- e* (p / p(e*))^(2/3) converges in one or two steps.
-  double e = emt_3d(material, {pressure, phi, mean_contact_number(normalised(distribution)), alpha}).strain;
+  double e = emt(material, {pressure, phi, mean_contact_number(normalised(distribution)), alpha}, geometry).strain;
   ScemaResult r;
   for (int it = 0; it < 8; ++it) {
-    r = scema_at_strain(material, distribution, phi, alpha, e);
+    r = scema_at_strain(material, distribution, phi, alpha, e, geometry);
     if (std::abs(r.pressure / pressure - 1.0) < 1e-12) return r;
     e *= std::pow(pressure / r.pressure, 2.0 / 3.0);
   }
   if (std::abs(r.pressure / pressure - 1.0) < 1e-9) return r;
-  throw PhysicsError(fmt::format("sc-EMA: no strain found for p = {} Pa (last p = {} Pa)", pressure, r.pressure));
+  throw PhysicsError(fmt::format("sc-EMA: no strain found for p = {} (last p = {})", pressure, r.pressure));
 }
 
 }  // namespace granpack::theory

@@ -18,6 +18,11 @@
 // integrated along the loading path from zero strain; the pressure follows
 // as p = int 3 K* de* (hydrostatic loading, volumetric strain 3 eps*).
 //
+// 2D (disk-shaped inclusions in a plane; derived in docs/theory.md "sc-EMA in
+// 2D"): the classes have the 2D EMT moduli (emt.h), 4 mu*/3 becomes mu*,
+//   F* = mu* K* / (K* + 2 mu*),   de_i / de* = (K* + mu*) / (K_i + mu*),
+// and p = int 2 K* de* (K the 2D bulk modulus lambda + mu).
+//
 // Numerics: Eq. (39) is solved for K* at fixed mu* and Eq. (40) for mu*
 // with Eq. (39) nested inside, both by GSL's Brent method (each root is bracketed by the
 // smallest and largest phase modulus). The path is integrated with GSL's
@@ -40,16 +45,18 @@ struct EffectiveMedium {
   double shear = 0.0;  // mu*
 };
 
-// Solves Eqs. (39), (40), (41) for phase fractions c_i (summing to 1) and
-// phase moduli K_i, mu_i > 0 (any consistent unit).
+// Solves Eqs. (39), (40), (41) (dim 3) or their 2D form (dim 2) for phase
+// fractions c_i (summing to 1) and phase moduli K_i, mu_i > 0 (any
+// consistent unit).
 EffectiveMedium scema_solve(const std::vector<double>& fractions, const std::vector<double>& bulk,
-                            const std::vector<double>& shear);
+                            const std::vector<double>& shear, int dim = 3);
 
 struct ScemaResult {
+  int dim = 3;
   double strain = 0.0;    // e* = -eps* > 0
-  double pressure = 0.0;  // p = int_0^e* 3 K* de* [Pa]
-  double bulk = 0.0;      // K* [Pa]
-  double shear = 0.0;     // mu* [Pa]
+  double pressure = 0.0;  // p = int_0^e* D K* de* [Pa] (2D: [Pa m])
+  double bulk = 0.0;      // K* [Pa] (2D: [Pa m])
+  double shear = 0.0;     // mu* [Pa] (2D: [Pa m])
   std::vector<double> inclusion_strain;  // e_i, in the order of the (normalised) distribution
   ContactNumberDistribution distribution;  // the normalised input
   double mean_Z = 0.0;                     // sum c_i Z_i
@@ -58,12 +65,14 @@ struct ScemaResult {
   int ode_steps = 0;
 };
 
-// sc-EMA at the macroscopic static strain e* = -eps* > 0.
+// sc-EMA at the macroscopic static strain e* = -eps* > 0. phi: the volume
+// (2D: area) fraction of the grains the distribution counts (on a packing,
+// the non-rattlers).
 ScemaResult scema_at_strain(const Material& material, const ContactNumberDistribution& distribution, double phi,
-                            double alpha, double strain);
-// sc-EMA at confining pressure p > 0 [Pa]: e* is found so that the path's
-// p matches to relative 1e-12.
+                            double alpha, double strain, const EmtGeometry& geometry = {});
+// sc-EMA at confining pressure p > 0 [Pa] (2D: [Pa m]): e* is found so that
+// the path's p matches to relative 1e-12.
 ScemaResult scema_at_pressure(const Material& material, const ContactNumberDistribution& distribution,
-                              double phi, double alpha, double pressure);
+                              double phi, double alpha, double pressure, const EmtGeometry& geometry = {});
 
 }  // namespace granpack::theory

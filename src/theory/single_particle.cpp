@@ -130,22 +130,31 @@ GrainRelaxation relax_grain(const GrainContacts& contacts, const Mat3& strain, d
   return out;
 }
 
-double voigt_bulk(const Matrix6& c) {
+double voigt_bulk(const Matrix6& c, int dim) {
+  if (dim == 2) return (c(0, 0) + c(1, 1) + 2.0 * c(0, 1)) / 4.0;
   return (c(0, 0) + c(1, 1) + c(2, 2) + 2.0 * (c(0, 1) + c(0, 2) + c(1, 2))) / 9.0;
 }
 
-double voigt_shear(const Matrix6& c) {
+double voigt_shear(const Matrix6& c, int dim) {
+  if (dim == 2) return (c(0, 0) + c(1, 1) - 2.0 * c(0, 1) + 4.0 * c(5, 5)) / 8.0;
   return (c(0, 0) + c(1, 1) + c(2, 2) - (c(0, 1) + c(0, 2) + c(1, 2)) + 3.0 * (c(3, 3) + c(4, 4) + c(5, 5))) / 15.0;
 }
 
-SingleParticleModuli single_particle_moduli(const std::vector<GrainContacts>& grains, double volume, double alpha) {
-  require_positive("volume", volume, "m^3");
+SingleParticleModuli single_particle_moduli(const std::vector<GrainContacts>& grains, double volume, double alpha,
+                                            int dim) {
+  if (dim != 2 && dim != 3) throw InputError(fmt::format("dim = {}: must be 2 or 3", dim));
+  require_positive("volume", volume, dim == 3 ? "m^3" : "cell area, m^2");
   require_non_negative("alpha", alpha, "tangential stiffness scale");
   SingleParticleModuli out;
   out.alpha = alpha;
+  out.dim = dim;
   out.grains = grains.size();
   for (const auto& contacts : grains) {
     require_contacts(contacts);
+    if (dim == 2)
+      for (std::size_t q = 0; q < contacts.size(); ++q)
+        if (std::abs(contacts[q].branch.z()) > 1e-12 * contacts[q].branch.norm())
+          throw InputError(fmt::format("contact[{}].branch: z = {} m: must be 0 in 2D", q, contacts[q].branch.z()));
     Matrix6a a = Matrix6a::Zero(), b = Matrix6a::Zero(), g = Matrix6a::Zero();
     const double scale = mean_lever(contacts);
     for (const auto& q : contacts) {
@@ -167,20 +176,20 @@ SingleParticleModuli single_particle_moduli(const std::vector<GrainContacts>& gr
   out.stiffness /= 2.0 * volume;
   out.stiffness_affine /= 2.0 * volume;
   out.stiffness = 0.5 * (out.stiffness + out.stiffness.transpose()).eval();
-  out.bulk = voigt_bulk(out.stiffness);
-  out.shear = voigt_shear(out.stiffness);
+  out.bulk = voigt_bulk(out.stiffness, dim);
+  out.shear = voigt_shear(out.stiffness, dim);
   out.shear_xy = out.stiffness(5, 5);
-  out.bulk_affine = voigt_bulk(out.stiffness_affine);
-  out.shear_affine = voigt_shear(out.stiffness_affine);
+  out.bulk_affine = voigt_bulk(out.stiffness_affine, dim);
+  out.shear_affine = voigt_shear(out.stiffness_affine, dim);
   out.shear_xy_affine = out.stiffness_affine(5, 5);
   return out;
 }
 
 std::vector<SingleParticleModuli> single_particle_moduli(const std::vector<GrainContacts>& grains, double volume,
-                                                         const std::vector<double>& alphas) {
+                                                         const std::vector<double>& alphas, int dim) {
   std::vector<SingleParticleModuli> out;
   out.reserve(alphas.size());
-  for (double alpha : alphas) out.push_back(single_particle_moduli(grains, volume, alpha));
+  for (double alpha : alphas) out.push_back(single_particle_moduli(grains, volume, alpha, dim));
   return out;
 }
 

@@ -26,6 +26,13 @@
 //   mu = (C11+C22+C33 - C12-C13-C23 + 3(C44+C55+C66)) / 15  (isotropic average),
 //   mu_xy = C66 (the paper's simple shear eps_12).
 // Relaxation minimises each W_a, so it can only lower the moduli.
+// 2D (centres in a plane, branch vectors with zero z): the in-plane strains
+// move the neighbours in the plane, and the in-plane translations and the
+// spin about z decouple from the out-of-plane ones (mirror symmetry z -> -z),
+// so the in-plane block (11, 22, 12) of the same 6x6 C is the 2D stiffness,
+// per unit area with V the cell's area, and
+//   K  = (C11 + C22 + 2 C12) / 4            (the 2D bulk modulus lambda + mu),
+//   mu = (C11 + C22 - 2 C12 + 4 C66) / 8    (isotropic average in the plane).
 // Departure: the paper writes the rotational term and the torque with
 // d^(q); we use the lever c^(q) (the contact point), which is what a rotation
 // moves. For grains of one size the two give the same W_a (omega rescales).
@@ -82,16 +89,21 @@ struct SingleParticleModuli {
   Matrix6 stiffness = Matrix6::Zero();         // relaxed Voigt C [Pa]
   Matrix6 stiffness_affine = Matrix6::Zero();  // affine Voigt C [Pa]
   std::size_t grains = 0, contacts = 0, singular_grains = 0;
+  int dim = 3;
 };
 
-// Moduli of a packing of grains (each with its contacts) in volume V [m^3].
-SingleParticleModuli single_particle_moduli(const std::vector<GrainContacts>& grains, double volume, double alpha);
+// Moduli of a packing of grains (each with its contacts) in volume V [m^3]
+// (2D: area [m^2]; moduli in Pa m). In 2D every branch vector must lie in
+// the plane (z = 0), else InputError.
+SingleParticleModuli single_particle_moduli(const std::vector<GrainContacts>& grains, double volume, double alpha,
+                                            int dim = 3);
 // The same for each alpha (Fig. 12).
 std::vector<SingleParticleModuli> single_particle_moduli(const std::vector<GrainContacts>& grains, double volume,
-                                                         const std::vector<double>& alphas);
+                                                         const std::vector<double>& alphas, int dim = 3);
 
-// K and mu (isotropic average) and mu_xy of a Voigt stiffness matrix.
-double voigt_bulk(const Matrix6& c);
-double voigt_shear(const Matrix6& c);
+// K and mu (isotropic average) of a Voigt stiffness matrix in 3D, or of its
+// in-plane block in 2D.
+double voigt_bulk(const Matrix6& c, int dim = 3);
+double voigt_shear(const Matrix6& c, int dim = 3);
 
 }  // namespace granpack::theory

@@ -8,8 +8,10 @@
 #include <chrono>
 #include <cmath>
 
+#include "measure/theory_inputs.h"
 #include "response/linear_response.h"
 #include "response_support.h"
+#include "theory/single_particle.h"
 
 using namespace granpack;
 using granpack::testing::jammed_packing;
@@ -159,6 +161,32 @@ TEST(Packing, ShearModulusDropsWithoutTangentialStiffnessWhileKBarelyChanges) {
     EXPECT_NEAR(r1.B_moduli.shear - r1.C_moduli.shear, -p / 2, 1e-9 * p);
     // The negative-modulus flag is the softest direction's sign.
     EXPECT_EQ(r0.has_negative_modulus, r0.B_moduli.min_shear < 0.0 || r0.B_moduli.bulk < 0.0);
+  }
+}
+
+// The single-particle theory with its grain held (Sec. V, X = omega = 0)
+// sums the same springs over the same contacts as the linear response's
+// affine part, without the prestress: under pure compression the geometric
+// term -F_n/r P of C sees no transverse motion, so K_affine equals K of
+// C_affine, and K of B_affine exceeds it by p (1 - 1/D), 2p/3 in 3D and p/2
+// in 2D (docs/linear_response.md, section 5). Two codes that share no
+// assembly agree only if the 2D projection K = (C11 + C22 + 2 C12)/4 and the
+// 3D one are right. The one difference is the contacts of rattlers, which
+// the theory leaves out: FIRE to 1e-9 leaves them no load, so what is left
+// is rounding in sums over ~1000 contacts taken in different orders
+// (measured 1.1e-15 in 3D, 6.7e-16 in 2D; bound 1e-13).
+TEST(Packing, SingleParticleAffineBulkIsTheAffineResponseWithoutPrestress) {
+  for (int dim : {3, 2}) {
+    const System& s = packing(dim).system;
+    const TheoryInputs in = theory_inputs(s, Material{});
+    const theory::SingleParticleModuli sp = theory::single_particle_moduli(in.grains, in.volume, 1.0, dim);
+    const LinearResponse r = respond(dim, 1.0);
+    ASSERT_TRUE(r.ok()) << r.message;
+    const double K_C = r.C_affine_moduli.bulk, K_B = r.B_affine_moduli.bulk;
+    std::printf("%dD: K_affine single-particle / C_affine - 1 = %.2e, / (B_affine - p(1 - 1/D)) - 1 = %.2e\n", dim,
+                sp.bulk_affine / K_C - 1.0, sp.bulk_affine / (K_B - r.pressure * (1.0 - 1.0 / dim)) - 1.0);
+    EXPECT_NEAR(sp.bulk_affine / K_C, 1.0, 1e-13) << dim;
+    EXPECT_NEAR(sp.bulk_affine / (K_B - r.pressure * (1.0 - 1.0 / dim)), 1.0, 1e-13) << dim;
   }
 }
 

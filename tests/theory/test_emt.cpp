@@ -92,11 +92,11 @@ TEST(Emt3d, BulkIsDerivativeOfPressureWrtVolumetricStrain) {
   // ~ (1e-5)^2 / 8 and rounding ~ 1e-16 / 1e-5, both below 1e-9.
   for (double e : {1e-6, 1e-4, 1e-2}) {
     const double h = 1e-5 * e;
-    const double dpde = (emt_pressure_3d(kGlass, 0.64, 6.0, e + h) - emt_pressure_3d(kGlass, 0.64, 6.0, e - h)) / (2 * h);
-    const EmtModuli m = emt_3d_at_strain(kGlass, 0.64, 6.0, 1.0, e);
+    const double dpde = (emt_pressure(kGlass, {}, 0.64, 6.0, e + h) - emt_pressure(kGlass, {}, 0.64, 6.0, e - h)) / (2 * h);
+    const EmtModuli m = emt_at_strain(kGlass, {}, 0.64, 6.0, 1.0, e);
     EXPECT_NEAR(m.bulk, dpde / 3.0, 1e-9 * m.bulk) << e;
     // And the pressure form agrees with the strain form.
-    const EmtModuli q = emt_3d(kGlass, {emt_pressure_3d(kGlass, 0.64, 6.0, e), 0.64, 6.0, 1.0});
+    const EmtModuli q = emt_3d(kGlass, {emt_pressure(kGlass, {}, 0.64, 6.0, e), 0.64, 6.0, 1.0});
     EXPECT_NEAR(q.bulk, m.bulk, 1e-13 * m.bulk);
     EXPECT_NEAR(q.shear, m.shear, 1e-13 * m.shear);
     EXPECT_NEAR(q.strain, e, 1e-13 * e);

@@ -105,6 +105,57 @@ TEST(Scema, WithinVoigtReussBoundsAndCloseToEmt) {
   EXPECT_NEAR(r.mean_Z, 6.21, 1e-12);  // sum c_i Z_i of kBroad: 0.09+0.4+1+1.62+1.4+0.96+0.54+0.2
 }
 
+// 2D (disks): the same checks on the 2D equations (docs/theory.md "sc-EMA
+// in 2D"), with 4mu/3 -> mu, F* = mu K/(K + 2mu), p = int 2 K de.
+TEST(ScemaSolve, TwoDimensionalEqualShearModuliHaveAClosedForm) {
+  // mu_i = 1: mu* = 1; 1/(K* + mu) = sum c_i/(K_i + mu) = 1/4 + 1/8, K* = 5/3.
+  const EffectiveMedium m = scema_solve({0.5, 0.5}, {1.0, 3.0}, {1.0, 1.0}, 2);
+  EXPECT_NEAR(m.shear, 1.0, 1e-13);
+  EXPECT_NEAR(m.bulk, 5.0 / 3.0, 1e-13);
+}
+
+TEST(ScemaSolve, TwoDimensionalResidualsVanish) {
+  const std::vector<double> c{0.2, 0.5, 0.3}, K{1.0, 2.0, 7.0}, mu{0.5, 1.5, 4.0};
+  const EffectiveMedium m = scema_solve(c, K, mu, 2);
+  const double F = m.shear * m.bulk / (m.bulk + 2 * m.shear);
+  double rk = 0, rm = 0;
+  for (int i = 0; i < 3; ++i) {
+    rk += c[i] * (m.bulk - K[i]) / (K[i] + m.shear);
+    rm += c[i] * (m.shear - mu[i]) / (mu[i] + F);
+  }
+  EXPECT_NEAR(rk, 0.0, 1e-13);
+  EXPECT_NEAR(rm, 0.0, 1e-13);
+}
+
+TEST(Scema, TwoDimensionalSingleContactNumberIsTheTwoDimensionalEmt) {
+  // Bound as in 3D: 1e-10 (integrated pressure and pressure iteration).
+  const EmtGeometry plane{2, 1e-4};
+  for (double alpha : {0.0, 1.0}) {
+    const ScemaResult r = scema_at_pressure(kGlass, {{4.0, 1.0}}, 0.84, alpha, 20.0, plane);
+    const EmtModuli e = emt_2d(kGlass, {20.0, 0.84, 4.0, alpha}, 1e-4);
+    EXPECT_EQ(r.dim, 2);
+    EXPECT_NEAR(r.pressure, 20.0, 1e-10 * 20.0);
+    EXPECT_NEAR(r.bulk, e.bulk, 1e-10 * e.bulk);
+    EXPECT_NEAR(r.shear, e.shear, 1e-10 * e.shear);
+    EXPECT_NEAR(r.strain, e.strain, 1e-10 * e.strain);
+  }
+}
+
+TEST(Scema, TwoDimensionalPathSatisfiesTheDiskInclusionEquation) {
+  const EmtGeometry plane{2, 1e-4};
+  const ContactNumberDistribution d{{3, 0.2}, {4, 0.5}, {5, 0.2}, {6, 0.1}};
+  const ScemaResult b = scema_at_strain(kGlass, d, 0.84, 1.0, 1e-4, plane);
+  const double kb = emt_coefficients(kGlass, plane, 0.84, 1.0).bulk;
+  for (std::size_t i = 0; i < b.distribution.size(); ++i) {
+    const double Ki = kb * b.distribution[i].Z * std::sqrt(b.inclusion_strain[i]);
+    EXPECT_NEAR(b.inclusion_strain[i] / b.strain, (b.bulk + b.shear) / (Ki + b.shear), 1e-9) << i;
+  }
+  // p = int 2 K* de* = (4/3) K* e* on the self-similar path; 1e-9 as in 3D.
+  EXPECT_NEAR(b.pressure, 4.0 / 3.0 * b.bulk * b.strain, 1e-9 * b.pressure);
+  EXPECT_LT(b.bulk, b.emt_same_strain.bulk);
+  EXPECT_GT(b.bulk, 0.9 * b.emt_same_strain.bulk);
+}
+
 TEST(Scema, RejectsBadDistributions) {
   EXPECT_THROW(scema_at_pressure(kGlass, {}, 0.64, 1.0, 1e5), InputError);
   EXPECT_THROW(scema_at_pressure(kGlass, {{0.0, 1.0}}, 0.64, 1.0, 1e5), InputError);

@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "core/error.h"
 #include "core/random.h"
 #include "theory/emt.h"
 #include "theory/single_particle.h"
@@ -109,6 +110,29 @@ TEST(SingleParticle, NoRelaxationOnIsotropicContactsIsEmt) {
     EXPECT_LE(m.bulk, m.bulk_affine * (1 + 1e-12));
     EXPECT_LE(m.shear, m.shear_affine * (1 + 1e-12));
   }
+}
+
+TEST(SingleParticle, TwoDimensionalNoRelaxationIsTheTwoDimensionalEmt) {
+  // In-plane random directions, z = 4: the 2D projections
+  // K = (C11 + C22 + 2 C12)/4 and mu = (C11 + C22 - 2 C12 + 4 C66)/8 use
+  // only the traces of sum nnnn, so they equal the 2D EMT for any in-plane
+  // directions, to rounding (1e-12).
+  const double p = 20.0, phi = 0.84;
+  const SyntheticPacking s = synthetic_packing(kGlass, 300, 4, R, p, phi, ContactDirections::Random, 3, 2);
+  for (const auto& g : s.grains)
+    for (const auto& q : g) ASSERT_EQ(q.branch.z(), 0.0);
+  EXPECT_NEAR(s.volume, 300 * 3.14159265358979323846 * R * R / phi, 1e-15 * s.volume);
+  for (double alpha : {0.0, 1.0}) {
+    const SingleParticleModuli m = single_particle_moduli(s.grains, s.volume, alpha, 2);
+    const EmtModuli e = emt_2d(kGlass, {p, phi, 4.0, alpha}, R);
+    EXPECT_NEAR(m.bulk_affine, e.bulk, 1e-12 * e.bulk) << alpha;
+    EXPECT_NEAR(m.shear_affine, e.shear, 1e-12 * e.shear) << alpha;
+    EXPECT_LE(m.bulk, m.bulk_affine * (1 + 1e-12));
+    EXPECT_LT(m.shear, m.shear_affine);  // random, unbalanced directions relax
+  }
+  // A branch vector out of the plane is refused in 2D.
+  std::vector<GrainContacts> bent{{{Vec3(2 * R, 0, R), R, 1.0, 1.0}}};
+  EXPECT_THROW(single_particle_moduli(bent, 1.0, 1.0, 2), InputError);
 }
 
 TEST(SingleParticle, RelaxationLowersModuliOfDisorderedContacts) {

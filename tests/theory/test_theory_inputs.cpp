@@ -55,8 +55,8 @@ TEST(TheoryInputs, EmtNamesTheParameter) {
 
 TEST(TheoryInputs, OtherTheoriesNameTheParameter) {
   const Material glass;
-  expect_names([&] { gap_bulk(glass, {6.0, 0.0, 0.64, 1.0}, 1e-4); }, "eps = 0.0001", "< 0");
-  expect_names([&] { gap_strain_at_pressure(glass, {0.0, 0.0, 0.64, 1.0}, 1e5); }, "Z_c = 0", "> 0");
+  expect_names([&] { gap_bulk(glass, {6.0, 0.0, 0.64, 1.0, {}}, 1e-4); }, "eps = 0.0001", "< 0");
+  expect_names([&] { gap_strain_at_pressure(glass, {0.0, 0.0, 0.64, 1.0, {}}, 1e5); }, "Z_c = 0", "> 0");
   expect_names([&] { scema_at_pressure(glass, {{6.0, 1.0}}, 1.5, 1.0, 1e5); }, "phi = 1.5", "(0, 1)");
   expect_names([&] { scema_at_pressure(glass, {{6.0, 1.0}}, 0.64, 1.0, -3.0); }, "p = -3", "> 0");
   expect_names([&] { scema_at_pressure(glass, {{-6.0, 1.0}}, 0.64, 1.0, 1e5); }, "Z[0] = -6", "> 0");
