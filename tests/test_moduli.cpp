@@ -14,6 +14,7 @@
 // differ by about 1 % there (their mean, the central difference, does not).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -90,21 +91,51 @@ TEST(Moduli, RelaxationsConverge) {
 
 TEST(Moduli, DynamicAgreesWithLinearResponse) {
   const Measured& m = measured();
-  // alpha = 1: no soft modes, the relaxation converges quickly; measured
-  // differences are a few 1e-6. Bound: 1 %.
-  EXPECT_LT(rel(m.dyn1.main().relaxed.bulk, m.lin1.B_moduli.bulk), 0.01);
-  EXPECT_LT(rel(m.dyn1.main().relaxed.shear, m.lin1.B_moduli.shear), 0.01);
-  // alpha = 0: mu is only ~15 p and its soft modes relax slowest; the
-  // relaxation stops at 1e-5 of the initial unbalanced force, which can
-  // leave a shear modulus up to ~0.5 % high (strain_step.h; on the CLI's
-  // seed-1 packing mu came out 0.2 % high). Measured here: K 6e-8, mu 7e-6.
-  // Bound 1 % for both (tighter than the 5 % first asked for).
-  EXPECT_LT(rel(m.dyn0.main().relaxed.bulk, m.lin0.B_moduli.bulk), 0.01);
-  EXPECT_LT(rel(m.dyn0.main().relaxed.shear, m.lin0.B_moduli.shear), 0.01);
-  // Every direction, not only the averages (simple and pure shears).
+  // Measured on this packing (deterministic: the same bits on any thread
+  // count): alpha = 1, K 2.2e-7 and mu 1.1e-6; alpha = 0, K 3.7e-8 and mu
+  // 6.4e-6 (its soft shear modes relax slowest, and the relaxation stops at
+  // 1e-5 of the residual right after the step, which can leave a shear
+  // modulus up to ~0.5 % high on other packings; strain_step.h). Bounds
+  // about 10x the measured: 1e-5 (alpha = 1), 1e-6 on K and 1e-4 on mu (alpha = 0).
+  EXPECT_LT(rel(m.dyn1.main().relaxed.bulk, m.lin1.B_moduli.bulk), 1e-5);
+  EXPECT_LT(rel(m.dyn1.main().relaxed.shear, m.lin1.B_moduli.shear), 1e-5);
+  EXPECT_LT(rel(m.dyn0.main().relaxed.bulk, m.lin0.B_moduli.bulk), 1e-6);
+  EXPECT_LT(rel(m.dyn0.main().relaxed.shear, m.lin0.B_moduli.shear), 1e-4);
+  // Every direction, not only the averages (simple and pure shears):
+  // measured at most 1.6e-6 (alpha = 1); bound 2e-5.
   const auto& dirs = m.dyn1.main().relaxed.directions;
-  for (std::size_t k = 0; k < dirs.size(); ++k)
-    EXPECT_LT(rel(dirs[k].modulus, m.lin1.B_moduli.directions[k].modulus), 0.01) << dirs[k].name;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < dirs.size(); ++k) {
+    worst = std::max(worst, rel(dirs[k].modulus, m.lin1.B_moduli.directions[k].modulus));
+    EXPECT_LT(rel(dirs[k].modulus, m.lin1.B_moduli.directions[k].modulus), 2e-5) << dirs[k].name;
+  }
+  std::printf("alpha 1: largest relative difference over the shear directions %.2g\n", worst);
+}
+
+// Where tangential forces act, a strain step relaxes until the torques are
+// balanced too (the linear response it must match is balanced in both):
+// the affine step of a simple shear loads fresh springs, so it leaves
+// torques; the relaxation ends with the force ratio and the torque ratio
+// both below the tolerance, which is set from the larger of the two right
+// after the step. Without tangential forces there is no torque at all.
+TEST(Moduli, RelaxationsBalanceTorquesWhereTangentialForcesAct) {
+  const Measured& m = measured();
+  for (const auto& t : m.dyn0.main().tests) EXPECT_EQ(t.torque_ratio, 0.0) << t.name;
+  for (const auto& t : m.dyn1.main().tests) EXPECT_GT(t.torque_ratio, 0.0) << t.name;
+  StrainStepSettings s;
+  s.time_step = paper_time_step(0.1, m.packing->particles().min_radius(), Material{});
+  s.damping = default_moduli_damping(1.0, s.time_step);
+  Mat3 shear = Mat3::Zero();
+  shear(0, 1) = shear(1, 0) = 1e-6;
+  const StrainStepResult r = strain_step(moduli_state(*m.packing, 1.0), shear, s);
+  std::printf("simple xy, alpha 1: after the step force %.3g torque %.3g; relaxed force %.3g torque %.3g (tolerance %.3g, "
+              "%llu steps)\n", r.unbalanced_after_step, r.torque_after_step, r.unbalanced_final, r.torque_final, r.tolerance,
+              static_cast<unsigned long long>(r.steps));
+  ASSERT_TRUE(r.converged);
+  EXPECT_GT(r.torque_after_step, 0.0);
+  EXPECT_DOUBLE_EQ(r.tolerance, s.relative_tolerance * std::max(r.unbalanced_after_step, r.torque_after_step));
+  EXPECT_LT(r.torque_final, r.tolerance);
+  EXPECT_LT(r.unbalanced_final, r.tolerance);
 }
 
 TEST(Moduli, AffineEqualsLinearAffine) {

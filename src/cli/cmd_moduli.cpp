@@ -145,7 +145,8 @@ json dynamic_json(const ElasticModuli& e, double phi, double rho_g, double wall)
   json tests = json::array(), sweep = json::array();
   for (const auto& t : h.tests)
     tests.push_back({{"name", t.name}, {"plus", t.plus}, {"minus", t.minus}, {"mean", t.mean}, {"affine", t.affine},
-                     {"converged", t.converged}, {"steps", t.steps}});
+                     {"converged", t.converged}, {"steps", t.steps}, {"force_ratio", t.force_ratio},
+                     {"torque_ratio", t.torque_ratio}});
   for (const auto& a : e.amplitudes)
     sweep.push_back({{"strain", a.strain}, {"K", a.relaxed.bulk}, {"mu", a.relaxed.shear}, {"K_plus", a.plus.bulk},
                      {"K_minus", a.minus.bulk}, {"mu_plus", a.plus.shear}, {"mu_minus", a.minus.shear},
@@ -281,7 +282,8 @@ void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
         const ElasticModuli e = elastic_moduli(packing, s, [&](const std::string& test, double d, int sign, const StrainStepResult& r) {
           traces += trace_rows(test, alpha, d, sign, r);
           out.log({{"alpha", alpha}, {"test", test}, {"strain", d}, {"sign", sign}, {"steps", r.steps}, {"converged", r.converged},
-                   {"unbalanced_after_step", r.unbalanced_after_step}, {"unbalanced_final", r.unbalanced_final}});
+                   {"unbalanced_after_step", r.unbalanced_after_step}, {"unbalanced_final", r.unbalanced_final},
+                   {"torque_after_step", r.torque_after_step}, {"torque_final", r.torque_final}});
           out.progress(fmt::format("moduli: alpha {} d {:.1e} {} {}: {} steps{}", alpha, d, test, sign > 0 ? "+" : "-", r.steps,
                                    r.converged ? "" : " (NOT converged)"));
         }, &sink, resumed && alpha_index == first_alpha ? &resume : nullptr);

@@ -36,7 +36,8 @@ Eigen::VectorXd voigt_strain(const Mat3& e, int dim) {
   return v;
 }
 
-// Ratio right after an affine step of `strain` (sets the settling tolerance).
+// The larger of the force and torque ratios right after an affine step of
+// `strain` (sets the settling tolerance).
 double ratio_after_step(const System& state, const Mat3& strain) {
   System probe = state;
   for (auto& x : probe.particles().position) x = (Mat3::Identity() + strain) * x;
@@ -45,7 +46,7 @@ double ratio_after_step(const System& state, const Mat3& strain) {
   inc.strain = strain;
   inc.has_strain = true;
   probe.compute_forces(inc);
-  return current_unbalanced_force_ratio(probe);
+  return current_balance(probe).worst();
 }
 
 double relative(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), std::numeric_limits<double>::min()); }
@@ -169,6 +170,8 @@ ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& s, con
         raw[t].affine[k] = tension_change(r.stress_affine, r.stress_before, dim) / (sign * d);
         tr.converged = tr.converged && r.converged;
         tr.steps += r.steps;
+        tr.force_ratio = std::max(tr.force_ratio, r.unbalanced_final);
+        tr.torque_ratio = std::max(tr.torque_ratio, r.torque_final);
       }
       a.converged = a.converged && tr.converged;
       a.tests.push_back(tr);

@@ -58,6 +58,7 @@ struct TestResult {
   double affine = 0.0;                          // affine modulus (mean of +-d)
   bool converged = false;
   std::uint64_t steps = 0;                      // relaxation steps, +d and -d together
+  double force_ratio = 0.0, torque_ratio = 0.0;  // at the end, the larger of +d and -d
 };
 
 struct AmplitudeResult {

@@ -20,6 +20,8 @@ json step_json(const StrainStepResult& r) {
           {"steps", r.steps},
           {"unbalanced_after_step", number_json(r.unbalanced_after_step)},
           {"unbalanced_final", number_json(r.unbalanced_final)},
+          {"torque_after_step", number_json(r.torque_after_step)},
+          {"torque_final", number_json(r.torque_final)},
           {"tolerance", number_json(r.tolerance)}};
 }
 
@@ -34,6 +36,8 @@ StrainStepResult step_from(const json& j) {
   r.steps = j.at("steps");
   r.unbalanced_after_step = number_from(j.at("unbalanced_after_step"));
   r.unbalanced_final = number_from(j.at("unbalanced_final"));
+  r.torque_after_step = number_from(j.at("torque_after_step"));
+  r.torque_final = number_from(j.at("torque_final"));
   r.tolerance = number_from(j.at("tolerance"));
   return r;
 }

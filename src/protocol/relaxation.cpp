@@ -9,7 +9,10 @@
 
 namespace granpack {
 
-double current_unbalanced_force_ratio(const System& system) { return measure_packing(system).unbalanced_force_ratio; }
+BalanceRatios current_balance(const System& system) {
+  const PackingMeasures m = measure_packing(system);
+  return {m.unbalanced_force_ratio, m.torque_ratio};
+}
 
 void settle_over_four_damping_times(RelaxSettings& rs, double tolerance) {
   if (!(rs.damping.translational > 0.0) || !(rs.time_step > 0.0))

@@ -13,6 +13,7 @@
 // changing (see RelaxSettings::settle_tolerance).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 
@@ -70,7 +71,13 @@ RelaxResult relax(System& system, const RelaxSettings& settings, const RelaxObse
 // e^-8 in it), rounded up to whole checks.
 void settle_over_four_damping_times(RelaxSettings& rs, double tolerance);
 
-// The unbalanced-force ratio of the current forces, rattlers excluded.
-double current_unbalanced_force_ratio(const System& system);
+// The force ratio and the torque ratio of the current forces (all grains,
+// measure/packing_measures.h; the torque ratio is 0 without tangential forces).
+struct BalanceRatios {
+  double force = 0.0, torque = 0.0;
+  double worst() const { return std::max(force, torque); }
+};
+BalanceRatios current_balance(const System& system);
+inline double current_unbalanced_force_ratio(const System& system) { return current_balance(system).force; }
 
 }  // namespace granpack

@@ -26,23 +26,23 @@ void stop_grains(System& system) {
   for (auto& w : system.particles().omega) w.setZero();
 }
 
-// Damped dynamics at fixed cell until the ratio is below `tolerance` or the
-// budget is spent; `sample(step, summary)` sees every step, `at_check(steps)`
+// Damped dynamics at fixed cell until the force and torque ratios are below
+// `tolerance` or the budget is spent; `sample(step, summary)` sees every step, `at_check(steps)`
 // every check that did not end it (a safe point: resuming with start =
 // steps goes on with the next step).
 template <class Sample, class Check>
-bool damped_relaxation(System& system, const StrainStepSettings& s, double tolerance, std::uint64_t& steps, double& ratio,
-                       Sample sample, Check at_check, std::uint64_t start) {
+bool damped_relaxation(System& system, const StrainStepSettings& s, double tolerance, std::uint64_t& steps,
+                       BalanceRatios& ratio, Sample sample, Check at_check, std::uint64_t start) {
   if (start == 0) {
-    ratio = current_unbalanced_force_ratio(system);
-    if (ratio < tolerance) return true;
+    ratio = current_balance(system);
+    if (ratio.worst() < tolerance) return true;
   }
   for (steps = start + 1;; ++steps) {
     const ForceSummary f = velocity_verlet_step(system, s.time_step, Mat3::Zero(), s.damping);
     sample(steps, f);
     if (steps % s.check_interval == 0 || steps >= s.max_steps) {
-      ratio = current_unbalanced_force_ratio(system);
-      if (ratio < tolerance) return true;
+      ratio = current_balance(system);
+      if (ratio.worst() < tolerance) return true;
       if (steps >= s.max_steps) return false;
       at_check(steps);
     }
@@ -77,7 +77,7 @@ bool settle(System& state, const StrainStepSettings& s, double tolerance, std::u
             std::uint64_t resume_steps) {
   validate(s);
   std::uint64_t n = 0;
-  double ratio = 0.0;
+  BalanceRatios ratio;
   const bool ok = damped_relaxation(
       state, s, tolerance, n, ratio, [](std::uint64_t, const ForceSummary&) {},
       [&](std::uint64_t done) {
@@ -114,15 +114,18 @@ StrainStepResult strain_step(const System& state, const Mat3& strain, const Stra
     affine.has_strain = true;
     r.stress_affine = system.compute_forces(affine).stress;
     r.trace.push_back({0, 0.0, r.stress_affine});
-    r.unbalanced_after_step = current_unbalanced_force_ratio(system);
-    r.tolerance = std::max(s.relative_tolerance * r.unbalanced_after_step, s.force_tolerance);
+    const BalanceRatios after = current_balance(system);
+    r.unbalanced_after_step = after.force;
+    r.torque_after_step = after.torque;
+    r.tolerance = std::max(s.relative_tolerance * after.worst(), s.force_tolerance);
     last = r.stress_affine;
   }
 
   // Relaxation, sampled at steps growing by 10^(1/samples_per_decade).
   const double growth = std::pow(10.0, 1.0 / std::max(1, s.samples_per_decade));
+  BalanceRatios final_ratio{r.unbalanced_final, r.torque_final};
   r.converged = damped_relaxation(
-      system, s, r.tolerance, r.steps, r.unbalanced_final,
+      system, s, r.tolerance, r.steps, final_ratio,
       [&](std::uint64_t step, const ForceSummary& f) {
         last = f.stress;
         if (step < next) return;
@@ -133,6 +136,8 @@ StrainStepResult strain_step(const System& state, const Mat3& strain, const Stra
         if (at_check) at_check(system, r, RelaxationPoint{done, next, last});
       },
       resume ? resume->point.steps : 0);
+  r.unbalanced_final = final_ratio.force;
+  r.torque_final = final_ratio.torque;
   r.stress_relaxed = last;
   if (r.trace.back().step != r.steps)
     r.trace.push_back({r.steps, static_cast<double>(r.steps) * s.time_step, r.stress_relaxed});

@@ -9,7 +9,8 @@
 //      ("MD AM", point B of Fig. 8) modulus;
 //   3. relaxation at fixed cell with the damped dynamics (integrator.h),
 //      sigma(t) sampled at logarithmically spaced steps for the traces,
-//      until the unbalanced-force ratio (rattlers excluded) falls below a
+//      until the force ratio and, where tangential forces act, the torque
+//      ratio (all grains, measure/packing_measures.h) both fall below a
 //      tolerance: the relaxed (t -> infinity) stress.
 // Stresses are Love–Weber, COMPRESSIVE positive, as the engine reports them;
 // elastic_moduli.h turns the changes into tension-positive moduli.
@@ -55,8 +56,8 @@ GlobalDamping default_moduli_damping(double alpha, double time_step);
 struct StrainStepSettings {
   double time_step = 0.0;  // dt [s]
   GlobalDamping damping;   // gamma, gamma_r [1/s]
-  // Relaxed when the unbalanced-force ratio is below
-  // max(relative_tolerance * (ratio right after the step), force_tolerance).
+  // Relaxed when the force ratio and the torque ratio are both below
+  // max(relative_tolerance * (the larger of the two right after the step), force_tolerance).
   // 1e-5 leaves the frictionless (alpha = 0) shear moduli about 0.5 % above
   // their converged value (1e-4: 4 %, 1e-6: 0.05 %; N = 300, 1 MPa).
   double relative_tolerance = 1e-5;
@@ -78,9 +79,11 @@ struct StrainStepResult {
   std::vector<StressSample> trace;  // step 0 is the affine stress
   bool converged = false;
   std::uint64_t steps = 0;
-  double unbalanced_after_step = 0.0;  // ratio right after the affine step
-  double unbalanced_final = 0.0;
-  double tolerance = 0.0;              // the ratio the relaxation had to reach
+  double unbalanced_after_step = 0.0;  // force ratio right after the affine step
+  double unbalanced_final = 0.0;       // force ratio at the end
+  double torque_after_step = 0.0;      // torque ratio right after the affine step (0 without tangential forces)
+  double torque_final = 0.0;           // torque ratio at the end
+  double tolerance = 0.0;              // the ratio both had to reach
 };
 
 // Checkpoints inside a relaxation (protocol/checkpointing.h): `at_check`
@@ -105,7 +108,7 @@ StrainStepResult strain_step(const System& state, const Mat3& strain, const Stra
                              const RelaxationCheck& at_check = {}, ResumedRelaxation* resume = nullptr);
 
 // Relaxes `state` in place at fixed cell with the same dynamics until the
-// unbalanced-force ratio is below `tolerance`; returns whether it got there.
+// force and torque ratios are below `tolerance`; returns whether it got there.
 // resume_steps > 0: `state` is a checkpoint taken after that many steps.
 bool settle(System& state, const StrainStepSettings& settings, double tolerance, std::uint64_t* steps = nullptr,
             const RelaxationCheck& at_check = {}, std::uint64_t resume_steps = 0);
