@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -101,6 +102,55 @@ TEST_F(ModuliCli, UnbalancedPackingIsRefusedWithoutForce) {
   EXPECT_TRUE(s["forced"].get<bool>());
   const auto past = s["forced_past"].get<std::vector<std::string>>();
   EXPECT_NE(std::find(past.begin(), past.end(), "force_ratio_fresh_springs"), past.end()) << s["forced_past"];
+}
+
+// A packing with a residue (FIRE alone to a force ratio of 1e-6: within the
+// equilibrium verdict's 1e-5) is polished at fixed cell before its linear
+// response, which then answers for a state at rest; summary.json says what
+// the polish did. --no-polish measures the packing as given and says so.
+// The force ratio after: Newton's tolerance 1e-10 (or the round-off floor,
+// far below it at N = 120). p at fixed cell moves by less than the
+// residue: measured 5.4e-7 here; bound 5e-6 (10x).
+TEST_F(ModuliCli, LinearResponsePolishesAPackingNotAtRest) {
+  const fs::path prep = dir / "residue";
+  const auto p = testing::run_granpack("prepare --N 120 --p 1e6 --force-tolerance 1e-6 --pressure-tolerance 1e-3 --seed 3 --out '" +
+                                           prep.string() + "'",
+                                       dir);
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  const fs::path polished = dir / "polished", as_given = dir / "as_given";
+  const auto r = testing::run_granpack("moduli --in '" + (prep / "packing.h5").string() + "' --method linear --alpha 0 --out '" +
+                                           polished.string() + "'",
+                                       dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("polished at fixed cell"), std::string::npos) << r.output;
+  const json a = summary(polished)["polish"];
+  EXPECT_TRUE(a["applied"].get<bool>()) << a.dump(1);
+  EXPECT_TRUE(a["converged"].get<bool>()) << a.dump(1);
+  EXPECT_GT(a["force_ratio_before"].get<double>(), 1e-10) << a.dump(1);
+  EXPECT_LE(a["force_ratio_after"].get<double>(), 1e-10) << a.dump(1);
+  EXPECT_LT(std::abs(a["pressure_change"].get<double>()), 5e-6) << a.dump(1);
+  EXPECT_LE(summary(polished)["linear"]["unbalanced_force_ratio"].get<double>(), 1e-9);
+
+  const auto n = testing::run_granpack("moduli --in '" + (prep / "packing.h5").string() +
+                                           "' --method linear --alpha 0 --no-polish --out '" + as_given.string() + "'",
+                                       dir);
+  ASSERT_EQ(n.exit_code, 0) << n.output;
+  const json b = summary(as_given)["polish"];
+  EXPECT_FALSE(b["applied"].get<bool>()) << b.dump(1);
+  EXPECT_EQ(b["skipped"], "--no-polish") << b.dump(1);
+  EXPECT_EQ(b["force_ratio_after"].get<double>(), a["force_ratio_before"].get<double>()) << b.dump(1);
+
+  // A packing already at rest (the default preparation ends with the Newton
+  // polish at 1e-10) is left as it is.
+  const fs::path rest = dir / "rest", at_rest = dir / "at_rest";
+  ASSERT_EQ(testing::run_granpack("prepare --N 120 --p 1e6 --seed 3 --out '" + rest.string() + "'", dir).exit_code, 0);
+  const auto q = testing::run_granpack("moduli --in '" + (rest / "packing.h5").string() + "' --method linear --out '" +
+                                           at_rest.string() + "'",
+                                       dir);
+  ASSERT_EQ(q.exit_code, 0) << q.output;
+  EXPECT_FALSE(summary(at_rest)["polish"]["applied"].get<bool>()) << summary(at_rest)["polish"].dump(1);
+  std::printf("polish: force ratio %.3g -> %.3g, p moved %.3g\n", a["force_ratio_before"].get<double>(),
+              a["force_ratio_after"].get<double>(), a["pressure_change"].get<double>());
 }
 
 TEST_F(ModuliCli, SingularResponseIsReportedNotANumber) {

@@ -38,6 +38,7 @@
 #include "measure/packing_fraction.h"
 #include "protocol/elastic_moduli.h"
 #include "protocol/relaxation.h"
+#include "protocol/rest_polish.h"
 #include "response/linear_response.h"
 #include "theory/acoustics.h"
 #include "theory/isotropic.h"
@@ -54,6 +55,7 @@ struct ModuliOptions {
   std::string tangential = "mindlin";
   double friction = kModuliFriction;
   bool force = false;
+  bool no_polish = false;  // measure the linear response on the packing as given
   double max_unbalanced = 1e-4, damping = 0.0, relative_tolerance = 1e-5;
   std::uint64_t max_steps = 2000000;
   EquilibriumOptions equilibrium;
@@ -63,7 +65,7 @@ struct ModuliOptions {
 // What a checkpoint must hold to finish the run as it was started.
 json options_json(const ModuliOptions& o) {
   return {{"in", std::filesystem::absolute(o.in).string()}, {"method", o.method}, {"alphas", o.alphas}, {"strains", o.strains}, {"tangential", o.tangential},
-          {"friction", o.friction}, {"force", o.force}, {"max_unbalanced", o.max_unbalanced}, {"damping", o.damping},
+          {"friction", o.friction}, {"force", o.force}, {"no_polish", o.no_polish}, {"max_unbalanced", o.max_unbalanced}, {"damping", o.damping},
           {"relative_tolerance", o.relative_tolerance}, {"max_steps", o.max_steps}, {"equilibrium", o.equilibrium.to_json()},
           {"robustness", o.robustness.to_json()}};
 }
@@ -78,6 +80,7 @@ ModuliOptions options_from(const json& j, const std::string& dir) {
   o.tangential = j.at("tangential");
   o.friction = j.at("friction");
   o.force = j.at("force");
+  o.no_polish = j.at("no_polish");
   o.max_unbalanced = j.at("max_unbalanced");
   o.damping = j.at("damping");
   o.relative_tolerance = j.at("relative_tolerance");
@@ -85,6 +88,46 @@ ModuliOptions options_from(const json& j, const std::string& dir) {
   o.equilibrium.from_json(j.at("equilibrium"));
   o.robustness.from_json(j.at("robustness"));
   return o;
+}
+
+// Why a polish that applies was not run: "--no-polish", "no rigid backbone", or "" (it ran).
+json polish_json(const RestPolish& p, const std::string& skipped) {
+  return {{"applied", p.applies && skipped.empty()},
+          {"skipped", skipped.empty() ? json() : json(skipped)},
+          {"converged", p.converged},
+          {"diagnosis", p.diagnosis},
+          {"force_ratio_before", p.force_ratio_before},
+          {"force_ratio_after", p.force_ratio_after},
+          {"pressure_before", p.pressure_before},
+          {"pressure_after", p.pressure_after},
+          {"pressure_change", (p.pressure_after - p.pressure_before) / p.pressure_before},
+          {"round_off_floor", p.round_off_floor},
+          {"newton_iterations", p.newton_iterations},
+          {"fire_iterations", p.fire_iterations},
+          {"wall_s", p.seconds}};
+}
+
+// The linear response answers for a packing at rest: polish a frictionless
+// one at fixed cell (protocol/rest_polish.h), unless `skipped` says why not
+// (--no-polish; no rigid backbone, which nothing can bring to rest), and say so.
+RestPolish polish_for_linear_response(System& packing, double dt, const std::string& skipped) {
+  RestPolishSettings ps;
+  ps.time_step = dt;
+  if (!skipped.empty()) {
+    const RestPolish p = rest_as_given(packing, ps);
+    if (p.applies)
+      fmt::print("moduli: not polished ({}): the linear response answers for the packing as given, force ratio {:.3g} "
+                 "(not at rest: above {:.0e})\n", skipped, p.force_ratio_before, ps.force_tolerance);
+    return p;
+  }
+  const RestPolish p = polish_to_rest(packing, ps);
+  if (p.applies)
+    fmt::print("moduli: polished at fixed cell for the linear response: force ratio {:.3g} -> {:.3g} ({} Newton, {} FIRE "
+               "iterations, {:.1f} s), p moved by {:.2g} relative{}\n",
+               p.force_ratio_before, p.force_ratio_after, p.newton_iterations, p.fire_iterations, p.seconds,
+               (p.pressure_after - p.pressure_before) / p.pressure_before,
+               p.converged ? "" : fmt::format(": NOT at rest, {}", p.diagnosis));
+  return p;
 }
 
 // The strain steps work on a few copies of the packing; the linear response
@@ -209,22 +252,26 @@ void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
     throw InputError(fmt::format("--relative-tolerance {}: must lie in (0, 1)", o.relative_tolerance));
   io::LoadedState loaded = io::read_state_file(o.in);
   prime_forces(loaded.system);  // static forces with the stored history, as forces and analyze judge them
-  const System& packing = loaded.system;
+  System& packing = loaded.system;
   const Material& material = loaded.record.material;
   const PackingMeasures measures = measure_packing(packing);
   const EquilibriumVerdict verdict =
       recorded_verdict(packing, measures, loaded.record, o.in, o.equilibrium.tolerances);
   // The moduli start from fresh springs (F_t = 0): that state must balance too.
-  const System fresh = moduli_state(packing, 0.0);
-  const ResponseGate gate = check_response_gate(o.in, verdict, current_unbalanced_force_ratio(fresh), o.max_unbalanced, o.force,
-                                                "the moduli need a rigid, balanced network");
+  const ResponseGate gate = check_response_gate(o.in, verdict, current_unbalanced_force_ratio(moduli_state(packing, 0.0)),
+                                                o.max_unbalanced, o.force, "the moduli need a rigid, balanced network");
   fmt::print("{}\n", verdict_line("moduli", verdict));
   if (gate.forced) fmt::print("moduli: --force: measured although {} fail\n", fmt::join(gate.failed_names(), ", "));
   const bool dynamic = o.method != "linear", linear = o.method != "dynamic";
   require_memory(fmt::format("--in {} (N = {}, --method {})", o.in, packing.size(), o.method),
-                 moduli_memory(fresh, dynamic, linear));
+                 moduli_memory(packing, dynamic, linear));
   const double dt = loaded.record.time_step > 0.0 ? loaded.record.time_step
                                                   : paper_time_step(0.1, packing.particles().min_radius(), material);
+  // With the linear response, both methods measure the polished packing.
+  const std::string polish_skipped = o.no_polish ? "--no-polish" : !verdict.has_backbone ? "no rigid backbone" : "";
+  const std::optional<RestPolish> polish =
+      linear ? std::optional(polish_for_linear_response(packing, dt, polish_skipped)) : std::nullopt;
+  const System fresh = moduli_state(packing, 0.0);
   const double phi = packing_fraction(packing), rho_g = material.density;
 
   parse_cadence(o.robustness.checkpoint_every);
@@ -324,12 +371,17 @@ void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
                {"units", {{"moduli", packing.dim() == 2 ? "N/m" : "Pa"}, {"v_p", "m/s"}, {"v_s", "m/s"},
                           {"convention", "tension-positive stress-strain (B) moduli; Voigt xx yy zz yz xz xy"}}}};
   summary.update(response_gate_json(gate));
+  if (polish) summary["polish"] = polish_json(*polish, polish_skipped);
   if (dynamic) summary["dynamic"] = pick(dyn);
   if (linear) summary["linear"] = pick(lin);
   if (dynamic && linear) summary["relative_difference"] = pick(diff);
   if (dynamic) io::write_text_atomically(out.file("traces.csv"), traces);
   out.write_summary(summary);
   checkpoints.store().remove();  // the run has ended
+  if (polish && polish->applies && polish_skipped.empty() && !polish->converged)
+    throw PhysicsError(fmt::format("the packing did not come to rest at fixed cell ({}); the linear response in {}/summary.json "
+                                   "answers for a state with force ratio {:.3g}",
+                                   polish->diagnosis, o.out, polish->force_ratio_after));
   if (!all_converged)
     throw PhysicsError(fmt::format("a strain-step relaxation did not reach its tolerance within --max-steps {} (see {}/log.jsonl); "
                                    "raise --max-steps or --damping",
@@ -354,6 +406,9 @@ void add_moduli_command(CLI::App& app) {
   cmd->add_option("--friction-coefficient", o->friction,
                   "Coulomb mu_f during the strain steps (default 1e6: nothing slides; microslip needs a real one, e.g. 0.3)");
   cmd->add_flag("--force", o->force, "measure a packing without a rigid backbone or out of balance with fresh springs");
+  cmd->add_flag("--no-polish", o->no_polish,
+                "linear: measure a frictionless packing as given, not polished to rest at fixed cell first (summary.json "
+                "marks it)");
   cmd->add_option("--max-unbalanced", o->max_unbalanced,
                   "largest force ratio (all grains) accepted of the packing with fresh springs (F_t = 0)");
   o->equilibrium.add_to(*cmd);

@@ -317,4 +317,28 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
   }
 }
 
+PolishOutcome newton_with_fire_fallback(System& system, const NewtonSettings& settings, double first_fire_tolerance,
+                                        const FireFallback& fire, const NewtonObserver& observer) {
+  constexpr double kTighterFire = 100.0;
+  double fire_tolerance = first_fire_tolerance;
+  PolishOutcome out;
+  for (;;) {
+    out.last = newton_polish(system, settings, observer);
+    if (out.last.converged) {
+      out.converged = true;
+      return out;
+    }
+    if (fire_tolerance <= out.last.floor) {
+      out.diagnosis = fmt::format("{} (after FIRE to the round-off floor {:.2g} of the force ratio)", out.last.diagnosis,
+                                  out.last.floor);
+      return out;
+    }
+    fire_tolerance = std::max(fire_tolerance / kTighterFire, out.last.floor);
+    if (!fire(fire_tolerance, out.last)) {
+      out.fire_failed = true;
+      return out;
+    }
+  }
+}
+
 }  // namespace granpack

@@ -92,4 +92,21 @@ using NewtonObserver = std::function<void(const NewtonIteration&)>;
 
 NewtonResult newton_polish(System& system, const NewtonSettings& settings, const NewtonObserver& observer = {});
 
+// Newton, with FIRE wherever Newton fails (an indefinite matrix or a
+// stall): FIRE to a force ratio kTighterFire = 100 times below
+// first_fire_tolerance, then 100 times below that, ..., down to the
+// round-off floor, where FIRE can get no further either; Newton again after
+// each. fire(tolerance, last) runs FIRE on the system after the Newton
+// attempt `last` and returns false when it failed, which ends the polish
+// (`fire_failed`).
+struct PolishOutcome {
+  bool converged = false;
+  bool fire_failed = false;
+  std::string diagnosis;  // why not (empty when fire_failed: FIRE says why)
+  NewtonResult last;      // the last Newton attempt
+};
+using FireFallback = std::function<bool(double force_tolerance, const NewtonResult& last)>;
+PolishOutcome newton_with_fire_fallback(System& system, const NewtonSettings& settings, double first_fire_tolerance,
+                                        const FireFallback& fire, const NewtonObserver& observer = {});
+
 }  // namespace granpack

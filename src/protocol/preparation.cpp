@@ -31,7 +31,6 @@ constexpr double kQuenchOverlap = 5e-3;
 constexpr double kDecompression = 10.0;
 constexpr double kQuenchTolerance = 1e-3, kQuenchStressTolerance = 1e-2;
 constexpr double kDecompressionTolerance = 1e-5, kDecompressionStressTolerance = 1e-3;
-constexpr double kTighterFire = 100.0;         // FIRE tolerance divisor after an indefinite matrix
 
 Mat3 isotropic(int dim) {
   Mat3 unit = Mat3::Identity();
@@ -311,29 +310,28 @@ class Preparation {
     return mr.converged || fail(mr.diagnosis);
   }
 
-  // Newton polish at pressure p; FIRE (to a tolerance kTighterFire times
-  // smaller each time, down to the round-off floor, where FIRE can get no
-  // further either) wherever the matrix is indefinite or Newton stalls.
+  // Newton polish at pressure p, with FIRE wherever the matrix is
+  // indefinite or Newton stalls (newton_with_fire_fallback).
   bool polish_at(double p) {
-    double fire_tolerance = s_.fire_force_tolerance;
-    for (;;) {
-      NewtonSettings ns;
-      ns.target_pressure = p;
-      ns.cell = s_.cell;
-      ns.force_tolerance = s_.force_tolerance;
-      ns.pressure_tolerance = s_.pressure_tolerance;
-      const NewtonResult nr = newton_polish(system_, ns, [&](const NewtonIteration& it) {
-        ++r_.newton_iterations;
-        r_.newton_solver = linear_solver_name(it.solver);
-        record(system_, "newton");
-      });
-      r_.round_off_floor = nr.at_floor ? nr.floor : 0.0;
-      if (nr.converged) return true;
-      if (fire_tolerance <= nr.floor)
-        return fail(fmt::format("{} (after FIRE to the round-off floor {:.2g} of the force ratio)", nr.diagnosis, nr.floor));
-      fire_tolerance = std::max(fire_tolerance / kTighterFire, nr.floor);
-      if (!fire_to(p, fire_tolerance, std::max(s_.fire_stress_tolerance, s_.pressure_tolerance), false)) return false;
-    }
+    NewtonSettings ns;
+    ns.target_pressure = p;
+    ns.cell = s_.cell;
+    ns.force_tolerance = s_.force_tolerance;
+    ns.pressure_tolerance = s_.pressure_tolerance;
+    const PolishOutcome po = newton_with_fire_fallback(
+        system_, ns, s_.fire_force_tolerance,
+        [&](double tolerance, const NewtonResult& last) {
+          r_.round_off_floor = last.at_floor ? last.floor : 0.0;
+          return fire_to(p, tolerance, std::max(s_.fire_stress_tolerance, s_.pressure_tolerance), false);
+        },
+        [&](const NewtonIteration& it) {
+          ++r_.newton_iterations;
+          r_.newton_solver = linear_solver_name(it.solver);
+          record(system_, "newton");
+        });
+    r_.round_off_floor = po.last.at_floor ? po.last.floor : 0.0;
+    if (po.converged) return true;
+    return !po.fire_failed && fail(po.diagnosis);
   }
 
   // The enthalpy path (see the header). Frictionless: FIRE at the quench
