@@ -1,6 +1,7 @@
 // granpack against Debian's LAMMPS on identical configurations:
 // the static forces and stress of `granpack forces` on a LAMMPS dump, and a
-// short frictional run. See docs/validation.md for the law mapping and
+// short frictional run. Without LAMMPS the tests fail, naming the package.
+// See docs/validation.md for the law mapping and
 // for why the dynamic comparison has a tolerance above round-off.
 #include <gtest/gtest.h>
 
@@ -56,8 +57,10 @@ std::map<long, std::pair<Vec3, Vec3>> read_grains_csv(const std::filesystem::pat
 class LammpsPeer : public ::testing::TestWithParam<double> {
  protected:
   void SetUp() override {
-    if (testing::lammps_executable().empty()) GTEST_SKIP() << "LAMMPS (lmp) not found: install the Debian package 'lammps' "
-                                                              "(scripts/install-deps.sh) to run the peer comparison";
+    // A missing peer fails: a skipped comparison would pass unseen.
+    if (testing::lammps_executable().empty())
+      FAIL() << "LAMMPS (lmp) not found: install the Debian package 'lammps' (scripts/install-deps.sh installs it; "
+                "`make check` runs it) to run the peer comparison";
   }
 };
 

@@ -202,8 +202,10 @@ TEST(Moduli, MicroslipBarelyChangesTheShearModulus) {
   // theta = (1 - T / (mu_f N))^(1/3) ~ 1 - T / (3 mu_f N). A simple shear
   // d = 1e-6 loads fresh springs to T / N ~ (k_t / k_n) d R / xi ~ 1e-3 at
   // 1 MPa (xi / R ~ 1e-3), so with mu_f = 0.3 the shear modulus should move
-  // by ~0.1 %: bound 1 %, and it must move (the law is really in use). The
-  // same packing and mu_f with the no-slip law is the reference.
+  // down by ~0.1 %, and it does: measured -1.15e-3. Bounds: a fall between
+  // 4e-4 and 3e-3 (the estimate within a factor 2.5 either way; the law
+  // must really be in use). The same packing and mu_f with the no-slip law
+  // is the reference.
   const Measured& m = measured();
   StrainStepSettings s;
   s.time_step = paper_time_step(0.1, m.packing->particles().min_radius(), Material{});
@@ -224,8 +226,9 @@ TEST(Moduli, MicroslipBarelyChangesTheShearModulus) {
   }
   std::printf("simple xy, mu_f 0.3: no-slip mu %.6g, microslip mu %.6g Pa (%.3g relative)\n", mu[0], mu[1],
               (mu[1] - mu[0]) / mu[0]);
-  EXPECT_LT(rel(mu[1], mu[0]), 0.01);
-  EXPECT_GT(rel(mu[1], mu[0]), 1e-6);
+  EXPECT_LT(mu[1], mu[0]);  // microslip only softens
+  EXPECT_LT(rel(mu[1], mu[0]), 3e-3);
+  EXPECT_GT(rel(mu[1], mu[0]), 4e-4);
 }
 
 }  // namespace

@@ -69,16 +69,22 @@ TEST(SweepCli, TinySweepWritesTableRunsAndFits) {
   for (const auto& row : sweep.at("rows")) {
     EXPECT_EQ(row.at("converged"), 2);
     const double p_target = row.at("p_target");
-    EXPECT_NEAR(row.at("p").at("mean").get<double>() / p_target, 1.0, 2e-3);
+    // Measured (N = 150, 2 seeds): p within 1.4e-12 of p_t; Z_nr 6.12 and
+    // 6.35 (standard errors 0.008, 0.044); phi 0.631 and 0.633 (0.0017).
+    // Bounds: p within 10x the preparation's default tolerance 1e-8; Z_nr
+    // above the isostatic 6 less an O(1/N) margin, and below 6.8 (the
+    // paper's Z(p) gives 6.5 at 1 MPa; 10 standard errors above the
+    // measured); phi within about 7 standard errors.
+    EXPECT_NEAR(row.at("p").at("mean").get<double>() / p_target, 1.0, 1e-7);
     const double z = row.at("Z_nonrattler").at("mean");
-    EXPECT_GT(z, 5.8);
-    EXPECT_LT(z, 7.5);
+    EXPECT_GT(z, 5.95);
+    EXPECT_LT(z, 6.8);
     EXPECT_GT(z, last_z);  // Z rises with p
     last_z = z;
     EXPECT_FALSE(row.at("Z_nonrattler").at("standard_error").is_null());
     const double phi = row.at("phi").at("mean");
-    EXPECT_GT(phi, 0.60);
-    EXPECT_LT(phi, 0.70);
+    EXPECT_GT(phi, 0.62);
+    EXPECT_LT(phi, 0.645);
   }
   // Two pressures: too few for three parameters; the fit says so.
   const auto summary = read_json(out / "summary.json");

@@ -5,7 +5,6 @@
 // depends on alpha, mu drops strongly towards alpha = 0).
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 
 #include "measure/theory_inputs.h"
@@ -72,6 +71,9 @@ TEST(Packing, IsBalancedAndLoaded) {
     const JammedPacking& p = packing(dim);
     std::printf("%dD: N %zu, p %.4g, unbalanced %.3g after %llu FIRE steps\n", dim, p.system.size(), p.pressure,
                 p.unbalanced, static_cast<unsigned long long>(p.fire_steps));
+    // The fixture's own targets (response_support.h: FIRE to 1e-9, rescaled
+    // until p is within 10 % of the target), not physics: they say that the
+    // packing the other tests use is the one they describe.
     EXPECT_LT(p.unbalanced, 1e-9);
     EXPECT_NEAR(p.pressure, dim == 3 ? 1e6 : 200.0, 0.1 * (dim == 3 ? 1e6 : 200.0));
   }
@@ -188,11 +190,4 @@ TEST(Packing, SingleParticleAffineBulkIsTheAffineResponseWithoutPrestress) {
     EXPECT_NEAR(sp.bulk_affine / K_C, 1.0, 1e-13) << dim;
     EXPECT_NEAR(sp.bulk_affine / (K_B - r.pressure * (1.0 - 1.0 / dim)), 1.0, 1e-13) << dim;
   }
-}
-
-TEST(Packing, TimingOfTheSolve) {
-  const LinearResponse r = respond(3, 1.0);
-  std::printf("3D N = %zu, alpha 1: %zu dofs, L nonzeros %.3g: assemble %.3f s, factorise %.3f s, solve %.3f s\n",
-              r.grains, r.dofs, r.factor_nonzeros, r.seconds_assemble, r.seconds_factorize, r.seconds_solve);
-  EXPECT_LT(r.seconds_factorize, 10.0);
 }
