@@ -35,6 +35,8 @@ granpack_test(test_sweep_table unit)
 granpack_test(test_sweep_cli interface)
 granpack_test(test_prepare physics)
 granpack_test(test_enthalpy_preparation physics)
+granpack_test(test_reference_packings physics)
+target_compile_definitions(test_reference_packings PRIVATE GRANPACK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # The repository's text cites only files inside it (docs/equations.md for
 # the paper's numbers): a grep, no build.
@@ -45,7 +47,7 @@ find_program(GRANPACK_LAMMPS_EXECUTABLE NAMES lmp lmp_serial)
 if(GRANPACK_LAMMPS_EXECUTABLE)
   target_compile_definitions(test_lammps_peer PRIVATE GRANPACK_LAMMPS="${GRANPACK_LAMMPS_EXECUTABLE}")
 else()
-  message(STATUS "LAMMPS not found: the peer comparison tests will be skipped")
+  message(STATUS "LAMMPS not found: the peer comparison tests will fail (install the Debian package lammps)")
 endif()
 
 # Theory (pure functions) and linear response tests.

@@ -1,0 +1,96 @@
+// The reference packings of tests/data (README.md there): small jammed
+// packings, 3D and 2D, frictionless and frictional, stored with what
+// `granpack forces` and `granpack moduli` measured on them. Today's code
+// must measure the same on the same stored states:
+//   - every grain's state is read back, and the static measurements
+//     (stress, p, phi, phi_nr, Z, Z_nr, the torque ratio) match forces.json;
+//   - frictionless: the linear response's B and C at alpha 0 and 1 match
+//     moduli.json (the frictional ones store strain-step moduli, not rerun).
+// They are regression references: a change that moves these numbers must
+// say why and regenerate them (tests/data/regenerate.sh). Tolerances: the
+// same arithmetic on the same inputs gives the same numbers up to the
+// order of sums (threads, library versions): 1e-12 relative on the
+// measurements, 1e-9 of the largest entry on the tensors (a factorisation
+// and a solve; the references' relative residuals are ~1e-15).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "dynamics/integrator.h"
+#include "io/state_file.h"
+#include "measure/packing_measures.h"
+#include "response/linear_response.h"
+
+using namespace granpack;
+using nlohmann::json;
+
+namespace {
+
+const std::string kData = GRANPACK_TEST_DATA;
+
+json read_json(const std::string& file) {
+  std::ifstream in(file);
+  EXPECT_TRUE(in.good()) << file;
+  return json::parse(in);
+}
+
+double relative(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
+
+class ReferencePacking : public ::testing::TestWithParam<std::string> {};
+class FrictionlessReferencePacking : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ReferencePacking, StaticMeasurementsAreUnchanged) {
+  const std::string dir = kData + "/" + GetParam();
+  io::LoadedState state = io::read_state_file(dir + "/packing.h5");
+  prime_forces(state.system);
+  const PackingMeasures m = measure_packing(state.system);
+  const json ref = read_json(dir + "/forces.json");
+  EXPECT_EQ(state.system.dim(), ref.at("dim").get<int>());
+  EXPECT_EQ(m.coordination.contacts, ref.at("contacts").get<std::size_t>());
+  EXPECT_LT(relative(m.pressure, ref.at("p")), 1e-12);
+  EXPECT_LT(relative(m.packing_fraction, ref.at("phi")), 1e-12);
+  EXPECT_LT(relative(m.packing_fraction_nonrattler, ref.at("phi_nonrattler")), 1e-12);
+  EXPECT_LT(relative(m.coordination.Z, ref.at("Z")), 1e-12);
+  EXPECT_LT(relative(m.coordination.Z_nonrattler, ref.at("Z_nonrattler")), 1e-12);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(m.stress(r, c), ref.at("stress").at(r).at(c).get<double>(), 1e-12 * std::abs(m.pressure)) << r << c;
+  // Frictional: the torque ratio comes from the stored tangential history.
+  if (ref.at("torque_ratio").get<double>() > 0.0) {
+    EXPECT_LT(relative(m.torque_ratio, ref.at("torque_ratio")), 1e-9);
+  }
+}
+
+TEST_P(FrictionlessReferencePacking, LinearResponseIsUnchanged) {
+  const std::string dir = kData + "/" + GetParam();
+  const json ref = read_json(dir + "/moduli.json");
+  io::LoadedState state = io::read_state_file(dir + "/packing.h5");
+  prime_forces(state.system);
+  for (const char* key : {"0", "1"}) {
+    const json& lin = ref.at("linear").at(key);
+    LinearResponseOptions o;
+    o.alpha = lin.at("alpha").get<double>();
+    const LinearResponse r = linear_response(state.system, o);
+    ASSERT_TRUE(r.ok()) << r.message;
+    for (const auto& [name, tensor] : {std::pair{"B", &r.B}, std::pair{"C", &r.C}}) {
+      const double scale = tensor->cwiseAbs().maxCoeff();
+      for (int i = 0; i < tensor->rows(); ++i)
+        for (int j = 0; j < tensor->cols(); ++j)
+          EXPECT_NEAR((*tensor)(i, j), lin.at(name).at(i).at(j).get<double>(), 1e-9 * scale)
+              << GetParam() << " alpha " << key << " " << name << "(" << i << ", " << j << ")";
+    }
+    EXPECT_LT(relative(r.B_moduli.bulk, lin.at("K")), 1e-9);
+    EXPECT_LT(relative(r.B_moduli.shear, lin.at("mu")), 1e-9);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(TestsData, ReferencePacking,
+                         ::testing::Values("3d_frictionless", "2d_frictionless", "3d_frictional", "2d_frictional"));
+// The frictional references' moduli are strain steps (about 10 s together):
+// kept for tests/data/regenerate.sh and for users, not rerun here.
+INSTANTIATE_TEST_SUITE_P(TestsData, FrictionlessReferencePacking, ::testing::Values("3d_frictionless", "2d_frictionless"));
+
+}  // namespace
