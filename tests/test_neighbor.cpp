@@ -83,10 +83,11 @@ std::vector<Vec3> reduced_of(const Cell& cell, const std::vector<Vec3>& x) {
 
 }  // namespace
 
+// One configuration per tilt, each from its own seed (two seeds per tilt
+// doubled the sanitizer run for no case the other tilts miss).
 TEST(VerletList, ContactSetMatchesBruteForce) {
   for (int dim : {2, 3})
-    for (double tilt : {0.0, 0.25, 0.5, -0.5})
-      for (std::uint64_t seed : {1u, 2u}) {
+    for (const auto& [tilt, seed] : {std::pair{0.0, 1u}, std::pair{0.25, 2u}, std::pair{0.5, 3u}, std::pair{-0.5, 4u}}) {
         Config c = random_config(dim, tilt, dim == 3 ? 1000 : 700, seed);
         const double skin = 0.2e-4;
         VerletList list(skin);
@@ -97,7 +98,12 @@ TEST(VerletList, ContactSetMatchesBruteForce) {
       }
 }
 
+// The list is compared with brute force every kCheckEvery steps and at the
+// last step it still called valid, where the grains have moved furthest
+// since the build (a brute-force pass at every step took 100 s of
+// `make check` under the sanitizers).
 TEST(VerletList, StaysCompleteUntilItAsksForARebuild) {
+  constexpr int kCheckEvery = 10;
   for (int dim : {2, 3}) {
     Config c = random_config(dim, 0.3, dim == 3 ? 500 : 400, 11);
     const double skin = 0.2e-4;
@@ -108,6 +114,7 @@ TEST(VerletList, StaysCompleteUntilItAsksForARebuild) {
     de(0, 1) = de(1, 0) = 2e-3;  // simple shear increments
     de(0, 0) = -1e-3;
     int valid_steps = 0;
+    Config last_valid = c;
     for (int step = 0; step < 200; ++step) {
       for (auto& p : c.x) {
         p += 1e-7 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), dim == 3 ? rng.uniform(-1, 1) : 0.0);
@@ -116,10 +123,16 @@ TEST(VerletList, StaysCompleteUntilItAsksForARebuild) {
       c.cell.deform(de);
       if (list.needs_rebuild(c.cell, c.x)) break;
       ++valid_steps;
-      EXPECT_EQ(listed_pairs(c.cell, list, c.x, c.R, 0.0), brute_pairs(c.cell, c.x, c.R, {0.0})[0]) << "step " << step;
+      last_valid = c;
+      if (step % kCheckEvery == 0) {
+        EXPECT_EQ(listed_pairs(c.cell, list, c.x, c.R, 0.0), brute_pairs(c.cell, c.x, c.R, {0.0})[0]) << "step " << step;
+      }
     }
-    EXPECT_GT(valid_steps, 0);
+    EXPECT_GT(valid_steps, kCheckEvery) << "the list should stay valid for several checks";
     EXPECT_LT(valid_steps, 200) << "the list should eventually ask for a rebuild";
+    EXPECT_EQ(listed_pairs(last_valid.cell, list, last_valid.x, last_valid.R, 0.0),
+              brute_pairs(last_valid.cell, last_valid.x, last_valid.R, {0.0})[0])
+        << "the last valid step, " << valid_steps;
   }
 }
 
