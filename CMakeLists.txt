@@ -28,6 +28,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CHOLMOD REQUIRED)
+find_package(LAPACK REQUIRED)
+find_package(Spectra REQUIRED)
 include(FindMatplotlibPython)
 
 set(GRANPACK_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
@@ -68,7 +70,7 @@ target_compile_definitions(granpack_lib PUBLIC
   GRANPACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(granpack_lib PUBLIC
   OpenMP::OpenMP_CXX Eigen3::Eigen GSL::gsl fmt::fmt nlohmann_json::nlohmann_json
-  tomlplusplus::tomlplusplus CLI11::CLI11 CHOLMOD::CHOLMOD ${HDF5_C_LIBRARIES})
+  tomlplusplus::tomlplusplus CLI11::CLI11 CHOLMOD::CHOLMOD Spectra::Spectra LAPACK::LAPACK ${HDF5_C_LIBRARIES})
 target_include_directories(granpack_lib SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 
 if(GRANPACK_FUZZ)

@@ -5,7 +5,8 @@
 set -euo pipefail
 
 # CMake find_package names they provide: GTest, benchmark, OpenMP (g++),
-# Eigen3, CHOLMOD (libsuitesparse-dev), GSL, CLI11, tomlplusplus,
+# Eigen3, CHOLMOD (libsuitesparse-dev), LAPACK (liblapack-dev), Spectra
+# (libspectra-dev, the Lanczos eigensolver of the vibrational modes), GSL, CLI11, tomlplusplus,
 # nlohmann_json, fmt, HDF5; Python: matplotlib, numpy, h5py.
 # libomp-dev: OpenMP for clang (the fuzz build's find_package(OpenMP)).
 # libopenblas0-openmp: takes over libblas.so.3 / liblapack.so.3 (Debian
@@ -14,7 +15,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev
-  libeigen3-dev libsuitesparse-dev libgsl-dev
+  libeigen3-dev libsuitesparse-dev liblapack-dev libspectra-dev libgsl-dev
   libopenblas0-openmp
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libhdf5-dev hdf5-tools

@@ -8,7 +8,7 @@
 
 #include "core/error.h"
 #include "measure/contacts.h"
-#include "measure/coordination.h"
+#include "response/contact_network.h"
 #include "response/sparse_cholesky.h"
 #include "response/stiffness.h"
 
@@ -27,57 +27,6 @@ Moduli nan_moduli(int dim) {
   for (auto& d : m.directions) d.modulus = kNaN;
   m.has_negative = false;
   return m;
-}
-
-struct Network {
-  std::vector<bool> removed;
-  std::size_t rattlers = 0, rolling = 0;
-  // Grains kept with exactly two antiparallel contacts (3D, rotations): spin axis.
-  std::vector<std::pair<std::uint32_t, Vec3>> spin_axes;
-};
-
-// Rattler removal (docs/linear_response.md §5): the coordination rule, then,
-// with rotations in 3D, grains with two contacts whose outward normals are
-// not antiparallel (they roll on both without resistance), repeatedly.
-Network remove_rattlers(const std::vector<ContactStiffness>& contacts, std::size_t n, int dim, bool rotations,
-                        const std::vector<bool>& rule_rattlers, double antiparallel_tolerance) {
-  Network net;
-  net.removed = rule_rattlers;
-  net.removed.resize(n, false);
-  for (bool r : net.removed) net.rattlers += r ? 1 : 0;
-  const int min_contacts = rotations ? 2 : dim + 1;
-  const bool rolling_rule = rotations && dim == 3;
-  std::vector<int> count(n);
-  std::vector<std::array<Vec3, 2>> outward(n);
-  std::vector<std::array<double, 2>> k_t(n);
-  for (bool changed = true; changed;) {
-    changed = false;
-    std::fill(count.begin(), count.end(), 0);
-    for (const ContactStiffness& c : contacts) {
-      if (net.removed[c.i] || net.removed[c.j]) continue;
-      for (const auto& [g, nout] : {std::pair{c.i, c.normal}, std::pair{c.j, Vec3(-c.normal)}}) {
-        if (count[g] < 2) outward[g][static_cast<std::size_t>(count[g])] = nout;
-        ++count[g];
-      }
-    }
-    for (std::size_t g = 0; g < n; ++g) {
-      if (net.removed[g]) continue;
-      if (count[g] < min_contacts) {
-        net.removed[g] = true;
-        ++net.rattlers;
-        changed = true;
-      } else if (rolling_rule && count[g] == 2 && (outward[g][0] + outward[g][1]).norm() > antiparallel_tolerance) {
-        net.removed[g] = true;
-        ++net.rolling;
-        changed = true;
-      }
-    }
-  }
-  if (rolling_rule)
-    for (std::size_t g = 0; g < n; ++g)
-      if (!net.removed[g] && count[g] == 2)
-        net.spin_axes.emplace_back(static_cast<std::uint32_t>(g), (outward[g][0] - outward[g][1]).normalized());
-  return net;
 }
 
 }  // namespace
@@ -110,8 +59,10 @@ LinearResponse linear_response(const System& system, const LinearResponseOptions
   out.volume = system.cell().volume();
   out.grains = n;
 
-  const std::vector<ContactRecord> records = contact_records(system);
-  const std::vector<ContactStiffness> contacts = linearise_contacts(system, records, alpha);
+  const ContactNetwork net = contact_network(system, alpha, options.antiparallel_tolerance);
+  const std::vector<ContactRecord>& records = net.records;
+  const std::vector<ContactStiffness>& contacts = net.contacts;
+  const std::vector<ContactStiffness>& kept = net.kept;
   out.contacts = contacts.size();
 
   // Prestress (fresh springs: normal forces only) and the ignored history.
@@ -135,22 +86,16 @@ LinearResponse linear_response(const System& system, const LinearResponseOptions
   out.B_affine_moduli = moduli_of(out.B_affine, dim);
 
   // Network: rattlers removed.
-  const Coordination coord = coordination(n, dim, out.rotations, records);
-  out.rattler_rule = coord.rule;
-  const Network net = remove_rattlers(contacts, n, dim, out.rotations, coord.is_rattler, options.antiparallel_tolerance);
+  out.rattler_rule = net.rattler_rule;
   out.rattlers = net.rattlers;
   out.rolling_removed = net.rolling;
   out.spin_regularised = net.spin_axes.size();
-  std::vector<ContactStiffness> kept;
   std::vector<Vec3> net_force(n, Vec3::Zero());
   for (const ContactStiffness& c : contacts) {
     net_force[c.i] -= c.normal_force * c.normal;
     net_force[c.j] += c.normal_force * c.normal;
-    if (net.removed[c.i] || net.removed[c.j]) {
-      if (mean_fn > 0.0) out.removed_force_ratio = std::max(out.removed_force_ratio, c.normal_force / mean_fn);
-    } else {
-      kept.push_back(c);
-    }
+    if ((net.removed[c.i] || net.removed[c.j]) && mean_fn > 0.0)
+      out.removed_force_ratio = std::max(out.removed_force_ratio, c.normal_force / mean_fn);
   }
   out.network_contacts = kept.size();
   double sum_unbalanced = 0.0;
@@ -173,7 +118,7 @@ LinearResponse linear_response(const System& system, const LinearResponseOptions
   if (out.network_grains < 2 || kept.empty())
     return fail(ResponseStatus::no_rigid_network,
                 fmt::format("no rigid network: {} of {} grains and {} of {} contacts remain after removing rattlers ({})",
-                            out.network_grains, n, kept.size(), contacts.size(), coord.rule));
+                            out.network_grains, n, kept.size(), contacts.size(), net.rattler_rule));
 
   // Assembly: H with one grain's translation pinned, the free spins pinned,
   // and the affine force fields.

@@ -1,0 +1,64 @@
+#include "response/contact_network.h"
+
+#include <algorithm>
+#include <array>
+
+#include "measure/coordination.h"
+
+namespace granpack {
+
+std::size_t ContactNetwork::network_grains() const {
+  return static_cast<std::size_t>(std::count(removed.begin(), removed.end(), false));
+}
+
+ContactNetwork contact_network(const System& system, double alpha, double antiparallel_tolerance) {
+  ContactNetwork net;
+  const std::size_t n = system.size();
+  net.dim = system.dim();
+  net.alpha = alpha;
+  net.rotations = alpha > 0.0;
+  net.records = contact_records(system);
+  net.contacts = linearise_contacts(system, net.records, alpha);
+  const Coordination coord = coordination(n, net.dim, net.rotations, net.records);
+  net.rattler_rule = coord.rule;
+  net.removed = coord.is_rattler;
+  net.removed.resize(n, false);
+  for (bool r : net.removed) net.rattlers += r ? 1 : 0;
+
+  const int min_contacts = net.rotations ? 2 : net.dim + 1;
+  const bool rolling_rule = net.rotations && net.dim == 3;
+  std::vector<int> count(n);
+  std::vector<std::array<Vec3, 2>> outward(n);
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::fill(count.begin(), count.end(), 0);
+    for (const ContactStiffness& c : net.contacts) {
+      if (net.removed[c.i] || net.removed[c.j]) continue;
+      for (const auto& [g, nout] : {std::pair{c.i, c.normal}, std::pair{c.j, Vec3(-c.normal)}}) {
+        if (count[g] < 2) outward[g][static_cast<std::size_t>(count[g])] = nout;
+        ++count[g];
+      }
+    }
+    for (std::size_t g = 0; g < n; ++g) {
+      if (net.removed[g]) continue;
+      if (count[g] < min_contacts) {
+        net.removed[g] = true;
+        ++net.rattlers;
+        changed = true;
+      } else if (rolling_rule && count[g] == 2 && (outward[g][0] + outward[g][1]).norm() > antiparallel_tolerance) {
+        net.removed[g] = true;
+        ++net.rolling;
+        changed = true;
+      }
+    }
+  }
+  if (rolling_rule)
+    for (std::size_t g = 0; g < n; ++g)
+      if (!net.removed[g] && count[g] == 2)
+        net.spin_axes.emplace_back(static_cast<std::uint32_t>(g), (outward[g][0] - outward[g][1]).normalized());
+  for (const ContactStiffness& c : net.contacts)
+    if (!net.removed[c.i] && !net.removed[c.j]) net.kept.push_back(c);
+  return net;
+}
+
+}  // namespace granpack

@@ -1,0 +1,41 @@
+// The rigid contact network of a packing at fresh springs, shared by the
+// static linear response and the vibrational modes (docs/linear_response.md
+// §5): the contacts linearised with tangential stiffness alpha k_t (R xi)^(1/2) / 2,
+// and the grains removed as rattlers (the coordination rule, then, with
+// rotations in 3D, grains with two contacts that are not antiparallel, which
+// roll freely on both), repeatedly until no grain changes.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "dynamics/system.h"
+#include "measure/contacts.h"
+#include "response/stiffness.h"
+
+namespace granpack {
+
+struct ContactNetwork {
+  int dim = 3;
+  double alpha = 0.0;
+  bool rotations = false;  // alpha > 0: the grains' rotations are degrees of freedom
+  std::vector<ContactRecord> records;     // every contact of the state
+  std::vector<ContactStiffness> contacts; // every contact, linearised
+  std::vector<ContactStiffness> kept;     // contacts whose two grains stay in the network
+  std::vector<bool> removed;              // per grain
+  std::size_t rattlers = 0;               // removed by the coordination rule
+  std::size_t rolling = 0;                // removed as rolling (3D, rotations)
+  std::string rattler_rule;
+  // Grains kept with exactly two antiparallel contacts (3D, rotations): the
+  // axis of the spin that no contact resists.
+  std::vector<std::pair<std::uint32_t, Vec3>> spin_axes;
+  std::size_t network_grains() const;
+};
+
+// alpha in [0, 1] (validated by the caller); two contacts count as
+// antiparallel when |n_1 + n_2| < antiparallel_tolerance.
+ContactNetwork contact_network(const System& system, double alpha, double antiparallel_tolerance);
+
+}  // namespace granpack
