@@ -36,7 +36,11 @@ granpack_test(test_sweep_cli interface)
 granpack_test(test_prepare physics)
 granpack_test(test_enthalpy_preparation physics)
 granpack_test(test_reference_packings physics)
+granpack_test(test_sound physics)
 target_compile_definitions(test_reference_packings PRIVATE GRANPACK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+foreach(t test_sound test_bad_input)
+  target_compile_definitions(${t} PRIVATE GRANPACK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endforeach()
 
 # The repository's text cites only files inside it (docs/equations.md for
 # the paper's numbers): a grep, no build.

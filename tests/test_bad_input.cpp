@@ -111,5 +111,17 @@ TEST_F(BadInput, UnknownOutputFormat) {
   EXPECT_FALSE(fs::exists(dir / "x.xyz"));
 }
 
+TEST_F(BadInput, SoundAndModesRefuseWhatTheyCannotMeasure) {
+  const std::string data = GRANPACK_TEST_DATA;
+  expect_refused("sound --in '" + good_h5.string() + "'", "not at equilibrium");
+  expect_refused("modes --in '" + good_h5.string() + "'", "not at equilibrium");
+  expect_refused("sound --in '" + data + "/3d_frictionless/packing.h5'", "sample too short");
+  expect_refused("sound --in '" + data + "/3d_frictionless/packing.h5' --strain 0", "--strain 0");
+  expect_refused("sound --in '" + data + "/3d_frictionless/packing.h5' --wavelength 1", "--wavelength 1");
+  // At 1 MPa the overlaps are about 6e-4 R: a strain of 3e-3 opens contacts.
+  expect_refused("sound --in '" + data + "/3d_sound_1MPa/packing.h5' --polarisation longitudinal --strain 3e-3",
+                 "outside the linear window");
+}
+
 }  // namespace
 }  // namespace granpack

@@ -14,6 +14,8 @@ void add_convert_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_theory_command(CLI::App& app);
 void add_moduli_command(CLI::App& app);
+void add_sound_command(CLI::App& app);
+void add_modes_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_reproduce_command(CLI::App& app);
 void add_analyze_command(CLI::App& app);

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   granpack::cli::add_bench_command(app);
   granpack::cli::add_theory_command(app);
   granpack::cli::add_moduli_command(app);
+  granpack::cli::add_sound_command(app);
+  granpack::cli::add_modes_command(app);
   granpack::cli::add_sweep_command(app);
   granpack::cli::add_reproduce_command(app);
   granpack::cli::add_analyze_command(app);

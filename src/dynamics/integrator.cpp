@@ -55,12 +55,25 @@ void end_step(System& system, const ForceSummary& summary, double dt) {
 }
 
 ForceSummary velocity_verlet_step(System& system, double dt, const Mat3& strain_increment, const GlobalDamping& damping) {
+  return velocity_verlet_step(system, dt, strain_increment, damping, DrivenGrains{});
+}
+
+ForceSummary velocity_verlet_step(System& system, double dt, const Mat3& strain_increment, const GlobalDamping& damping,
+                                  const DrivenGrains& driven) {
   Particles& p = system.particles();
+  auto impose = [&] {
+    for (std::size_t i : driven.grains) {
+      p.velocity[i] = driven.velocity;
+      p.omega[i].setZero();
+    }
+  };
   half_kick(p, dt, damping);
   if (system.dim() == 2) enforce_plane(p);
+  impose();
   const ForceSummary summary = drift(system, dt, strain_increment);
   half_kick(p, dt, damping);
   if (system.dim() == 2) enforce_plane(p);
+  impose();
   end_step(system, summary, dt);
   return summary;
 }

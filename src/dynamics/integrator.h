@@ -11,6 +11,8 @@
 // state (x, u, w, F, T) at the end of a step is all a restart needs.
 #pragma once
 
+#include <vector>
+
 #include "dynamics/system.h"
 
 namespace granpack {
@@ -35,5 +37,16 @@ ForceSummary drift(System& system, double dt, const Mat3& strain_increment);
 void end_step(System& system, const ForceSummary& summary, double dt);
 
 ForceSummary velocity_verlet_step(System& system, double dt, const Mat3& strain_increment, const GlobalDamping& damping);
+
+// Grains whose motion is prescribed (the source plane of a pulse): through
+// the step they move with `velocity` and do not spin, whatever their forces.
+struct DrivenGrains {
+  std::vector<std::size_t> grains;
+  Vec3 velocity = Vec3::Zero();
+};
+// The same step with the driven grains' velocities imposed after each half
+// kick, so that the drift moves them by velocity dt exactly.
+ForceSummary velocity_verlet_step(System& system, double dt, const Mat3& strain_increment, const GlobalDamping& damping,
+                                  const DrivenGrains& driven);
 
 }  // namespace granpack

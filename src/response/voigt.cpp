@@ -27,6 +27,21 @@ Mat3 unit_voigt_strain(int dim, int I) {
   return e;
 }
 
+Mat3 acoustic_tensor(const VoigtMatrix& M, int dim, const Vec3& n) {
+  const int nv = voigt_size(dim);
+  int index[3][3];
+  for (int I = 0; I < nv; ++I) {
+    const auto [i, j] = voigt_pair(dim, I);
+    index[i][j] = index[j][i] = I;
+  }
+  Mat3 gamma = Mat3::Zero();
+  for (int i = 0; i < dim; ++i)
+    for (int k = 0; k < dim; ++k)
+      for (int j = 0; j < dim; ++j)
+        for (int l = 0; l < dim; ++l) gamma(i, k) += M(index[i][j], index[k][l]) * n(j) * n(l);
+  return gamma;
+}
+
 std::string voigt_name(int dim, int I) {
   static const char* axis = "xyz";
   const auto [i, j] = voigt_pair(dim, I);

@@ -31,6 +31,11 @@ Mat3 unit_voigt_strain(int dim, int I);
 // Voigt name of index I ("xx", "yz", ...).
 std::string voigt_name(int dim, int I);
 
+// The acoustic (Christoffel) tensor of propagation direction n (unit):
+// Gamma_ik = M_ijkl n_j n_l; rho v^2 of the plane waves along n are its
+// eigenvalues, and u.Gamma.u / rho the squared speed of the wave driven along u.
+Mat3 acoustic_tensor(const VoigtMatrix& M, int dim, const Vec3& n);
+
 // B - C for the prestress sigma (Love–Weber, compressive positive, as the
 // engine reports it). With tau = -sigma (tension positive):
 //   B_ijkl = C_ijkl + sym_ij sym_kl(tau_ik d_jl) - tau_ij d_kl,

@@ -40,3 +40,10 @@ make_one 3d_frictionless "--method linear --alpha 0,1 --no-polish" --N 150 --p 1
 make_one 2d_frictionless "--method linear --alpha 0,1 --no-polish" --dim 2 --N 150 --p 200
 make_one 3d_frictional "--method dynamic --alpha 1 --force" --N 150 --p 1e6 --friction on
 make_one 2d_frictional "--method dynamic --alpha 1 --force" --dim 2 --N 150 --p 200 --friction on
+
+# The long sample of the sound-pulse test (tests/test_sound.cpp): the
+# packing only; the test measures its linear response itself (about 60 s).
+"$granpack" prepare --N 4000 --p 1e6 --aspect 48,1,1 --seed 1 --out "$work/3d_sound_1MPa" > /dev/null
+mkdir -p "$here/3d_sound_1MPa"
+cp "$work/3d_sound_1MPa/packing.h5" "$here/3d_sound_1MPa/packing.h5"
+echo "tests/data/3d_sound_1MPa: $("$granpack" --version 2>/dev/null || echo granpack)"

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/random_gas.h"
@@ -14,18 +15,19 @@
 
 namespace granpack::testing {
 
-// FCC crystal of 4 n^3 equal spheres of radius R in a cubic periodic cell
-// of side n a, nearest-neighbour distance a / sqrt 2 = 2 R (1 - overlap_ratio):
-// each of the 12 contacts has half overlap xi = R overlap_ratio.
-inline System fcc_crystal(int n, double R, double overlap_ratio, const ContactLaw& law) {
+// FCC crystal of 4 nx ny nz equal spheres of radius R in a rectangular
+// periodic cell of nx a x ny a x nz a, nearest-neighbour distance
+// a / sqrt 2 = 2 R (1 - overlap_ratio): each of the 12 contacts has half
+// overlap xi = R overlap_ratio.
+inline System fcc_crystal(const std::array<int, 3>& cells, double R, double overlap_ratio, const ContactLaw& law) {
   const double a = std::sqrt(2.0) * 2.0 * R * (1.0 - overlap_ratio);
   const Vec3 basis[4] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
   Particles p;
-  p.resize(static_cast<std::size_t>(4 * n * n * n));
+  p.resize(static_cast<std::size_t>(4 * cells[0] * cells[1] * cells[2]));
   std::size_t k = 0;
-  for (int x = 0; x < n; ++x)
-    for (int y = 0; y < n; ++y)
-      for (int z = 0; z < n; ++z)
+  for (int x = 0; x < cells[0]; ++x)
+    for (int y = 0; y < cells[1]; ++y)
+      for (int z = 0; z < cells[2]; ++z)
         for (const Vec3& b : basis) {
           // offset by a/4 so no grain sits on a cell face
           p.position[k] = a * (Vec3(x, y, z) + b + Vec3(0.25, 0.25, 0.25));
@@ -34,9 +36,13 @@ inline System fcc_crystal(int n, double R, double overlap_ratio, const ContactLa
           ++k;
         }
   p.assign_mass(Material{});
-  System s(Cell::cube(3, n * a), std::move(p), law, 0.05 * R);
+  const Mat3 H = a * Vec3(cells[0], cells[1], cells[2]).asDiagonal().toDenseMatrix();
+  System s(Cell(3, H), std::move(p), law, 0.05 * R);
   prime_forces(s);
   return s;
+}
+inline System fcc_crystal(int n, double R, double overlap_ratio, const ContactLaw& law) {
+  return fcc_crystal({n, n, n}, R, overlap_ratio, law);
 }
 
 // Simple cubic lattice (6 contacts per grain, along the axes).

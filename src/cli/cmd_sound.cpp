@@ -1,0 +1,227 @@
+// granpack sound: the pulse experiment on a packing (docs/sound.md). Writes
+// summary.json (speeds from the pulses beside the linear response's, the
+// linearity check, dispersion and attenuation), one waveforms CSV per pulse,
+// arrivals.csv, dispersion.csv, and the figures (arrival-time diagram and
+// waveforms, python/plot_sound.py).
+#include <fmt/format.h>
+
+#include <cstdlib>
+
+#include "cli/commands.h"
+#include "cli/equilibrium_options.h"
+#include "cli/measures_json.h"
+#include "cli/run_output.h"
+#include "core/error.h"
+#include "dynamics/integrator.h"
+#include "io/atomic_write.h"
+#include "io/state_file.h"
+#include "measure/packing_measures.h"
+#include "protocol/sound_experiment.h"
+
+namespace granpack::cli {
+
+namespace {
+
+using json = nlohmann::json;
+
+struct SoundOptions {
+  std::string in, out;
+  std::string polarisation = "both";
+  std::vector<double> strains{1e-7};
+  double wavelength = 10.0, slab = 1.0;
+  int planes = 24;
+  std::string friction = "1e6";
+  bool force = false, plots = true;
+  EquilibriumOptions equilibrium;
+};
+
+std::string pulse_name(const PulseMeasurement& m) { return fmt::format("{}_{:.0e}", to_string(m.polarisation), m.strain); }
+
+std::string waveforms_csv(const PulseRecord& r) {
+  std::string csv = "time_s";
+  for (double x : r.geometry.distance) csv += fmt::format(",x_{:.6g}m", x);
+  csv += "\n";
+  for (std::size_t a = 0; a < r.time.size(); ++a) {
+    csv += fmt::format("{:.10g}", r.time[a]);
+    for (Eigen::Index k = 0; k < r.signal.cols(); ++k) csv += fmt::format(",{:.10g}", r.signal(static_cast<Eigen::Index>(a), k));
+    csv += "\n";
+  }
+  return csv;
+}
+
+json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json pulse_json(const PulseMeasurement& m, const SoundExperiment& e, const std::string& file) {
+  const bool longitudinal = m.polarisation == Polarisation::longitudinal;
+  const double v = longitudinal ? e.predicted.longitudinal : e.predicted.transverse;
+  const double v_nr = longitudinal ? e.predicted_network.longitudinal : e.predicted_network.transverse;
+  const double v_along = longitudinal ? e.predicted_along.longitudinal : e.predicted_along.transverse;
+  json dispersion = json::array();
+  for (const SpectralPoint& sp : m.dispersion)
+    dispersion.push_back({{"frequency_Hz", sp.frequency}, {"phase_velocity_m_s", sp.phase_velocity},
+                          {"attenuation_1_m", sp.attenuation}, {"Q", optional_json(sp.quality)}});
+  const Arrivals& a = m.arrivals;
+  return {{"polarisation", to_string(m.polarisation)},
+          {"strain", m.strain},
+          {"linear", m.linear},
+          {"linearity_error", m.linearity_error},
+          {"background_ratio", m.background_ratio},
+          {"background_subtracted", m.background_subtracted},
+          {"waveforms", file},
+          {"period_s", m.record.period},
+          {"displacement_amplitude_m", m.record.displacement_amplitude},
+          {"source_grains", m.record.source_grains},
+          {"steps", m.record.steps},
+          {"seconds", m.record.seconds},
+          {"speed_peak_m_s", a.speed_peak},
+          {"speed_first_break_m_s", a.speed_first_break},
+          {"fit_rms_residual_s", {{"peak", a.fit_peak.rms_residual}, {"first_break", a.fit_first_break.rms_residual}}},
+          {"predicted_along_m_s", v_along},
+          {"predicted_isotropic_m_s", v},
+          {"predicted_isotropic_network_m_s", v_nr},
+          {"peak_over_predicted_along", a.speed_peak / v_along},
+          {"peak_over_predicted_isotropic", a.speed_peak / v},
+          {"attenuation_peak_1_m", a.attenuation_peak},
+          {"dispersion", dispersion}};
+}
+
+void run_sound(const SoundOptions& o) {
+  SoundSettings s;
+  if (o.polarisation == "longitudinal") s.polarisations = {Polarisation::longitudinal};
+  else if (o.polarisation == "transverse") s.polarisations = {Polarisation::transverse};
+  s.strains = o.strains;
+  s.wavelength_diameters = o.wavelength;
+  s.slab_diameters = o.slab;
+  s.planes = o.planes;
+  s.check_planes = std::min(4, o.planes);
+  if (o.friction == "packing") {
+    s.friction = std::nullopt;
+  } else {
+    try {
+      s.friction = std::stod(o.friction);
+    } catch (const std::exception&) {
+      throw InputError(fmt::format("--pulse-friction {}: must be a number > 0 or 'packing'", o.friction));
+    }
+  }
+  io::LoadedState loaded = io::read_state_file(o.in);
+  System& packing = loaded.system;
+  prime_forces(packing);
+  const Material& material = loaded.record.material;
+  s.grain_density = material.density;
+  s.validate();
+  const PackingMeasures measures = measure_packing(packing);
+  const EquilibriumVerdict verdict = recorded_verdict(packing, measures, loaded.record, o.in, o.equilibrium.tolerances);
+  if (!verdict.at_equilibrium && !o.force)
+    throw InputError(fmt::format("--in {}: not at equilibrium ({}); a pulse needs a packing at rest (--force runs it anyway)",
+                                 o.in, verdict.summary()));
+  fmt::print("{}\n", verdict_line("sound", verdict));
+
+  RunOutput out(o.out, "sound");
+  const SoundExperiment e = sound_experiment(packing, s, [&](const std::string& what, double f) {
+    out.progress(fmt::format("sound: {}: {:.0f} %", what, 100.0 * f));
+  });
+  out.end_progress();
+
+  const bool two_d = packing.dim() == 2;
+  std::string arrivals_csv = "pulse,distance_m,first_break_s,peak_s,peak_amplitude_m,grains\n";
+  std::string dispersion_csv = "pulse,frequency_Hz,phase_velocity_m_s,attenuation_1_m,Q\n";
+  json pulses = json::array();
+  for (const PulseMeasurement& m : e.pulses) {
+    const std::string name = pulse_name(m), file = fmt::format("waveforms_{}.csv", name);
+    io::write_text_atomically(out.file(file), waveforms_csv(m.record));
+    for (std::size_t k = 0; k < m.record.geometry.distance.size(); ++k)
+      arrivals_csv += fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{}\n", name, m.record.geometry.distance[k],
+                                  m.arrivals.first_break[k], m.arrivals.peak[k], m.arrivals.peak_amplitude[k],
+                                  m.record.plane_grains[k]);
+    for (const SpectralPoint& sp : m.dispersion)
+      dispersion_csv += fmt::format("{},{:.10g},{:.10g},{:.10g},{}\n", name, sp.frequency, sp.phase_velocity, sp.attenuation,
+                                    sp.quality ? fmt::format("{:.10g}", *sp.quality) : "");
+    pulses.push_back(pulse_json(m, e, file));
+    const bool longitudinal = m.polarisation == Polarisation::longitudinal;
+    fmt::print("sound: {} strain {:.2g}: v = {:.6g} m/s (peak), {:.6g} (first break); linear response {:.6g} along the "
+               "pulse, {:.6g} isotropic (rho = phi rho_g); linearity {:.2g}{}\n",
+               to_string(m.polarisation), m.strain, m.arrivals.speed_peak, m.arrivals.speed_first_break,
+               longitudinal ? e.predicted_along.longitudinal : e.predicted_along.transverse,
+               longitudinal ? e.predicted.longitudinal : e.predicted.transverse, m.linearity_error,
+               m.linear ? "" : " (OUTSIDE the linear window)");
+  }
+  io::write_text_atomically(out.file("arrivals.csv"), arrivals_csv);
+  io::write_text_atomically(out.file("dispersion.csv"), dispersion_csv);
+
+  const Moduli& B = e.response.B_moduli;
+  json summary;
+  summary["input"] = o.in;
+  summary["equilibrium"] = equilibrium_json(verdict);
+  summary["forced"] = !verdict.at_equilibrium;
+  summary["dim"] = packing.dim();
+  summary["grains"] = packing.size();
+  summary["pressure"] = measures.pressure;
+  summary["packing_fraction"] = measures.packing_fraction;
+  summary["sample_length_m"] = e.pulses.empty() ? 0.0 : e.pulses.front().record.geometry.length;
+  summary["wavelength_diameters"] = o.wavelength;
+  summary["time_step_s"] = e.time_step;
+  summary["pulse_friction"] = packing.law().has_tangential() ? json(e.friction) : json(nullptr);
+  summary["settle"] = {{"applied", packing.law().has_tangential()},
+                       {"converged", e.settled},
+                       {"steps", e.settle_steps},
+                       {"tolerance", s.settle_tolerance},
+                       {"force_ratio_before", e.balance_before.force},
+                       {"torque_ratio_before", e.balance_before.torque},
+                       {"force_ratio_after", e.balance_after.force},
+                       {"torque_ratio_after", e.balance_after.torque}};
+  summary["highest_frequency_bound_rad_s"] = e.highest_frequency_bound;
+  summary["density"] = {{"rho", e.rho}, {"rho_network", e.rho_network}, {"units", two_d ? "kg/m^2" : "kg/m^3"}};
+  summary["linear_response"] = {{"K", B.bulk},
+                                {"mu", B.shear},
+                                {"v_p_m_s", e.predicted.longitudinal},
+                                {"v_s_m_s", e.predicted.transverse},
+                                {"v_p_network_m_s", e.predicted_network.longitudinal},
+                                {"v_s_network_m_s", e.predicted_network.transverse},
+                                {"v_p_along_m_s", e.predicted_along.longitudinal},
+                                {"v_s_along_m_s", e.predicted_along.transverse},
+                                {"units", two_d ? "N/m" : "Pa"}};
+  summary["linear_window"] = {{"tolerance", s.window_tolerance}, {"check_planes", s.check_planes}};
+  summary["pulses"] = pulses;
+  summary["seconds"] = e.seconds;
+  out.write_summary(summary);
+
+  if (o.plots) {
+    const std::string cmd = fmt::format("'{}' '{}/python/plot_sound.py' '{}'", GRANPACK_PYTHON, GRANPACK_SOURCE_DIR,
+                                        out.dir().string());
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error(fmt::format("plotting failed: {}", cmd));
+  }
+  fmt::print("sound: {} pulses in {:.1f} s -> {}\n", e.pulses.size(), e.seconds, o.out);
+}
+
+}  // namespace
+
+void add_sound_command(CLI::App& app) {
+  auto o = std::make_shared<SoundOptions>();
+  auto* cmd = app.add_subcommand("sound", "Sound pulses through a long packing: speeds, dispersion, attenuation (docs/sound.md)");
+  cmd->add_option("--in", o->in, "packing.h5 at equilibrium, long along its first cell axis (prepare --aspect 8,1,1)")
+      ->required();
+  cmd->add_option("--out", o->out, "output directory (summary.json, waveforms_*.csv, arrivals.csv, dispersion.csv, *.png)")
+      ->required();
+  cmd->add_option("--polarisation", o->polarisation, "longitudinal, transverse or both")
+      ->check(CLI::IsMember({"longitudinal", "transverse", "both"}))
+      ->capture_default_str();
+  cmd->add_option("--strain", o->strains,
+                  "peak strain of the pulse; a list repeats the pulse (the smallest must lie inside the linear window)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--wavelength", o->wavelength, "dominant wavelength of the pulse [mean grain diameters]")
+      ->capture_default_str();
+  cmd->add_option("--slab", o->slab, "thickness of the source and recording slabs [mean grain diameters]")
+      ->capture_default_str();
+  cmd->add_option("--planes", o->planes, "recording planes")->check(CLI::Range(4, 1000))->capture_default_str();
+  cmd->add_option("--pulse-friction", o->friction,
+                  "Coulomb coefficient during the pulse, or 'packing' for the packing's own (whose contacts at the "
+                  "Coulomb limit make every amplitude nonlinear); frictional laws only")
+      ->capture_default_str();
+  cmd->add_flag("--force", o->force, "run on a packing that is not at equilibrium (recorded in summary.json)");
+  cmd->add_flag("!--no-plots", o->plots, "skip the figures");
+  o->equilibrium.add_to(*cmd);
+  cmd->callback([o] { run_sound(*o); });
+}
+
+}  // namespace granpack::cli

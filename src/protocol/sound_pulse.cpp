@@ -1,0 +1,135 @@
+#include "protocol/sound_pulse.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "core/error.h"
+#include "dynamics/integrator.h"
+#include "measure/contacts.h"
+#include "measure/coordination.h"
+
+namespace granpack {
+
+const char* to_string(Polarisation p) { return p == Polarisation::longitudinal ? "longitudinal" : "transverse"; }
+
+void PulseSettings::validate() const {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v)) throw InputError(fmt::format("pulse {} = {}: must be a finite number > 0", name, v));
+  };
+  positive(strain, "strain");
+  if (strain >= 1e-2) throw InputError(fmt::format("pulse strain = {}: must be < 1e-2 (a sound wave, not a shock)", strain));
+  positive(speed, "speed");
+  positive(wavelength, "wavelength");
+  positive(slab, "slab thickness");
+  positive(time_step, "time step");
+  if (planes < 4) throw InputError(fmt::format("pulse planes = {}: must be >= 4 (speeds are fitted over the planes)", planes));
+  if (samples_per_period < 8)
+    throw InputError(fmt::format("pulse samples per period = {}: must be >= 8", samples_per_period));
+  if (planes_recorded < 0 || planes_recorded > planes)
+    throw InputError(fmt::format("pulse planes recorded = {}: must lie in [0, {}]", planes_recorded, planes));
+}
+
+PulseGeometry pulse_geometry(const System& packing, const PulseSettings& s) {
+  s.validate();
+  const Cell& cell = packing.cell();
+  PulseGeometry g;
+  g.length = cell.perpendicular_width(0);
+  g.direction = cell.inverse().row(0).transpose().normalized();
+  g.polarisation = s.polarisation == Polarisation::longitudinal ? g.direction : Vec3(cell.matrix().col(1).normalized());
+  const double first = std::max(0.5 * s.wavelength, s.slab), last = 0.5 * g.length - 1.25 * s.wavelength;
+  if (!(last - first >= 2.0 * s.wavelength))
+    throw InputError(fmt::format(
+        "sample too short for the pulse: length {:.4g} m along the propagation holds the planes between {:.4g} m and "
+        "{:.4g} m from the source, which must span at least two wavelengths ({:.4g} m); the length must be at least "
+        "{:.4g} m (prepare an elongated cell, e.g. --aspect 8,1,1, or choose a shorter wavelength)",
+        g.length, first, std::max(last, first), 2.0 * s.wavelength, 2.0 * (first + 3.25 * s.wavelength)));
+  for (int k = 0; k < s.planes; ++k) g.distance.push_back(first + (last - first) * k / (s.planes - 1));
+  return g;
+}
+
+PulseRecord run_pulse(const System& packing, const PulseSettings& s, int sign, const std::function<void(double)>& progress) {
+  if (sign < -1 || sign > 1) throw InputError("pulse sign must be +1, -1 or 0");
+  const auto t0 = std::chrono::steady_clock::now();
+  PulseRecord rec;
+  rec.geometry = pulse_geometry(packing, s);
+  const PulseGeometry& g = rec.geometry;
+  rec.period = s.wavelength / s.speed;
+  rec.displacement_amplitude = sign * s.strain * s.speed * rec.period / std::numbers::pi;
+
+  System sys = packing;
+  sys.set_sort_interval(0);  // grain indices stay put: the slabs are index lists
+  Particles& p = sys.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.velocity[i].setZero();
+    p.omega[i].setZero();
+  }
+  prime_forces(sys);
+
+  // Slabs: the source, and each plane's two (at +x and -x), network grains only.
+  const std::vector<ContactRecord> records = contact_records(sys);
+  const Coordination coord = coordination(p.size(), sys.dim(), sys.law().has_tangential(), records);
+  DrivenGrains source;
+  std::vector<std::vector<std::size_t>> slabs(g.distance.size());
+  const std::vector<Vec3> start = p.position;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    double r = sys.cell().reduced(p.position[i])(0);
+    r -= std::floor(r + 0.5);  // in [-1/2, 1/2)
+    const double x = std::abs(r) * g.length;
+    if (x < 0.5 * s.slab) {
+      source.grains.push_back(i);
+      continue;
+    }
+    if (coord.is_rattler[i]) continue;
+    for (std::size_t k = 0; k < g.distance.size(); ++k)
+      if (std::abs(x - g.distance[k]) < 0.5 * s.slab) slabs[k].push_back(i);
+  }
+  rec.source_grains = source.grains.size();
+  for (std::size_t k = 0; k < slabs.size(); ++k) {
+    if (slabs[k].empty())
+      throw InputError(fmt::format("pulse: the recording plane at {:.4g} m holds no network grain (slab {:.4g} m)",
+                                   g.distance[k], s.slab));
+    rec.plane_grains.push_back(slabs[k].size());
+  }
+  if (source.grains.empty()) throw InputError(fmt::format("pulse: the source slab ({:.4g} m) holds no grain", s.slab));
+
+  const int last_plane = s.planes_recorded > 0 ? s.planes_recorded : s.planes;
+  const double duration = g.distance[static_cast<std::size_t>(last_plane - 1)] / s.speed + 2.0 * rec.period;
+  const double dt = s.time_step;
+  const auto steps = static_cast<std::uint64_t>(std::ceil(duration / dt));
+  const auto stride = static_cast<std::uint64_t>(std::max(1.0, std::floor(rec.period / (s.samples_per_period * dt))));
+  const double U = rec.displacement_amplitude, T = rec.period;
+  auto displacement = [&](double t) { return t >= T ? 0.0 : U * 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * t / T)); };
+
+  std::vector<std::vector<double>> samples;
+  auto sample = [&] {
+    rec.time.push_back(static_cast<double>(rec.steps) * dt);
+    std::vector<double> row(slabs.size());
+    for (std::size_t k = 0; k < slabs.size(); ++k) {
+      double sum = 0.0;
+      for (std::size_t i : slabs[k]) sum += sys.cell().minimum_image(p.position[i] - start[i]).dot(g.polarisation);
+      row[k] = sum / static_cast<double>(slabs[k].size());
+    }
+    samples.push_back(std::move(row));
+  };
+  sample();
+  const std::uint64_t report_every = std::max<std::uint64_t>(1, steps / 50);
+  for (; rec.steps < steps;) {
+    const double t = static_cast<double>(rec.steps) * dt;
+    source.velocity = (displacement(t + dt) - displacement(t)) / dt * g.polarisation;
+    velocity_verlet_step(sys, dt, Mat3::Zero(), GlobalDamping{}, source);
+    ++rec.steps;
+    if (rec.steps % stride == 0) sample();
+    if (progress && rec.steps % report_every == 0) progress(static_cast<double>(rec.steps) / static_cast<double>(steps));
+  }
+  rec.signal.resize(static_cast<Eigen::Index>(samples.size()), static_cast<Eigen::Index>(slabs.size()));
+  for (std::size_t a = 0; a < samples.size(); ++a)
+    for (std::size_t k = 0; k < slabs.size(); ++k)
+      rec.signal(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(k)) = samples[a][k];
+  rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rec;
+}
+
+}  // namespace granpack
