@@ -303,21 +303,34 @@ def fig_velocities(rep):
         return
     evp = run.emt_by_pressure("sweep3d", 1.0, "v_p")
     evs = run.emt_by_pressure("sweep3d", 1.0, "v_s")
+    pulses = run.sound_pulses()
     fig, ax = plt.subplots(figsize=(6, 4.5))
     errorbar(ax, vp, "v_p, MD")
     errorbar(ax, vs, "v_s, MD", fmt="s")
     if evp:
         ax.plot([r[1] for r in evp], [r[3] for r in evp], "--", label="v_p, EMT")
         ax.plot([r[1] for r in evs], [r[3] for r in evs], "-.", label="v_s, EMT")
+    for pol, marker, label in (("longitudinal", "^", "v_p, pulse"), ("transverse", "v", "v_s, pulse")):
+        pts = [r for r in pulses if r[1] == pol]
+        if pts:
+            ax.plot([r[0] for r in pts], [r[2] for r in pts], marker, ms=8, mfc="none", label=label)
+    guide(ax, [r[1] for r in vp], 0.25, vp[0][3] * 0.6, "p^(1/4), experiments")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("p [Pa]")
     ax.set_ylabel("wave speed [m/s]")
     ax.legend(fontsize=7)
-    rows = [r + ["v_p"] for r in stat_rows(vp)] + [r + ["v_s"] for r in stat_rows(vs)]
+    rows = [r + ["v_p", "moduli"] for r in stat_rows(vp)] + [r + ["v_s", "moduli"] for r in stat_rows(vs)]
+    rows += [[r[0], r[0], None, r[2], None, 1, "v_p" if r[1] == "longitudinal" else "v_s",
+              "pulse (linear response along it %.6g)" % r[3]] for r in pulses]
+    sound = run.scale.get("N_sound", 0)
+    pulse_caption = (f" Pulses (docs/sound.md): N = {sound}, a {run.scale['sound_aspect']:g} x 1 x 1 cell, alpha = 1, "
+                     f"wavelength {run.scale['sound_wavelength_diameters']:g} diameters, peak arrival times; their "
+                     "speeds are those along the pulse of a finite sample." if pulses else " No sound pulses were run.")
     rep.save(fig, "velocities", "Sound speeds v_p = sqrt((K + 4mu/3)/rho), v_s = sqrt(mu/rho), rho = phi rho_g "
-             "(Eqs. (1), (2)) from the moduli at alpha = 1, and from EMT. The paper's measured velocities are not part "
-             "of this reproduction. " + moduli_caption(run), STAT_HEADER + ["speed"], rows)
+             "(Eqs. (1), (2)) from the moduli at alpha = 1, from EMT, and from pulses through long packings; the "
+             "dotted line is the slope p^(1/4) of the experiments on glass beads." + pulse_caption + " "
+             + moduli_caption(run), STAT_HEADER + ["speed", "source"], rows)
 
 
 # --- alpha dependence at the reference pressure (Figs. 7, 12) --------

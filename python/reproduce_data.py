@@ -116,6 +116,22 @@ class Run:
         run's K(p) ("fit") and the model's Z at its p."""
         return self.theory_series("gap_3d", "p")
 
+    def sound_pulses(self):
+        """[(p, polarisation, peak speed, linear response along the pulse, linear)] of the sound stage's pulses
+        (sound/<p>/summary.json), sorted by p; empty when the stage did not run."""
+        folder = self.path("sound")
+        if not os.path.isdir(folder):
+            return []
+        rows = []
+        for name in sorted(os.listdir(folder)):
+            s = read_json(os.path.join(folder, name, "summary.json"))
+            if s is None:
+                continue
+            for pulse in s["pulses"]:
+                rows.append((s["pressure"], pulse["polarisation"], pulse["speed_peak_m_s"], pulse["predicted_along_m_s"],
+                             pulse["linear"]))
+        return sorted(rows)
+
     # --- aggregation over seeds ---------------------------------------------
     def by_pressure(self, sweep, value_of):
         """[(p_target, p_mean, p_se, mean, se, n)] of value_of(run) over the seeds, by target pressure.

@@ -77,7 +77,7 @@ TEST(SoundPulse, FccSpeedsAlong100EqualTheClosedForm) {
                 to_string(pol), ps.speed, arr.speed_peak, arr.speed_peak / ps.speed - 1.0, arr.speed_first_break,
                 arr.speed_first_break / ps.speed - 1.0, static_cast<unsigned long long>(rec.steps), rec.seconds);
     // Measured: -0.50 % (peak) and -0.42 % (first break), both polarisations:
-    // the lattice dispersion at 16 a. The bound, 1 %.
+    // the lattice dispersion at 16 a. The required bound, 1 %.
     EXPECT_NEAR(arr.speed_peak / ps.speed, 1.0, 0.01);
     EXPECT_NEAR(arr.speed_first_break / ps.speed, 1.0, 0.01);
     // The linear response's B along [100] is the same crystal's elasticity.
@@ -137,7 +137,7 @@ TEST(SoundPulse, RandomPackingAt1MPaMatchesItsLinearResponse) {
                 ps.speed, arr.speed_peak, arr.speed_peak / ps.speed - 1.0, static_cast<unsigned long long>(rec.steps),
                 rec.seconds);
     // Measured +1.3 % (longitudinal) and -1.0 % (transverse), from dispersion
-    // and scattering at 12 diameters; the bound, 3 %.
+    // and scattering at 12 diameters; the required bound, 3 %.
     EXPECT_NEAR(arr.speed_peak / ps.speed, 1.0, 0.03);
   }
 }
@@ -160,7 +160,7 @@ void expect_lanczos_matches_dense(const std::string& name, double alpha) {
   std::printf("%s alpha %.0f: %zu dofs, lowest 50 modes, max |Lanczos - dense| / largest = %.2e; bound / largest = %.3g\n",
               name.c_str(), alpha, d.dofs, worst,
               highest_frequency_squared_bound(state.system, alpha) / largest);
-  EXPECT_LT(worst, 1e-8);  // the bound; measured about 1e-14
+  EXPECT_LT(worst, 1e-8);  // the required bound; measured 2.8e-15 to 1.0e-13
   EXPECT_EQ(d.zero_modes, d.expected_zero_modes);
   EXPECT_EQ(d.unstable_modes, 0u);
   EXPECT_GE(highest_frequency_squared_bound(state.system, alpha), largest);

@@ -147,7 +147,7 @@ void add_modes_command(CLI::App& app) {
   cmd->add_option("--in", o->in, "packing.h5 at equilibrium")->required();
   cmd->add_option("--out", o->out, "output directory (summary.json, modes.csv, dos.csv, dos.png)")->required();
   cmd->add_option("--method", o->method,
-                  "dense (the whole spectrum), lanczos (the lowest --count modes), or automatic (dense up to 6000 degrees "
+                  "dense (the whole spectrum), lanczos (the lowest --count modes), or automatic (dense up to 3000 degrees "
                   "of freedom)")
       ->check(CLI::IsMember({"automatic", "dense", "lanczos"}))
       ->capture_default_str();

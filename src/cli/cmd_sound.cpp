@@ -31,6 +31,7 @@ struct SoundOptions {
   double wavelength = 10.0, slab = 1.0;
   int planes = 24;
   std::string friction = "1e6";
+  std::optional<double> alpha;
   bool force = false, plots = true;
   EquilibriumOptions equilibrium;
 };
@@ -94,6 +95,7 @@ void run_sound(const SoundOptions& o) {
   s.slab_diameters = o.slab;
   s.planes = o.planes;
   s.check_planes = std::min(4, o.planes);
+  s.alpha = o.alpha;
   if (o.friction == "packing") {
     s.friction = std::nullopt;
   } else {
@@ -160,8 +162,10 @@ void run_sound(const SoundOptions& o) {
   summary["sample_length_m"] = e.pulses.empty() ? 0.0 : e.pulses.front().record.geometry.length;
   summary["wavelength_diameters"] = o.wavelength;
   summary["time_step_s"] = e.time_step;
-  summary["pulse_friction"] = packing.law().has_tangential() ? json(e.friction) : json(nullptr);
-  summary["settle"] = {{"applied", packing.law().has_tangential()},
+  summary["alpha"] = e.response.alpha;
+  summary["law"] = o.alpha ? "strain steps (fresh springs alpha k_t, no sliding)" : "the packing's own";
+  summary["pulse_friction"] = e.tangential ? json(e.friction) : json(nullptr);
+  summary["settle"] = {{"applied", e.tangential},
                        {"converged", e.settled},
                        {"steps", e.settle_steps},
                        {"tolerance", s.settle_tolerance},
@@ -214,6 +218,9 @@ void add_sound_command(CLI::App& app) {
   cmd->add_option("--slab", o->slab, "thickness of the source and recording slabs [mean grain diameters]")
       ->capture_default_str();
   cmd->add_option("--planes", o->planes, "recording planes")->check(CLI::Range(4, 1000))->capture_default_str();
+  cmd->add_option("--alpha", o->alpha,
+                  "run with the strain steps' law: fresh springs of stiffness alpha k_t in [0, 1] and no sliding (default: "
+                  "the packing's own law)");
   cmd->add_option("--pulse-friction", o->friction,
                   "Coulomb coefficient during the pulse, or 'packing' for the packing's own (whose contacts at the "
                   "Coulomb limit make every amplitude nonlinear); frictional laws only")

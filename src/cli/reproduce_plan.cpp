@@ -97,6 +97,34 @@ std::optional<fs::path> converged_uniaxial_packing(const fs::path& dir) {
   return dir / "uniaxial" / "packing.h5";
 }
 
+std::string sound_name(double p) { return fmt::format("p{:.0e}", p); }
+
+// The long packings of the sound pulses, seed 1.
+std::vector<StageJob> sound_packing_jobs(const fs::path& dir, const ReproduceScale& s) {
+  std::vector<StageJob> jobs;
+  for (double p : s.sound_pressures) {
+    const fs::path out = dir / "sound_packings" / sound_name(p);
+    jobs.push_back(granpack_job({"prepare", "--N", std::to_string(s.N_sound), "--p", number(p), "--aspect",
+                                 fmt::format("{:g},1,1", s.sound_aspect), "--seed", "1", "--out", out.string()},
+                                out, dir / "logs" / "sound_packings" / (sound_name(p) + ".log")));
+  }
+  return jobs;
+}
+
+// A pulse of each polarisation at alpha = 1 through each converged long packing.
+std::vector<StageJob> sound_jobs(const fs::path& dir, const ReproduceScale& s) {
+  std::vector<StageJob> jobs;
+  for (double p : s.sound_pressures) {
+    const fs::path packing = dir / "sound_packings" / sound_name(p);
+    if (!fs::exists(packing / "summary.json") || !read_json(packing / "summary.json").at("converged").get<bool>()) continue;
+    const fs::path out = dir / "sound" / sound_name(p);
+    jobs.push_back(granpack_job({"sound", "--in", (packing / "packing.h5").string(), "--alpha", "1", "--wavelength",
+                                 fmt::format("{:g}", s.sound_wavelength), "--out", out.string()},
+                                out, dir / "logs" / "sound" / (sound_name(p) + ".log")));
+  }
+  return jobs;
+}
+
 // (runs with summary.json, runs) of a sweep that is running or ran.
 std::pair<std::size_t, std::size_t> sweep_progress(const fs::path& sweep_dir) {
   std::size_t done = 0, total = 0;
@@ -317,6 +345,9 @@ ReproduceScale reproduce_scale(const std::string& name) {
     s.dynamic_tolerance = 1e-2;
     s.curve_points = 6;
     s.N_uniaxial = 150;
+    s.N_sound = 600;
+    s.sound_pressures = {1e6};
+    s.sound_wavelength = 6.0;
     s.note = "test scale: two pressures, one seed (no fits of Z(p), phi(p): they need three pressures); no frictional "
              "sweep (one uniaxial frictional packing, N = 150, for Fig. 11a); strain steps at alpha = 1 only, relaxed to 1e-2 of the initial unbalanced force";
   } else if (name == "quick") {  // make demo: under 10 minutes on 2 cores
@@ -328,6 +359,8 @@ ReproduceScale reproduce_scale(const std::string& name) {
     s.pressures_2d = {2.0, 20.0, 200.0, 2e3, 2e4};
     s.pressures_friction = {1e5, 1e6};
     s.N_uniaxial = 1000;
+    s.N_sound = 2000;
+    s.sound_pressures = {1e5, 1e6};
     s.seeds = 2;
     s.alphas = {0.0, 1.0};
     s.reference_alphas = all_alphas;
@@ -335,7 +368,7 @@ ReproduceScale reproduce_scale(const std::string& name) {
     s.dynamic_tolerance = 1e-4;
     s.note = "quick scale: N = 1000 (2D: 500), five pressures from 10 kPa, two seeds; a small frictional sweep "
              "(Fig. 3b: N = 300, two pressures); one frictional packing under uniaxial compression (Fig. 11a: N = "
-             "1000, sigma_zz = 10 kPa); strain steps at alpha = 1 only (the paper's G(t) is at "
+             "1000, sigma_zz = 10 kPa); sound pulses through N = 2000 long packings at two pressures; strain steps at alpha = 1 only (the paper's G(t) is at "
              "alpha = 0.2)";
   } else if (name == "paper") {  // the paper's N (docs/physics.md): hours
     s.N = s.N_2d = s.N_friction = s.N_uniaxial = 10000;
@@ -347,6 +380,9 @@ ReproduceScale reproduce_scale(const std::string& name) {
     s.alphas = all_alphas;
     s.reference_alphas = all_alphas;
     s.dynamic_alphas = {0.0, 0.2, 1.0};
+    s.N_sound = 10000;
+    s.sound_pressures = {1e5, 1e6, 1e7};
+    s.sound_aspect = 16.0;
     s.note = "paper scale: N = 10000, eight pressures from 10 kPa to 100 MPa, three seeds, alpha in {0, 0.2, ..., 1}";
   } else {
     throw InputError(fmt::format("--scale '{}': allowed are quick, paper (and tiny, for the tests)", name));
@@ -374,6 +410,10 @@ json scale_json(const ReproduceScale& s) {
           {"reference_pressure_2d_N_per_m", s.reference_pressure_2d},
           {"N_uniaxial", s.N_uniaxial},
           {"uniaxial_stress_Pa", s.uniaxial_stress},
+          {"N_sound", s.N_sound},
+          {"sound_pressures_Pa", s.sound_pressures},
+          {"sound_aspect", s.sound_aspect},
+          {"sound_wavelength_diameters", s.sound_wavelength},
           {"preparation", "enthalpy minimisation by FIRE 2.0 (granpack prepare --relaxer fire, docs/preparation.md): "
                           "frictionless packings polished by Newton; frictional ones by FIRE over translations and spins"},
           {"note", s.note}};
@@ -406,6 +446,14 @@ std::vector<Stage> reproduce_stages(const ReproduceScale& s, bool has_analyze, c
     add("uniaxial", "a frictional packing under uniaxial compression (Fig. 11a)", false).jobs = [s](const fs::path& d) {
       return uniaxial_jobs(d, s);
     };
+  if (s.N_sound > 0) {
+    add("sound_packings", "long packings for the sound pulses", true).jobs = [s](const fs::path& d) {
+      return sound_packing_jobs(d, s);
+    };
+    add("sound", "sound pulses through them (the velocities figure)", true).jobs = [s](const fs::path& d) {
+      return sound_jobs(d, s);
+    };
+  }
   add("moduli", "elastic moduli by linear response (Figs. 4-7, 9 and the velocities figure)", true).jobs =
       [s](const fs::path& d) { return moduli_jobs(d, s); };
   add("moduli_dynamic", "the paper's strain steps at the reference pressure (Figs. 7, 8)", false).jobs =

@@ -32,6 +32,12 @@ struct ReproduceScale {
   double reference_pressure_2d = 20.0; // N/m: the 2D packing for the chains of Fig. 11c
   std::size_t N_uniaxial = 0;          // the frictional packing under uniaxial compression (Fig. 11a); 0: none
   double uniaxial_stress = 1e4;        // Pa: its sigma_zz, near jamming as in Fig. 11a
+  // Sound pulses (docs/sound.md) through long frictionless packings at these
+  // pressures, at alpha = 1 as the velocities figure; N_sound 0: none.
+  std::size_t N_sound = 0;
+  std::vector<double> sound_pressures;
+  double sound_aspect = 24.0;          // the sample's length over its width
+  double sound_wavelength = 10.0;      // mean grain diameters
   std::string note;                    // what this scale leaves out and why
 };
 

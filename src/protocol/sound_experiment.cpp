@@ -34,6 +34,7 @@ void SoundSettings::validate() const {
   if (!(grain_density > 0.0)) throw InputError(fmt::format("sound: grain density {} must be > 0", grain_density));
   if (!(settle_tolerance > 0.0 && settle_tolerance < 1e-3))
     throw InputError(fmt::format("sound: settle tolerance {} must lie in (0, 1e-3)", settle_tolerance));
+  if (alpha && !(*alpha >= 0.0 && *alpha <= 1.0)) throw InputError(fmt::format("sound --alpha {}: must lie in [0, 1]", *alpha));
   if (friction && !(*friction > 0.0)) throw InputError(fmt::format("sound: pulse friction {} must be > 0", *friction));
 }
 
@@ -66,8 +67,9 @@ SoundSpeeds speeds_of(const Moduli& m, int dim, double rho) {
 SoundExperiment sound_experiment(const System& given, const SoundSettings& s,
                                  const std::function<void(const std::string&, double)>& progress) {
   s.validate();
-  System packing = given;
-  if (packing.law().has_tangential() && s.friction) {
+  System packing = s.alpha ? moduli_state(given, ModuliLaw{.alpha = *s.alpha, .friction = s.friction.value_or(kModuliFriction)})
+                           : given;
+  if (!s.alpha && packing.law().has_tangential() && s.friction) {
     ContactLaw law = packing.law();
     law.friction = *s.friction;
     packing.set_law(law);
@@ -76,6 +78,7 @@ SoundExperiment sound_experiment(const System& given, const SoundSettings& s,
   const double diameter = 2.0 * packing.particles().mean_radius();
   SoundExperiment out;
   out.friction = packing.law().friction;
+  out.tangential = packing.law().has_tangential();
   out.highest_frequency_bound =
       std::sqrt(highest_frequency_squared_bound(packing, packing.law().has_tangential() ? packing.law().alpha : 0.0));
   out.time_step = s.time_step > 0.0 ? s.time_step : 0.2 / out.highest_frequency_bound;

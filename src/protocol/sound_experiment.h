@@ -16,6 +16,11 @@
 //              packing's highest frequency (vibrational_modes.h): the fastest
 //              mode turns by at most 0.2 rad per step (velocity Verlet is
 //              stable below 2), the pulse's own frequencies by far less;
+//   law        the packing's own, or with `alpha` the law of the paper's
+//              strain steps (strain_step.h `moduli_state`: fresh springs of
+//              stiffness alpha k_t, a large mu_f, grains at rest), so that
+//              a frictionless packing carries pulses at alpha = 1 as its
+//              moduli do;
 //   friction   where the law has tangential forces, the pulse runs with the
 //              Coulomb coefficient `friction` (default: large, as the strain
 //              steps, protocol/strain_step.h): a prepared frictional packing
@@ -59,6 +64,8 @@ struct SoundSettings {
   int planes = 24;
   int check_planes = 4;               // planes the linearity check compares
   double window_tolerance = 0.01;
+  // The strain steps' law with this alpha (above); none: the packing's own law.
+  std::optional<double> alpha;
   // Coulomb coefficient during the pulse (tangential laws only); none: the packing's own.
   std::optional<double> friction = kModuliFriction;
   double settle_tolerance = 1e-8;
@@ -95,7 +102,8 @@ struct SoundExperiment {
   std::vector<PulseMeasurement> pulses;      // per polarisation, then per amplitude (ascending)
   double friction = 0.0;                     // the Coulomb coefficient the pulses ran with
   BalanceRatios balance_before, balance_after;  // force and torque ratios before and after settling
-  bool settled = false;                      // settled below settle_tolerance (frictional laws)
+  bool tangential = false;                   // the pulse law has tangential forces (then friction and settling apply)
+  bool settled = false;                      // settled below settle_tolerance (tangential laws)
   std::uint64_t settle_steps = 0;
   double seconds = 0.0;
 };

@@ -1,11 +1,22 @@
 #include "response/contact_network.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 
+#include "core/error.h"
 #include "measure/coordination.h"
 
 namespace granpack {
+
+double network_alpha(const ContactLaw& law, std::optional<double> given, const char* use) {
+  const double alpha = given.value_or(law.has_tangential() ? law.alpha : 0.0);
+  if (!(alpha >= 0.0 && alpha <= 1.0)) throw InputError(fmt::format("{} alpha = {}: must lie in [0, 1]", use, alpha));
+  if (alpha > 0.0 && !(law.k_t > 0.0))
+    throw InputError(fmt::format("{} alpha = {} needs the law's k_t > 0 (got {})", use, alpha, law.k_t));
+  return alpha;
+}
 
 std::size_t ContactNetwork::network_grains() const {
   return static_cast<std::size_t>(std::count(removed.begin(), removed.end(), false));

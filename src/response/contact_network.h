@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,7 +35,12 @@ struct ContactNetwork {
   std::size_t network_grains() const;
 };
 
-// alpha in [0, 1] (validated by the caller); two contacts count as
+// The tangential stiffness scale of a linearised network: `alpha` if given,
+// else the law's (0 without a tangential part); InputError, naming `use`,
+// outside [0, 1] or where alpha > 0 and the law has no k_t.
+double network_alpha(const ContactLaw& law, std::optional<double> alpha, const char* use);
+
+// alpha in [0, 1] (network_alpha); two contacts count as
 // antiparallel when |n_1 + n_2| < antiparallel_tolerance.
 ContactNetwork contact_network(const System& system, double alpha, double antiparallel_tolerance);
 

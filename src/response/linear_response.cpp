@@ -48,10 +48,7 @@ LinearResponse linear_response(const System& system, const LinearResponseOptions
   const int nv = voigt_size(dim);
   const std::size_t n = system.size();
   const ContactLaw& law = system.law();
-  const double alpha = options.alpha.value_or(law.has_tangential() ? law.alpha : 0.0);
-  if (!(alpha >= 0.0 && alpha <= 1.0)) throw InputError(fmt::format("linear response alpha = {}: must lie in [0, 1]", alpha));
-  if (alpha > 0.0 && !(law.k_t > 0.0))
-    throw InputError(fmt::format("linear response alpha = {} needs the law's k_t > 0 (got {})", alpha, law.k_t));
+  const double alpha = network_alpha(law, options.alpha, "linear response");
   if (!(options.min_pivot_ratio >= 0.0)) throw InputError("linear response min_pivot_ratio must be >= 0");
   out.dim = dim;
   out.alpha = alpha;

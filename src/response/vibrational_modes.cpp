@@ -97,10 +97,7 @@ const char* to_string(ModesMethod m) {
 VibrationalModes vibrational_modes(const System& system, const ModesOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const ContactLaw& law = system.law();
-  const double alpha = options.alpha.value_or(law.has_tangential() ? law.alpha : 0.0);
-  if (!(alpha >= 0.0 && alpha <= 1.0)) throw InputError(fmt::format("modes alpha = {}: must lie in [0, 1]", alpha));
-  if (alpha > 0.0 && !(law.k_t > 0.0))
-    throw InputError(fmt::format("modes alpha = {} needs the law's k_t > 0 (got {})", alpha, law.k_t));
+  const double alpha = network_alpha(law, options.alpha, "modes");
   if (options.count < 1) throw InputError(fmt::format("modes count = {}: must be >= 1", options.count));
   if (!(options.lanczos_tolerance > 0.0 && options.lanczos_tolerance < 1e-3))
     throw InputError(fmt::format("modes lanczos tolerance = {}: must lie in (0, 1e-3)", options.lanczos_tolerance));
@@ -278,7 +275,7 @@ PlateauOnset plateau_onset(const VibrationalModes& modes, int bins) {
   if (best + 1 == dos.size() && !modes.whole_spectrum) {
     out.note = "the reduced density still rises at the highest computed mode: compute more modes";
   } else if (best == first) {
-    out.omega = mid;
+    out.omega = dos[best].omega_high;
     out.below_lowest_bin = true;
     out.note = "the reduced density is largest in the lowest occupied bin: omega* lies at or below it";
   } else {

@@ -30,7 +30,7 @@ struct ModesOptions {
   std::optional<double> alpha;
   ModesMethod method = ModesMethod::automatic;
   // automatic: the whole spectrum (dense) up to this many degrees of freedom, else Lanczos.
-  int dense_dof_limit = 6000;
+  int dense_dof_limit = 3000;
   // Lanczos: the number of modes above the zero modes.
   int count = 200;
   // Lanczos: relative accuracy of each Ritz value of the shifted inverse.
@@ -105,7 +105,7 @@ std::vector<DosBin> density_of_states(const VibrationalModes& modes, int bins);
 // omega^(D-1), above it D flattens into the plateau (the boson peak).
 struct PlateauOnset {
   std::optional<double> omega;   // [rad/s]; none where the computed modes end before the peak
-  bool below_lowest_bin = false; // the peak is in the lowest occupied bin: omega* is at most this
+  bool below_lowest_bin = false; // the peak is in the lowest occupied bin: omega* is at most its upper edge, given
   double reduced_density = 0.0;  // the peak's D / omega^(D-1)
   std::string note;              // "ok" or why not
 };

@@ -160,6 +160,12 @@ TEST_F(ReproduceTiny, WritesEveryFigureAndATableRowPerPaperNumber) {
   EXPECT_TRUE(uniaxial.at("friction").get<bool>());
   EXPECT_EQ(uniaxial.at("stress_controlled"), "sigma_zz");
   EXPECT_LE(uniaxial.at("pressure_deviation").get<double>(), uniaxial.at("pressure_tolerance").get<double>());
+  // The sound stage: pulses of both polarisations through the long packing,
+  // inside the linear window, and drawn in the velocities figure.
+  const json sound = read_json(dir_ / "sound" / "p1e+06" / "summary.json");
+  ASSERT_EQ(sound.at("pulses").size(), 2u);
+  for (const auto& pulse : sound.at("pulses")) EXPECT_TRUE(pulse.at("linear").get<bool>()) << pulse.dump();
+  EXPECT_NE(read_text(dir_ / "figures" / "velocities.csv").find("pulse"), std::string::npos);
   // Coord b is not planned at this scale: absent, with the reason.
   EXPECT_FALSE(fs::exists(dir_ / "figures" / "coord_b.png"));
   EXPECT_NE(md.find("- coord_b: sweep_friction was not run"), std::string::npos);
