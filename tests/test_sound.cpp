@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "io/state_file.h"
 #include "protocol/sound_analysis.h"
@@ -181,6 +182,41 @@ TEST(VibrationalModes, FccZeroModesAreTheTranslations) {
   EXPECT_EQ(m.zero_modes, 3u);
   EXPECT_EQ(m.unstable_modes, 0u);
   EXPECT_TRUE(m.whole_spectrum);
+}
+
+// Synthetic spectra in 3D: N(omega) modes below omega, D = dN/domega.
+VibrationalModes synthetic_modes(const std::function<double(double)>& count, double top, int n) {
+  VibrationalModes m;
+  m.dim = 3;
+  m.whole_spectrum = true;
+  m.dofs = static_cast<std::size_t>(n);
+  m.zero_tolerance = 1e-30;
+  m.eigenvalues.resize(n);
+  // omega_k solves count(omega) = k + 1/2 (bisection: count rises).
+  for (int k = 0; k < n; ++k) {
+    double lo = 0.0, hi = top;
+    for (int it = 0; it < 100; ++it) (count(0.5 * (lo + hi)) < k + 0.5 ? lo : hi) = 0.5 * (lo + hi);
+    m.eigenvalues(k) = 0.25 * (lo + hi) * (lo + hi);
+  }
+  return m;
+}
+
+TEST(VibrationalModes, PlateauOnsetIsThePeakOfTheReducedDensity) {
+  // D ~ omega^3 up to omega0 = 1, then a plateau at the same height, over
+  // 8000 modes up to omega = 10: D / omega^2 rises as omega, then falls as
+  // omega^-2, so it peaks at omega0, with three occupied bins of 0.25 below.
+  const double n = 8000.0, top = 10.0, c = n / (0.25 + (top - 1.0));
+  const auto rise_then_flat = [&](double w) { return c * (w < 1.0 ? w * w * w * w / 4.0 : 0.25 + (w - 1.0)); };
+  const PlateauOnset found = plateau_onset(synthetic_modes(rise_then_flat, top, 8000), 40);
+  ASSERT_TRUE(found.omega);
+  EXPECT_FALSE(found.upper_bound) << found.note;
+  EXPECT_NEAR(*found.omega, 1.0, 0.25);  // the centre of a bin next to omega0
+  // A plateau from the lowest mode on: the peak is the first bin, an upper bound.
+  const auto flat = [&](double w) { return n * w / top; };
+  const PlateauOnset bound = plateau_onset(synthetic_modes(flat, top, 8000), 40);
+  ASSERT_TRUE(bound.omega);
+  EXPECT_TRUE(bound.upper_bound);
+  EXPECT_LE(*bound.omega, 0.25 + 1e-12);
 }
 
 }  // namespace

@@ -114,9 +114,10 @@ void run_modes(const ModesCliOptions& o) {
                                  {"omega_D_rad_s", debye->debye_frequency(packing.dim() * static_cast<double>(modes.network_grains))}}
                            : json(nullptr);
   summary["omega_star"] = {{"omega_rad_s", onset ? json(*onset) : json(nullptr)},
-                           {"at_or_below", plateau.below_lowest_bin},
+                           {"upper_bound", plateau.upper_bound},
                            {"note", plateau.note},
-                           {"criterion", fmt::format("peak of D(omega) / omega^{} over {} bins", packing.dim() - 1, o.bins)}};
+                           {"criterion", fmt::format("peak of D(omega) / omega^{} over {} bins, resolved with 3 or more occupied bins below it",
+                                                        packing.dim() - 1, o.bins)}};
   double mean_pr = 0.0;
   for (Eigen::Index k = 0; k < modes.participation.size(); ++k) mean_pr += modes.participation(k);
   summary["mean_participation"] = modes.participation.size() ? mean_pr / static_cast<double>(modes.participation.size()) : 0.0;
@@ -135,7 +136,7 @@ void run_modes(const ModesCliOptions& o) {
              "{:.1f} s -> {}\n",
              modes.eigenvalues.size(), modes.dofs, to_string(modes.method), modes.converged ? "converged" : "NOT converged",
              modes.zero_modes, modes.expected_zero_modes, modes.unstable_modes, w_lowest,
-             onset ? fmt::format("{}{:.6g} rad/s", plateau.below_lowest_bin ? "<= " : "", *onset) : plateau.note, modes.seconds, o.out);
+             onset ? fmt::format("{}{:.6g} rad/s", plateau.upper_bound ? "<= " : "", *onset) : plateau.note, modes.seconds, o.out);
   if (!modes.converged) throw PhysicsError(fmt::format("modes: {}", modes.message));
 }
 

@@ -230,6 +230,9 @@ double DebyeLaw::density(double omega) const {
 }
 
 namespace {
+// omega* counts as resolved when at least this many occupied bins lie below the peak.
+constexpr std::size_t kDebyeBins = 3;
+
 // The nonzero modes' omega, ascending.
 std::vector<double> nonzero_omegas(const VibrationalModes& modes) {
   std::vector<double> w;
@@ -256,30 +259,32 @@ std::vector<DosBin> density_of_states(const VibrationalModes& modes, int bins) {
 PlateauOnset plateau_onset(const VibrationalModes& modes, int bins) {
   const std::vector<DosBin> dos = density_of_states(modes, bins);
   PlateauOnset out;
-  std::size_t best = dos.size(), first = dos.size();
+  std::size_t best = dos.size(), occupied_below = 0, occupied = 0;
   for (std::size_t b = 0; b < dos.size(); ++b) {
     if (dos[b].modes == 0) continue;
-    if (first == dos.size()) first = b;
     const double mid = 0.5 * (dos[b].omega_low + dos[b].omega_high);
     const double reduced = dos[b].density / std::pow(mid, modes.dim - 1);
     if (best == dos.size() || reduced > out.reduced_density) {
       best = b;
       out.reduced_density = reduced;
+      occupied_below = occupied;
     }
+    ++occupied;
   }
   if (best == dos.size()) {
     out.note = "no nonzero mode";
     return out;
   }
-  const double mid = 0.5 * (dos[best].omega_low + dos[best].omega_high);
   if (best + 1 == dos.size() && !modes.whole_spectrum) {
     out.note = "the reduced density still rises at the highest computed mode: compute more modes";
-  } else if (best == first) {
+  } else if (occupied_below < kDebyeBins) {
     out.omega = dos[best].omega_high;
-    out.below_lowest_bin = true;
-    out.note = "the reduced density is largest in the lowest occupied bin: omega* lies at or below it";
+    out.upper_bound = true;
+    out.note = fmt::format("the reduced density peaks within the lowest {} occupied bins: the Debye regime below omega* "
+                           "is not resolved (more grains, or more bins), omega* is at most this",
+                           kDebyeBins + 1);
   } else {
-    out.omega = mid;
+    out.omega = 0.5 * (dos[best].omega_low + dos[best].omega_high);
     out.note = "ok";
   }
   return out;

@@ -102,10 +102,12 @@ std::vector<DosBin> density_of_states(const VibrationalModes& modes, int bins);
 // omega*, the onset of the plateau (docs/modes.md): the centre of the bin
 // of `bins` (density_of_states) where the reduced density of states
 // D(omega) / omega^(D-1) is largest: below it D grows as the Debye law
-// omega^(D-1), above it D flattens into the plateau (the boson peak).
+// omega^(D-1), above it D flattens into the plateau (the boson peak). It
+// counts as resolved when three or more occupied bins lie below the peak;
+// otherwise the peak bin's upper edge is given as an upper bound.
 struct PlateauOnset {
   std::optional<double> omega;   // [rad/s]; none where the computed modes end before the peak
-  bool below_lowest_bin = false; // the peak is in the lowest occupied bin: omega* is at most its upper edge, given
+  bool upper_bound = false;      // omega* is at most `omega` (the Debye regime is not resolved)
   double reduced_density = 0.0;  // the peak's D / omega^(D-1)
   std::string note;              // "ok" or why not
 };
