@@ -12,6 +12,7 @@ endif()
 option(GRANPACK_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(GRANPACK_NATIVE "Optimise for the build machine (-march=native)" ON)
 option(GRANPACK_TESTS "Build the tests" ON)
+option(GRANPACK_PYTHON_MODULE "Build the Python module (python/granpack, pybind11)" ON)
 # Fuzz build (clang only, `make fuzz`): the input readers and what they need,
 # instrumented for libFuzzer + ASan + UBSan, and the fuzz/ targets; nothing else.
 option(GRANPACK_FUZZ "Build the libFuzzer targets of the input readers (clang)" OFF)
@@ -62,6 +63,13 @@ add_library(granpack_lib STATIC ${GRANPACK_LIB_SOURCES})
 # anonymous-namespace type that may not join a batch.
 set_target_properties(granpack_lib PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 set_source_files_properties(src/response/sparse_cholesky.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# Position-independent, so that the Python module (a shared object) can link
+# it; -fno-semantic-interposition keeps GCC inlining the library's own
+# functions as it does without -fPIC.
+if(GRANPACK_PYTHON_MODULE AND NOT GRANPACK_SANITIZE)
+  set_target_properties(granpack_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(granpack_lib PRIVATE -fno-semantic-interposition)
+endif()
 target_include_directories(granpack_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_options(granpack_lib PRIVATE ${GRANPACK_WARNINGS})
 target_compile_definitions(granpack_lib PUBLIC
@@ -82,6 +90,28 @@ file(GLOB GRANPACK_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(granpack ${GRANPACK_CLI_SOURCES})
 target_compile_options(granpack PRIVATE ${GRANPACK_WARNINGS})
 target_link_libraries(granpack PRIVATE granpack_lib)
+
+# import granpack: the pybind11 module _granpack and the package's Python
+# files, assembled in build/python/granpack (docs/python.md). Not in the
+# sanitizer build (an instrumented module needs an instrumented interpreter).
+if(GRANPACK_PYTHON_MODULE AND NOT GRANPACK_SANITIZE)
+  # Debian's interpreter, the one the README names (not whichever python3 is first on PATH).
+  set(PYBIND11_FINDPYTHON ON)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")
+  find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)
+  file(GLOB GRANPACK_PYTHON_BINDINGS CONFIGURE_DEPENDS src/python/*.cpp)
+  pybind11_add_module(granpack_python MODULE ${GRANPACK_PYTHON_BINDINGS})
+  set_target_properties(granpack_python PROPERTIES OUTPUT_NAME _granpack
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/granpack)
+  target_compile_options(granpack_python PRIVATE ${GRANPACK_WARNINGS})
+  target_link_libraries(granpack_python PRIVATE granpack_lib)
+  file(GLOB GRANPACK_PYTHON_FILES CONFIGURE_DEPENDS python/granpack/*.py)
+  foreach(f ${GRANPACK_PYTHON_FILES})
+    get_filename_component(name ${f} NAME)
+    configure_file(${f} ${CMAKE_BINARY_DIR}/python/granpack/${name} COPYONLY)
+  endforeach()
+endif()
 
 if(GRANPACK_TESTS)
   enable_testing()

@@ -7,7 +7,8 @@ set -euo pipefail
 # CMake find_package names they provide: GTest, benchmark, OpenMP (g++),
 # Eigen3, CHOLMOD (libsuitesparse-dev), LAPACK (liblapack-dev), Spectra
 # (libspectra-dev, the Lanczos eigensolver of the vibrational modes), GSL, CLI11, tomlplusplus,
-# nlohmann_json, fmt, HDF5; Python: matplotlib, numpy, h5py.
+# nlohmann_json, fmt, HDF5, pybind11 (the Python module, python/granpack);
+# Python: matplotlib, numpy, h5py, pytest (the Python package's tests).
 # libomp-dev: OpenMP for clang (the fuzz build's find_package(OpenMP)).
 # libopenblas0-openmp: takes over libblas.so.3 / liblapack.so.3 (Debian
 # alternatives), so CHOLMOD's supernodal factorisation runs on OpenBLAS
@@ -19,7 +20,8 @@ packages=(
   libopenblas0-openmp
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libhdf5-dev hdf5-tools
-  python3 python3-matplotlib python3-numpy python3-h5py
+  python3 python3-dev python3-matplotlib python3-numpy python3-h5py
+  pybind11-dev python3-pytest
   lammps
   clang libclang-rt-14-dev libomp-dev
 )

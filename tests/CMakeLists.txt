@@ -73,6 +73,7 @@ add_subdirectory(response)
 add_subdirectory(analysis)
 add_subdirectory(reproduce)
 add_subdirectory(robustness)
+add_subdirectory(python)
 
 # `make sanitize` builds only these (the unit tests) under ASan + UBSan.
 get_property(granpack_unit_tests GLOBAL PROPERTY GRANPACK_UNIT_TESTS)

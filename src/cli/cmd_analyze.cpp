@@ -25,8 +25,8 @@
 
 #include "cli/commands.h"
 #include "cli/equilibrium_options.h"
-#include "cli/measures_json.h"
-#include "cli/response_gate.h"
+#include "measure/measures_json.h"
+#include "measure/response_gate.h"
 #include "cli/run_output.h"
 #include "core/error.h"
 #include "dynamics/integrator.h"

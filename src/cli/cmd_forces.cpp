@@ -7,7 +7,7 @@
 
 #include "cli/commands.h"
 #include "cli/equilibrium_options.h"
-#include "cli/measures_json.h"
+#include "measure/measures_json.h"
 #include "cli/model_options.h"
 #include "cli/run_output.h"
 #include "dynamics/integrator.h"

@@ -9,15 +9,11 @@
 
 #include "cli/commands.h"
 #include "cli/equilibrium_options.h"
-#include "cli/measures_json.h"
 #include "cli/run_output.h"
 #include "core/error.h"
-#include "dynamics/integrator.h"
 #include "io/atomic_write.h"
 #include "io/state_file.h"
-#include "measure/packing_measures.h"
-#include "response/linear_response.h"
-#include "response/vibrational_modes.h"
+#include "protocol/modes_report.h"
 
 namespace granpack::cli {
 
@@ -40,34 +36,19 @@ ModesMethod method_of(const std::string& name) {
 }
 
 void run_modes(const ModesCliOptions& o) {
-  if (o.bins < 1) throw InputError(fmt::format("--bins {}: must be >= 1", o.bins));
   io::LoadedState loaded = io::read_state_file(o.in);
   System& packing = loaded.system;
-  prime_forces(packing);
-  const PackingMeasures measures = measure_packing(packing);
-  const EquilibriumVerdict verdict = recorded_verdict(packing, measures, loaded.record, o.in, o.equilibrium.tolerances);
-  if (!verdict.at_equilibrium && !o.force)
-    throw InputError(fmt::format("--in {}: not at equilibrium ({}); its modes would be those of a state that moves (--force "
-                                 "computes them anyway)",
-                                 o.in, verdict.summary()));
-  fmt::print("{}\n", verdict_line("modes", verdict));
+  const JudgedPacking judged = judge_packing(packing, loaded.record, o.in, o.equilibrium.tolerances, o.force,
+                                             "its modes would be those of a state that moves");
+  fmt::print("{}\n", verdict_line("modes", judged.verdict));
   ModesOptions mo;
   mo.alpha = o.alpha;
   mo.method = method_of(o.method);
   mo.count = o.count;
-  LinearResponseOptions lo;
-  lo.alpha = o.alpha;
-  const LinearResponse response = linear_response(packing, lo);
-  const VibrationalModes modes = vibrational_modes(packing, mo);
+  const ModesReport report = modes_report(packing, mo, o.bins);
+  const VibrationalModes& modes = report.modes;
 
   RunOutput out(o.out, "modes");
-  const bool two_d = packing.dim() == 2;
-  std::optional<DebyeLaw> debye;
-  if (response.ok() && response.B_moduli.shear > 0.0) {
-    const double rho = modes.network_mass / modes.volume;
-    const double M = response.B_moduli.bulk + (two_d ? 1.0 : 4.0 / 3.0) * response.B_moduli.shear;
-    debye = DebyeLaw{packing.dim(), modes.volume, std::sqrt(M / rho), std::sqrt(response.B_moduli.shear / rho)};
-  }
   std::string csv = "index,omega2_1_s2,omega_rad_s,frequency_Hz,participation\n";
   for (Eigen::Index k = 0; k < modes.eigenvalues.size(); ++k) {
     const double w = std::sqrt(std::max(modes.eigenvalues(k), 0.0));
@@ -76,57 +57,22 @@ void run_modes(const ModesCliOptions& o) {
   }
   io::write_text_atomically(out.file("modes.csv"), csv);
   std::string dos = "omega_low_rad_s,omega_high_rad_s,modes,density_s,debye_density_s\n";
-  for (const DosBin& b : density_of_states(modes, o.bins)) {
-    const double mid = 0.5 * (b.omega_low + b.omega_high);
+  for (const DosBin& b : report.dos) {
+    const std::optional<double> debye = debye_density_per_dof(report, b);
     dos += fmt::format("{:.10g},{:.10g},{},{:.10g},{}\n", b.omega_low, b.omega_high, b.modes, b.density,
-                       debye ? fmt::format("{:.10g}", debye->density(mid) / static_cast<double>(modes.dofs)) : "");
+                       debye ? fmt::format("{:.10g}", *debye) : "");
   }
   io::write_text_atomically(out.file("dos.csv"), dos);
-
-  const PlateauOnset plateau = plateau_onset(modes, o.bins);
-  const std::optional<double> onset = plateau.omega;
-  json summary;
-  summary["input"] = o.in;
-  summary["equilibrium"] = equilibrium_json(verdict);
-  summary["forced"] = !verdict.at_equilibrium;
-  summary["pressure"] = measures.pressure;
-  summary["units"] = {{"pressure", two_d ? "N/m" : "Pa"}, {"omega", "rad/s"}};
-  summary["method"] = to_string(modes.method);
-  summary["whole_spectrum"] = modes.whole_spectrum;
-  summary["converged"] = modes.converged;
-  summary["message"] = modes.message;
-  summary["alpha"] = modes.alpha;
-  summary["rotations"] = modes.rotations;
-  summary["grains"] = modes.grains;
-  summary["network_grains"] = modes.network_grains;
-  summary["network_contacts"] = modes.network_contacts;
-  summary["removed"] = modes.rattlers;
-  summary["dofs"] = modes.dofs;
-  summary["modes_computed"] = modes.eigenvalues.size();
-  summary["zero_modes"] = modes.zero_modes;
-  summary["expected_zero_modes"] = modes.expected_zero_modes;
-  summary["unstable_modes"] = modes.unstable_modes;
-  summary["zero_tolerance_1_s2"] = modes.zero_tolerance;
-  summary["seconds"] = modes.seconds;
-  summary["debye"] = debye ? json{{"v_p_m_s", debye->v_p},
-                                 {"v_s_m_s", debye->v_s},
-                                 {"rho", modes.network_mass / modes.volume},
-                                 {"omega_D_rad_s", debye->debye_frequency(packing.dim() * static_cast<double>(modes.network_grains))}}
-                           : json(nullptr);
-  summary["omega_star"] = {{"omega_rad_s", onset ? json(*onset) : json(nullptr)},
-                           {"upper_bound", plateau.upper_bound},
-                           {"note", plateau.note},
-                           {"criterion", fmt::format("peak of D(omega) / omega^{} over {} bins, resolved with 3 or more occupied bins below it",
-                                                        packing.dim() - 1, o.bins)}};
-  double mean_pr = 0.0;
-  for (Eigen::Index k = 0; k < modes.participation.size(); ++k) mean_pr += modes.participation(k);
-  summary["mean_participation"] = modes.participation.size() ? mean_pr / static_cast<double>(modes.participation.size()) : 0.0;
+  json summary = judged_packing_json(o.in, judged);
+  summary.update(modes_json(report));
   out.write_summary(summary);
   if (o.plots) {
     const std::string cmd =
         fmt::format("'{}' '{}/python/plot_modes.py' '{}'", GRANPACK_PYTHON, GRANPACK_SOURCE_DIR, out.dir().string());
     if (std::system(cmd.c_str()) != 0) throw std::runtime_error(fmt::format("plotting failed: {}", cmd));
   }
+  const PlateauOnset& plateau = report.plateau;
+  const std::optional<double> onset = plateau.omega;
   const double w_lowest = [&] {
     for (Eigen::Index k = 0; k < modes.eigenvalues.size(); ++k)
       if (modes.eigenvalues(k) > modes.zero_tolerance) return std::sqrt(modes.eigenvalues(k));

@@ -25,8 +25,8 @@
 #include "cli/checkpointer.h"
 #include "cli/commands.h"
 #include "cli/equilibrium_options.h"
-#include "cli/measures_json.h"
-#include "cli/response_gate.h"
+#include "measure/measures_json.h"
+#include "measure/response_gate.h"
 #include "cli/run_output.h"
 #include "cli/signals.h"
 #include "core/error.h"
@@ -37,11 +37,10 @@
 #include "io/state_file.h"
 #include "measure/packing_fraction.h"
 #include "protocol/elastic_moduli.h"
+#include "protocol/moduli_report.h"
 #include "protocol/relaxation.h"
 #include "protocol/rest_polish.h"
 #include "response/linear_response.h"
-#include "theory/acoustics.h"
-#include "theory/isotropic.h"
 
 namespace granpack::cli {
 
@@ -90,44 +89,19 @@ ModuliOptions options_from(const json& j, const std::string& dir) {
   return o;
 }
 
-// Why a polish that applies was not run: "--no-polish", "no rigid backbone", or "" (it ran).
-json polish_json(const RestPolish& p, const std::string& skipped) {
-  return {{"applied", p.applies && skipped.empty()},
-          {"skipped", skipped.empty() ? json() : json(skipped)},
-          {"converged", p.converged},
-          {"diagnosis", p.diagnosis},
-          {"force_ratio_before", p.force_ratio_before},
-          {"force_ratio_after", p.force_ratio_after},
-          {"pressure_before", p.pressure_before},
-          {"pressure_after", p.pressure_after},
-          {"pressure_change", (p.pressure_after - p.pressure_before) / p.pressure_before},
-          {"round_off_floor", p.round_off_floor},
-          {"newton_iterations", p.newton_iterations},
-          {"fire_iterations", p.fire_iterations},
-          {"wall_s", p.seconds}};
-}
-
-// The linear response answers for a packing at rest: polish a frictionless
-// one at fixed cell (protocol/rest_polish.h), unless `skipped` says why not
-// (--no-polish; no rigid backbone, which nothing can bring to rest), and say so.
-RestPolish polish_for_linear_response(System& packing, double dt, const std::string& skipped) {
-  RestPolishSettings ps;
-  ps.time_step = dt;
+// What the polish did, or why the packing is measured as given.
+void print_polish(const RestPolish& p, const std::string& skipped) {
+  if (!p.applies) return;
   if (!skipped.empty()) {
-    const RestPolish p = rest_as_given(packing, ps);
-    if (p.applies)
-      fmt::print("moduli: not polished ({}): the linear response answers for the packing as given, force ratio {:.3g} "
-                 "(not at rest: above {:.0e})\n", skipped, p.force_ratio_before, ps.force_tolerance);
-    return p;
+    fmt::print("moduli: not polished ({}): the linear response answers for the packing as given, force ratio {:.3g} "
+               "(not at rest: above {:.0e})\n", skipped, p.force_ratio_before, RestPolishSettings{}.force_tolerance);
+    return;
   }
-  const RestPolish p = polish_to_rest(packing, ps);
-  if (p.applies)
-    fmt::print("moduli: polished at fixed cell for the linear response: force ratio {:.3g} -> {:.3g} ({} Newton, {} FIRE "
-               "iterations, {:.1f} s), p moved by {:.2g} relative{}\n",
-               p.force_ratio_before, p.force_ratio_after, p.newton_iterations, p.fire_iterations, p.seconds,
-               (p.pressure_after - p.pressure_before) / p.pressure_before,
-               p.converged ? "" : fmt::format(": NOT at rest, {}", p.diagnosis));
-  return p;
+  fmt::print("moduli: polished at fixed cell for the linear response: force ratio {:.3g} -> {:.3g} ({} Newton, {} FIRE "
+             "iterations, {:.1f} s), p moved by {:.2g} relative{}\n",
+             p.force_ratio_before, p.force_ratio_after, p.newton_iterations, p.fire_iterations, p.seconds,
+             (p.pressure_after - p.pressure_before) / p.pressure_before,
+             p.converged ? "" : fmt::format(": NOT at rest, {}", p.diagnosis));
 }
 
 // The strain steps work on a few copies of the packing; the linear response
@@ -146,84 +120,6 @@ MemoryEstimate moduli_memory(const System& fresh, bool dynamic, bool linear) {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-json matrix_json(const VoigtMatrix& M) {
-  json rows = json::array();
-  for (Eigen::Index i = 0; i < M.rows(); ++i) {
-    json row = json::array();
-    for (Eigen::Index j = 0; j < M.cols(); ++j) row.push_back(M(i, j));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-json directions_json(const Moduli& m) {
-  json d = json::object();
-  for (const auto& s : m.directions) d[s.name] = s.modulus;
-  return d;
-}
-
-// K, mu and what follows from them; undefined values (mu <= 0, NaN) are null.
-json moduli_json(const Moduli& relaxed, const Moduli& affine, int dim, double phi, double rho_g) {
-  const double K = relaxed.bulk, mu = relaxed.shear;
-  const bool defined = std::isfinite(K) && std::isfinite(mu);
-  json j{{"K", K}, {"mu", mu}, {"K_affine", affine.bulk}, {"mu_affine", affine.shear},
-         {"K_over_mu", defined ? json(K / mu) : json()}, {"K_over_mu_affine", affine.bulk / affine.shear},
-         {"poisson", json()}, {"v_p", json()}, {"v_s", json()}, {"min_shear", relaxed.min_shear},
-         {"has_negative_modulus", relaxed.has_negative || affine.has_negative},
-         {"directions", directions_json(relaxed)}, {"directions_affine", directions_json(affine)}};
-  if (defined) j["poisson"] = dim == 3 ? theory::poisson_ratio_3d(K, mu) : theory::poisson_ratio_2d(K, mu);
-  if (defined && dim == 3 && mu > 0.0 && K >= 0.0) {
-    const theory::SoundSpeeds v = theory::sound_speeds(K, mu, phi, rho_g);
-    j["v_p"] = v.p_wave;
-    j["v_s"] = v.s_wave;
-  }
-  return j;
-}
-
-json dynamic_json(const ElasticModuli& e, double phi, double rho_g, double wall) {
-  const AmplitudeResult& h = e.main();
-  json j = moduli_json(h.relaxed, h.affine, e.dim, phi, rho_g);
-  json tests = json::array(), sweep = json::array();
-  for (const auto& t : h.tests)
-    tests.push_back({{"name", t.name}, {"plus", t.plus}, {"minus", t.minus}, {"mean", t.mean}, {"affine", t.affine},
-                     {"converged", t.converged}, {"steps", t.steps}, {"force_ratio", t.force_ratio},
-                     {"torque_ratio", t.torque_ratio}});
-  for (const auto& a : e.amplitudes)
-    sweep.push_back({{"strain", a.strain}, {"K", a.relaxed.bulk}, {"mu", a.relaxed.shear}, {"K_plus", a.plus.bulk},
-                     {"K_minus", a.minus.bulk}, {"mu_plus", a.plus.shear}, {"mu_minus", a.minus.shear},
-                     {"K_affine", a.affine.bulk}, {"mu_affine", a.affine.shear},
-                     {"plus_minus_difference", a.plus_minus_difference}, {"converged", a.converged}});
-  j.update({{"alpha", e.alpha}, {"strain", h.strain}, {"K_plus", h.plus.bulk}, {"K_minus", h.minus.bulk},
-            {"mu_plus", h.plus.shear}, {"mu_minus", h.minus.shear}, {"tests", tests}, {"B", matrix_json(h.B)},
-            {"B_affine", matrix_json(h.B_affine)}, {"by_strain", sweep}, {"linear_window", e.linear_window},
-            {"reference_pressure", e.pressure}, {"converged", e.converged},
-            {"settle", {{"converged", e.settled}, {"steps", e.settle_steps}, {"tolerance", e.settle_tolerance}}},
-            {"wall_s", wall}});
-  return j;
-}
-
-json linear_json(const LinearResponse& r, double phi, double rho_g, double wall) {
-  json j = moduli_json(r.B_moduli, r.B_affine_moduli, r.dim, phi, rho_g);
-  j.update({{"alpha", r.alpha}, {"status", to_string(r.status)}, {"message", r.message}, {"C", matrix_json(r.C)},
-            {"C_affine", matrix_json(r.C_affine)}, {"B", matrix_json(r.B)}, {"B_affine", matrix_json(r.B_affine)},
-            {"K_C", r.C_moduli.bulk}, {"mu_C", r.C_moduli.shear}, {"network_grains", r.network_grains},
-            {"rattlers", r.rattlers}, {"rolling_removed", r.rolling_removed}, {"dofs", r.dofs},
-            {"relative_residual", r.relative_residual}, {"pivot_ratio", r.pivot_ratio},
-            {"negative_pivots", r.negative_pivots}, {"zero_pivots", r.zero_pivots},
-            {"unbalanced_force_ratio", r.unbalanced_force_ratio}, {"wall_s", wall}});
-  return j;
-}
-
-json difference_json(const json& dynamic, const json& linear) {
-  json d = json::object();
-  for (const char* key : {"K", "mu", "K_affine", "mu_affine"}) {
-    const json& a = dynamic[key];
-    const json& b = linear[key];
-    d[key] = a.is_number() && b.is_number() ? json((a.get<double>() - b.get<double>()) / std::abs(b.get<double>())) : json();
-  }
-  return d;
 }
 
 std::string trace_rows(const std::string& test, double alpha, double d, int sign, const StrainStepResult& r) {
@@ -251,28 +147,23 @@ void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
   if (!(o.relative_tolerance > 0.0 && o.relative_tolerance < 1.0))
     throw InputError(fmt::format("--relative-tolerance {}: must lie in (0, 1)", o.relative_tolerance));
   io::LoadedState loaded = io::read_state_file(o.in);
-  prime_forces(loaded.system);  // static forces with the stored history, as forces and analyze judge them
   System& packing = loaded.system;
-  const Material& material = loaded.record.material;
-  const PackingMeasures measures = measure_packing(packing);
-  const EquilibriumVerdict verdict =
-      recorded_verdict(packing, measures, loaded.record, o.in, o.equilibrium.tolerances);
-  // The moduli start from fresh springs (F_t = 0): that state must balance too.
-  const ResponseGate gate = check_response_gate(o.in, verdict, current_unbalanced_force_ratio(moduli_state(packing, 0.0)),
-                                                o.max_unbalanced, o.force, "the moduli need a rigid, balanced network");
-  fmt::print("{}\n", verdict_line("moduli", verdict));
-  if (gate.forced) fmt::print("moduli: --force: measured although {} fail\n", fmt::join(gate.failed_names(), ", "));
   const bool dynamic = o.method != "linear", linear = o.method != "dynamic";
+  prime_forces(packing);  // the contacts the memory estimate counts
   require_memory(fmt::format("--in {} (N = {}, --method {})", o.in, packing.size(), o.method),
                  moduli_memory(packing, dynamic, linear));
-  const double dt = loaded.record.time_step > 0.0 ? loaded.record.time_step
-                                                  : paper_time_step(0.1, packing.particles().min_radius(), material);
-  // With the linear response, both methods measure the polished packing.
-  const std::string polish_skipped = o.no_polish ? "--no-polish" : !verdict.has_backbone ? "no rigid backbone" : "";
-  const std::optional<RestPolish> polish =
-      linear ? std::optional(polish_for_linear_response(packing, dt, polish_skipped)) : std::nullopt;
+  const ModuliStart start = start_moduli(packing, loaded.record, o.in,
+                                         {o.equilibrium.tolerances, o.max_unbalanced, o.force, linear, o.no_polish});
+  const EquilibriumVerdict& verdict = start.verdict;
+  const ResponseGate& gate = start.gate;
+  fmt::print("{}\n", verdict_line("moduli", verdict));
+  if (gate.forced) fmt::print("moduli: --force: measured although {} fail\n", fmt::join(gate.failed_names(), ", "));
+  if (start.polish) print_polish(*start.polish, start.polish_skipped);
+  const double dt = start.time_step;
+  const std::optional<RestPolish>& polish = start.polish;
+  const std::string& polish_skipped = start.polish_skipped;
   const System fresh = moduli_state(packing, 0.0);
-  const double phi = packing_fraction(packing), rho_g = material.density;
+  const double phi = start.phi, rho_g = start.grain_density;
 
   parse_cadence(o.robustness.checkpoint_every);
   StepMonitor monitor(o.robustness.limits());
@@ -378,10 +269,8 @@ void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
   if (dynamic) io::write_text_atomically(out.file("traces.csv"), traces);
   out.write_summary(summary);
   checkpoints.store().remove();  // the run has ended
-  if (polish && polish->applies && polish_skipped.empty() && !polish->converged)
-    throw PhysicsError(fmt::format("the packing did not come to rest at fixed cell ({}); the linear response in {}/summary.json "
-                                   "answers for a state with force ratio {:.3g}",
-                                   polish->diagnosis, o.out, polish->force_ratio_after));
+  if (const std::optional<std::string> failure = polish_failure(start))
+    throw PhysicsError(fmt::format("{} (in {}/summary.json)", *failure, o.out));
   if (!all_converged)
     throw PhysicsError(fmt::format("a strain-step relaxation did not reach its tolerance within --max-steps {} (see {}/log.jsonl); "
                                    "raise --max-steps or --damping",

@@ -11,7 +11,7 @@
 #include "cli/commands.h"
 #include "cli/equilibrium_options.h"
 #include "cli/checkpointer.h"
-#include "cli/measures_json.h"
+#include "measure/measures_json.h"
 #include "cli/model_options.h"
 #include "cli/run_output.h"
 #include "cli/signals.h"

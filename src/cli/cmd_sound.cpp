@@ -9,14 +9,11 @@
 
 #include "cli/commands.h"
 #include "cli/equilibrium_options.h"
-#include "cli/measures_json.h"
 #include "cli/run_output.h"
 #include "core/error.h"
-#include "dynamics/integrator.h"
 #include "io/atomic_write.h"
 #include "io/state_file.h"
-#include "measure/packing_measures.h"
-#include "protocol/sound_experiment.h"
+#include "protocol/sound_report.h"
 
 namespace granpack::cli {
 
@@ -50,42 +47,6 @@ std::string waveforms_csv(const PulseRecord& r) {
   return csv;
 }
 
-json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
-
-json pulse_json(const PulseMeasurement& m, const SoundExperiment& e, const std::string& file) {
-  const bool longitudinal = m.polarisation == Polarisation::longitudinal;
-  const double v = longitudinal ? e.predicted.longitudinal : e.predicted.transverse;
-  const double v_nr = longitudinal ? e.predicted_network.longitudinal : e.predicted_network.transverse;
-  const double v_along = longitudinal ? e.predicted_along.longitudinal : e.predicted_along.transverse;
-  json dispersion = json::array();
-  for (const SpectralPoint& sp : m.dispersion)
-    dispersion.push_back({{"frequency_Hz", sp.frequency}, {"phase_velocity_m_s", sp.phase_velocity},
-                          {"attenuation_1_m", sp.attenuation}, {"Q", optional_json(sp.quality)}});
-  const Arrivals& a = m.arrivals;
-  return {{"polarisation", to_string(m.polarisation)},
-          {"strain", m.strain},
-          {"linear", m.linear},
-          {"linearity_error", m.linearity_error},
-          {"background_ratio", m.background_ratio},
-          {"background_subtracted", m.background_subtracted},
-          {"waveforms", file},
-          {"period_s", m.record.period},
-          {"displacement_amplitude_m", m.record.displacement_amplitude},
-          {"source_grains", m.record.source_grains},
-          {"steps", m.record.steps},
-          {"seconds", m.record.seconds},
-          {"speed_peak_m_s", a.speed_peak},
-          {"speed_first_break_m_s", a.speed_first_break},
-          {"fit_rms_residual_s", {{"peak", a.fit_peak.rms_residual}, {"first_break", a.fit_first_break.rms_residual}}},
-          {"predicted_along_m_s", v_along},
-          {"predicted_isotropic_m_s", v},
-          {"predicted_isotropic_network_m_s", v_nr},
-          {"peak_over_predicted_along", a.speed_peak / v_along},
-          {"peak_over_predicted_isotropic", a.speed_peak / v},
-          {"attenuation_peak_1_m", a.attenuation_peak},
-          {"dispersion", dispersion}};
-}
-
 void run_sound(const SoundOptions& o) {
   SoundSettings s;
   if (o.polarisation == "longitudinal") s.polarisations = {Polarisation::longitudinal};
@@ -107,16 +68,11 @@ void run_sound(const SoundOptions& o) {
   }
   io::LoadedState loaded = io::read_state_file(o.in);
   System& packing = loaded.system;
-  prime_forces(packing);
-  const Material& material = loaded.record.material;
-  s.grain_density = material.density;
+  s.grain_density = loaded.record.material.density;
   s.validate();
-  const PackingMeasures measures = measure_packing(packing);
-  const EquilibriumVerdict verdict = recorded_verdict(packing, measures, loaded.record, o.in, o.equilibrium.tolerances);
-  if (!verdict.at_equilibrium && !o.force)
-    throw InputError(fmt::format("--in {}: not at equilibrium ({}); a pulse needs a packing at rest (--force runs it anyway)",
-                                 o.in, verdict.summary()));
-  fmt::print("{}\n", verdict_line("sound", verdict));
+  const JudgedPacking judged =
+      judge_packing(packing, loaded.record, o.in, o.equilibrium.tolerances, o.force, "a pulse needs a packing at rest");
+  fmt::print("{}\n", verdict_line("sound", judged.verdict));
 
   RunOutput out(o.out, "sound");
   const SoundExperiment e = sound_experiment(packing, s, [&](const std::string& what, double f) {
@@ -124,10 +80,8 @@ void run_sound(const SoundOptions& o) {
   });
   out.end_progress();
 
-  const bool two_d = packing.dim() == 2;
   std::string arrivals_csv = "pulse,distance_m,first_break_s,peak_s,peak_amplitude_m,grains\n";
   std::string dispersion_csv = "pulse,frequency_Hz,phase_velocity_m_s,attenuation_1_m,Q\n";
-  json pulses = json::array();
   for (const PulseMeasurement& m : e.pulses) {
     const std::string name = pulse_name(m), file = fmt::format("waveforms_{}.csv", name);
     io::write_text_atomically(out.file(file), waveforms_csv(m.record));
@@ -138,7 +92,6 @@ void run_sound(const SoundOptions& o) {
     for (const SpectralPoint& sp : m.dispersion)
       dispersion_csv += fmt::format("{},{:.10g},{:.10g},{:.10g},{}\n", name, sp.frequency, sp.phase_velocity, sp.attenuation,
                                     sp.quality ? fmt::format("{:.10g}", *sp.quality) : "");
-    pulses.push_back(pulse_json(m, e, file));
     const bool longitudinal = m.polarisation == Polarisation::longitudinal;
     fmt::print("sound: {} strain {:.2g}: v = {:.6g} m/s (peak), {:.6g} (first break); linear response {:.6g} along the "
                "pulse, {:.6g} isotropic (rho = phi rho_g); linearity {:.2g}{}\n",
@@ -150,43 +103,10 @@ void run_sound(const SoundOptions& o) {
   io::write_text_atomically(out.file("arrivals.csv"), arrivals_csv);
   io::write_text_atomically(out.file("dispersion.csv"), dispersion_csv);
 
-  const Moduli& B = e.response.B_moduli;
-  json summary;
-  summary["input"] = o.in;
-  summary["equilibrium"] = equilibrium_json(verdict);
-  summary["forced"] = !verdict.at_equilibrium;
-  summary["dim"] = packing.dim();
-  summary["grains"] = packing.size();
-  summary["pressure"] = measures.pressure;
-  summary["packing_fraction"] = measures.packing_fraction;
-  summary["sample_length_m"] = e.pulses.empty() ? 0.0 : e.pulses.front().record.geometry.length;
-  summary["wavelength_diameters"] = o.wavelength;
-  summary["time_step_s"] = e.time_step;
-  summary["alpha"] = e.response.alpha;
-  summary["law"] = o.alpha ? "strain steps (fresh springs alpha k_t, no sliding)" : "the packing's own";
-  summary["pulse_friction"] = e.tangential ? json(e.friction) : json(nullptr);
-  summary["settle"] = {{"applied", e.tangential},
-                       {"converged", e.settled},
-                       {"steps", e.settle_steps},
-                       {"tolerance", s.settle_tolerance},
-                       {"force_ratio_before", e.balance_before.force},
-                       {"torque_ratio_before", e.balance_before.torque},
-                       {"force_ratio_after", e.balance_after.force},
-                       {"torque_ratio_after", e.balance_after.torque}};
-  summary["highest_frequency_bound_rad_s"] = e.highest_frequency_bound;
-  summary["density"] = {{"rho", e.rho}, {"rho_network", e.rho_network}, {"units", two_d ? "kg/m^2" : "kg/m^3"}};
-  summary["linear_response"] = {{"K", B.bulk},
-                                {"mu", B.shear},
-                                {"v_p_m_s", e.predicted.longitudinal},
-                                {"v_s_m_s", e.predicted.transverse},
-                                {"v_p_network_m_s", e.predicted_network.longitudinal},
-                                {"v_s_network_m_s", e.predicted_network.transverse},
-                                {"v_p_along_m_s", e.predicted_along.longitudinal},
-                                {"v_s_along_m_s", e.predicted_along.transverse},
-                                {"units", two_d ? "N/m" : "Pa"}};
-  summary["linear_window"] = {{"tolerance", s.window_tolerance}, {"check_planes", s.check_planes}};
-  summary["pulses"] = pulses;
-  summary["seconds"] = e.seconds;
+  json summary = judged_packing_json(o.in, judged);
+  summary.update(sound_json(e, s, packing, judged.measures));
+  for (std::size_t k = 0; k < e.pulses.size(); ++k)
+    summary["pulses"][k]["waveforms"] = fmt::format("waveforms_{}.csv", pulse_name(e.pulses[k]));
   out.write_summary(summary);
 
   if (o.plots) {

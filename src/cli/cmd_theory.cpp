@@ -23,6 +23,7 @@
 #include "measure/theory_inputs.h"
 #include "theory/acoustics.h"
 #include "theory/corrected_emt.h"
+#include "theory/derived_moduli.h"
 #include "theory/emt.h"
 #include "theory/gap_emt.h"
 #include "theory/isotropic.h"
@@ -158,18 +159,8 @@ std::vector<std::pair<double, double>> parse_pairs(const std::string& option, co
 }
 
 json moduli_json(double K, double mu, double phi, double rho_g, int dim) {
-  json j{{"K", K}, {"mu", mu}, {"K_over_mu", K / mu}};
-  if (dim == 3) {
-    j["poisson"] = th::poisson_ratio_3d(K, mu);
-    j["poisson_as_printed_in_paper"] = th::poisson_ratio_3d_as_printed(K, mu);
-    if (mu > 0) {
-      const th::SoundSpeeds v = th::sound_speeds(K, mu, phi, rho_g);
-      j["v_p"] = v.p_wave;
-      j["v_s"] = v.s_wave;
-    }
-  } else {
-    j["poisson_2d"] = th::poisson_ratio_2d(K, mu);
-  }
+  json j{{"K", K}, {"mu", mu}};
+  j.update(th::derived_moduli_json(K, mu, dim, phi, rho_g));
   return j;
 }
 

@@ -2,7 +2,7 @@
 // on mechanical equilibrium (measure/equilibrium.h, docs/preparation.md
 // "Equilibrium"): the tolerances as command-line options, parsed and checked
 // the same way everywhere, the target pressure the packing records, and the
-// line that prints the verdict.
+// line that prints the verdict (the verdict itself: measure/recorded_verdict.h).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -10,8 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "io/state_file.h"
-#include "measure/equilibrium.h"
+#include "measure/recorded_verdict.h"
 
 namespace granpack::cli {
 
@@ -25,17 +24,6 @@ struct EquilibriumOptions {
   nlohmann::json to_json() const;            // for checkpoints
   void from_json(const nlohmann::json& j);   // validated (InputError)
 };
-
-// The verdict on a packing read from `file`, with the stress target it was
-// held at from packing.h5's record.protocol ("p_target" of a prepared
-// packing): the pressure, or sigma_zz where the cell was uniaxial ("cell":
-// "uniaxial", the enthalpy path), or none: no record, a LAMMPS dump, or a
-// protocol whose p_target is not held (the damped uniaxial compression
-// stops within a factor of it; relax: fixed cell after reaching p_t, p ends
-// only near it). InputError, naming `file`, for a record that is not JSON
-// or a p_target that is not a number > 0.
-EquilibriumVerdict recorded_verdict(const System& system, const PackingMeasures& m, const io::RunRecord& record,
-                                    const std::string& file, const EquilibriumTolerances& tolerances);
 
 // "<command>: at equilibrium" or "<command>: NOT at equilibrium: <reasons>".
 std::string verdict_line(const std::string& command, const EquilibriumVerdict& verdict);

@@ -19,16 +19,7 @@ void ModelOptions::add_to(CLI::App& cmd) {
 }
 
 Model build_model(const ModelOptions& options) {
-  Model m;
-  if (!options.config_path.empty()) m.config = io::ConfigReader::from_file(options.config_path);
-  try {  // range checks (Material::validate, ...) name the key; this adds the file
-    m.material = io::read_material(m.config);
-    m.law = io::read_contact_law(m.config, m.material);
-    m.radii = io::read_size_distribution(m.config);
-    m.dynamics = io::read_dynamics(m.config);
-  } catch (const InputError& e) {
-    throw InputError(in_file(m.config.source_name(), e.what()));
-  }
+  Model m = io::read_model(options.config_path.empty() ? io::ConfigReader() : io::ConfigReader::from_file(options.config_path));
   if (options.alpha) m.law.alpha = *options.alpha;
   if (options.friction) m.law.friction = *options.friction;
   if (options.tangential) m.law.tangential = *options.tangential == "on" ? TangentialLaw::Mindlin : TangentialLaw::None;

@@ -24,13 +24,8 @@ struct ModelOptions {
   void add_to(CLI::App& cmd);
 };
 
-struct Model {
-  io::ConfigReader config;  // finish() is left to the command, which reads its own keys too
-  Material material;
-  ContactLaw law;
-  SizeDistribution radii;
-  io::DynamicsSettings dynamics;
-};
+
+using io::Model;
 
 Model build_model(const ModelOptions& options);
 

@@ -19,6 +19,13 @@ class PhysicsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A packing refused because it is not at equilibrium: bad input (exit 2)
+// to the command line, granpack.ConvergenceError in Python.
+class NotAtEquilibrium : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // "<file>: <message>", unless the message already starts with the file: for
 // readers passing on a check that does not know which file it is checking.
 inline std::string in_file(const std::string& file, const std::string& message) {

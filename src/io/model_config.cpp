@@ -60,4 +60,18 @@ DynamicsSettings read_dynamics(ConfigReader& c) {
   return s;
 }
 
+Model read_model(ConfigReader config) {
+  Model m;
+  m.config = std::move(config);
+  try {  // range checks (Material::validate, ...) name the key; this adds the file
+    m.material = read_material(m.config);
+    m.law = read_contact_law(m.config, m.material);
+    m.radii = read_size_distribution(m.config);
+    m.dynamics = read_dynamics(m.config);
+  } catch (const InputError& e) {
+    throw InputError(in_file(m.config.source_name(), e.what()));
+  }
+  return m;
+}
+
 }  // namespace granpack::io

@@ -30,4 +30,18 @@ ContactLaw read_contact_law(ConfigReader& config, const Material& material);
 SizeDistribution read_size_distribution(ConfigReader& config);
 DynamicsSettings read_dynamics(ConfigReader& config);
 
+// Everything a configuration describes. finish() (unknown keys) is left to
+// the caller, which may read its own keys too.
+struct Model {
+  ConfigReader config;
+  Material material;
+  ContactLaw law;
+  SizeDistribution radii;
+  DynamicsSettings dynamics;
+};
+
+// The model of `config` (defaults: glass, docs/physics.md "Grains");
+// range errors name the key and the file.
+Model read_model(ConfigReader config);
+
 }  // namespace granpack::io

@@ -14,7 +14,7 @@
 
 #include "measure/equilibrium.h"
 
-namespace granpack::cli {
+namespace granpack {
 
 struct ResponseGate {
   EquilibriumCriterion fresh_springs;         // "force_ratio_fresh_springs"
@@ -32,4 +32,4 @@ ResponseGate check_response_gate(const std::string& input, const EquilibriumVerd
 // {"fresh_springs": criterion_json, "forced": bool, "forced_past": [names]}
 nlohmann::json response_gate_json(const ResponseGate& gate);
 
-}  // namespace granpack::cli
+}  // namespace granpack

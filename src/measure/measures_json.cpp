@@ -1,8 +1,8 @@
-#include "cli/measures_json.h"
+#include "measure/measures_json.h"
 
 #include <cmath>
 
-namespace granpack::cli {
+namespace granpack {
 
 namespace {
 
@@ -55,4 +55,4 @@ nlohmann::json equilibrium_json(const EquilibriumVerdict& v) {
           {"reasons", v.reasons}};
 }
 
-}  // namespace granpack::cli
+}  // namespace granpack

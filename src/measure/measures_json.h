@@ -9,7 +9,7 @@
 #include "measure/equilibrium.h"
 #include "measure/packing_measures.h"
 
-namespace granpack::cli {
+namespace granpack {
 
 nlohmann::json measures_json(const System& system, const PackingMeasures& m);
 
@@ -20,4 +20,4 @@ nlohmann::json criterion_json(const EquilibriumCriterion& c);
 //  "has_backbone", "criteria": {name: criterion_json}, "reasons": [...]}
 nlohmann::json equilibrium_json(const EquilibriumVerdict& v);
 
-}  // namespace granpack::cli
+}  // namespace granpack

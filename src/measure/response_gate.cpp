@@ -1,11 +1,11 @@
-#include "cli/response_gate.h"
+#include "measure/response_gate.h"
 
 #include <fmt/format.h>
 
-#include "cli/measures_json.h"
+#include "measure/measures_json.h"
 #include "core/error.h"
 
-namespace granpack::cli {
+namespace granpack {
 
 ResponseGate check_response_gate(const std::string& input, const EquilibriumVerdict& verdict, double fresh_spring_ratio,
                                  double max_unbalanced, bool force, const std::string& use) {
@@ -24,7 +24,7 @@ ResponseGate check_response_gate(const std::string& input, const EquilibriumVerd
   if (!gate.fresh_springs.ok) fail(gate.fresh_springs, "--max-unbalanced");
   if (gate.failed.empty()) return gate;
   if (!force)
-    throw InputError(fmt::format("--in {}: not at equilibrium: {}; {}; relax it further, or give --force to measure it anyway",
+    throw NotAtEquilibrium(fmt::format("--in {}: not at equilibrium: {}; {}; relax it further, or give --force (in Python force=True) to measure it anyway",
                                  input, failed, use));
   gate.forced = true;
   return gate;
@@ -40,4 +40,4 @@ nlohmann::json response_gate_json(const ResponseGate& gate) {
   return {{"fresh_springs", criterion_json(gate.fresh_springs)}, {"forced", gate.forced}, {"forced_past", gate.failed_names()}};
 }
 
-}  // namespace granpack::cli
+}  // namespace granpack

@@ -1,0 +1,20 @@
+"""granpack: DEM packings of elastic grains, their elasticity and sound.
+
+    import granpack
+    p = granpack.read("out/prep/packing.h5")
+    m = granpack.moduli(p, alpha=[0, 1])
+    print(m["linear"]["1"]["K"], m["linear"]["1"]["B"])
+
+SI units throughout (m, kg, s, N, Pa; 2D: N/m). See docs/python.md.
+"""
+from ._granpack import (  # noqa: F401
+    ConvergenceError,
+    Packing,
+    __version__,
+    modes,
+    moduli,
+    read,
+    sound,
+)
+
+__all__ = ["ConvergenceError", "Packing", "modes", "moduli", "read", "sound", "__version__"]

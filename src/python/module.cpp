@@ -1,0 +1,30 @@
+// The compiled part of the Python package granpack (python/granpack,
+// docs/python.md). Errors: bad input raises ValueError naming the argument;
+// a packing that is not at equilibrium, or a run that does not converge,
+// raises granpack.ConvergenceError with the diagnosis.
+#include <pybind11/pybind11.h>
+
+#include "core/error.h"
+#include "python/measurements.h"
+#include "python/packing.h"
+
+namespace py = pybind11;
+
+PYBIND11_MODULE(_granpack, m) {
+  m.doc() = "granpack: DEM packings, their elasticity and sound (compiled core; import granpack)";
+  m.attr("__version__") = GRANPACK_VERSION;
+  static py::exception<granpack::PhysicsError> convergence(m, "ConvergenceError", PyExc_RuntimeError);
+  py::register_exception_translator([](std::exception_ptr e) {
+    try {
+      if (e) std::rethrow_exception(e);
+    } catch (const granpack::NotAtEquilibrium& x) {
+      PyErr_SetString(convergence.ptr(), x.what());
+    } catch (const granpack::PhysicsError& x) {
+      PyErr_SetString(convergence.ptr(), x.what());
+    } catch (const granpack::InputError& x) {
+      PyErr_SetString(PyExc_ValueError, x.what());
+    }
+  });
+  granpack::python::bind_packing(m);
+  granpack::python::bind_measurements(m);
+}

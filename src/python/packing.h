@@ -1,0 +1,22 @@
+// granpack.Packing: a packing held by the Python module (python/granpack),
+// read from packing.h5 or a LAMMPS dump. The module's functions never change
+// it (they work on copies), so the numpy views it hands out stay valid and
+// are read-only.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <string>
+
+#include "io/state_file.h"
+
+namespace granpack::python {
+
+struct Packing {
+  io::LoadedState state;
+  std::string source;  // the file it was read from (named in messages)
+};
+
+void bind_packing(pybind11::module_& m);
+
+}  // namespace granpack::python

@@ -1,0 +1,132 @@
+"""import granpack (docs/python.md): round trips, the same results as the
+command line on the same packing, views that are views, bad input that
+raises the right error. Run by ctest (tests/python/CMakeLists.txt) with
+PYTHONPATH at the build's python/ and GRANPACK_BIN the granpack command."""
+import gc
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import granpack
+
+DATA = os.environ["GRANPACK_TEST_DATA"]
+PACKING = os.path.join(DATA, "3d_frictionless", "packing.h5")
+
+
+@pytest.fixture(scope="module")
+def packing():
+    return granpack.read(PACKING)
+
+
+def granpack_cli(*args, cwd):
+    run = subprocess.run([os.environ["GRANPACK_BIN"], *args], cwd=cwd, capture_output=True, text=True)
+    assert run.returncode == 0, run.stdout + run.stderr
+
+
+def test_arrays_have_the_packings_shapes(packing):
+    n = packing.N
+    assert packing.dim == 3
+    assert packing.positions.shape == (n, 3) and packing.velocities.shape == (n, 3) and packing.spins.shape == (n, 3)
+    assert packing.radii.shape == (n,) and packing.cell.shape == (3, 3)
+    c = packing.contacts()
+    m = len(c["i"])
+    assert m > 0 and c["branch"].shape == (m, 3) and c["force"].shape == (m, 3)
+    # Newton's third law closes each grain's balance: the packing is at rest
+    # to its stored force ratio 1e-10 of the mean contact force, so the sum
+    # over contacts of the force on each grain is ~1e-10 of a mean force.
+    net = np.zeros((n, 3))
+    np.add.at(net, c["j"], c["force"])
+    np.add.at(net, c["i"], -c["force"])
+    assert np.abs(net).max() < 1e-8 * c["normal_force"].mean()
+
+
+def test_views_are_read_only_views_that_outlive_the_name(packing):
+    a, b = packing.positions, packing.positions
+    assert np.shares_memory(a, b)  # two copies would not share memory
+    assert not a.flags.writeable
+    with pytest.raises(ValueError):
+        a[0, 0] = 0.0
+    p = granpack.read(PACKING)
+    radii = p.radii
+    first = radii[0]
+    del p
+    gc.collect()
+    assert radii[0] == first  # the array holds the Packing alive
+
+
+def test_round_trips(packing, tmp_path):
+    h5 = tmp_path / "copy.h5"
+    packing.write(str(h5))
+    again = granpack.read(str(h5))
+    assert np.array_equal(again.positions, packing.positions)  # the state file is bitwise
+    assert np.array_equal(again.radii, packing.radii)
+    dump = tmp_path / "copy.dump"
+    packing.write(str(dump))
+    back = granpack.read(str(dump))
+    # Reading sorts grains spatially: match them by id. A dump holds
+    # positions wrapped into the cell, in 17 significant digits: equal to a
+    # few ulps of the cell side.
+    order, back_order = np.argsort(packing.ids), np.argsort(back.ids)
+    assert np.array_equal(packing.ids[order], back.ids[back_order])
+    L = np.diag(packing.cell)
+    d = back.positions[back_order] - packing.positions[order]
+    d -= L * np.round(d / L)
+    assert np.abs(d).max() < 4 * np.finfo(float).eps * L.max()
+    assert np.array_equal(back.radii[back_order], packing.radii[order])
+
+
+def test_moduli_equal_the_command_lines(packing, tmp_path):
+    granpack_cli("moduli", "--in", PACKING, "--method", "linear", "--alpha", "0,1", "--out", str(tmp_path / "m"), cwd=tmp_path)
+    cli = json.loads((tmp_path / "m" / "summary.json").read_text())
+    py = granpack.moduli(packing, alpha=[0, 1])
+    for alpha in ("0", "1"):
+        for key in ("K", "mu", "K_affine", "mu_affine", "poisson", "v_p", "v_s"):
+            assert py["linear"][alpha][key] == cli["linear"][alpha][key]  # the same functions, bit for bit
+        assert np.array_equal(py["linear"][alpha]["B"], np.array(cli["linear"][alpha]["B"]))
+
+
+def test_modes_equal_the_command_lines(packing, tmp_path):
+    granpack_cli("modes", "--in", PACKING, "--no-plots", "--out", str(tmp_path / "modes"), cwd=tmp_path)
+    cli = json.loads((tmp_path / "modes" / "summary.json").read_text())
+    py = granpack.modes(packing)
+    for key in ("dofs", "zero_modes", "unstable_modes", "omega_star", "debye", "mean_participation"):
+        assert py[key] == cli[key]
+    omega2 = np.loadtxt(tmp_path / "modes" / "modes.csv", delimiter=",", skiprows=1, usecols=1)
+    # modes.csv holds 12 significant digits
+    assert np.allclose(py["omega2"], omega2, rtol=1e-11, atol=1e-11 * np.abs(omega2).max())
+
+
+def test_bad_input_raises_value_error_naming_the_argument(packing, tmp_path):
+    with pytest.raises(ValueError, match="alpha = 2"):
+        granpack.moduli(packing, alpha=[2])
+    with pytest.raises(ValueError, match="method = 'dynamic'"):
+        granpack.moduli(packing, method="dynamic")
+    with pytest.raises(ValueError, match="bins = 0"):
+        granpack.modes(packing, bins=0)
+    with pytest.raises(ValueError, match="polarisation = 'up'"):
+        granpack.sound(packing, polarisation="up")
+    with pytest.raises(ValueError, match="sample too short"):
+        granpack.sound(packing)
+    with pytest.raises(ValueError, match="unknown extension"):
+        packing.write(str(tmp_path / "x.xyz"))
+    with pytest.raises(ValueError, match="no-such-file"):
+        granpack.read(str(tmp_path / "no-such-file.h5"))
+
+
+def test_a_packing_out_of_balance_raises_convergence_error(packing, tmp_path):
+    dump = tmp_path / "moved.dump"
+    packing.write(str(dump))
+    lines = dump.read_text().splitlines()
+    first_atom = lines.index(next(l for l in lines if l.startswith("ITEM: ATOMS"))) + 1
+    fields = lines[first_atom].split()
+    columns = lines[first_atom - 1].split()[2:]
+    x = columns.index("x")
+    fields[x] = repr(float(fields[x]) + 0.05 * packing.radii.mean())  # one grain pushed by 5 % of a radius
+    lines[first_atom] = " ".join(fields)
+    dump.write_text("\n".join(lines) + "\n")
+    moved = granpack.read(str(dump))
+    with pytest.raises(granpack.ConvergenceError, match="not at equilibrium"):
+        granpack.modes(moved)
