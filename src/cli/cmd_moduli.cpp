@@ -12,7 +12,7 @@
 // traces (tension-positive stress change since the step, and G(t) =
 // dsigma_ab(t) / (2d) for the simple shears). summary.json carries the
 // equilibrium verdict of the packing as read (measure/equilibrium.h) and the
-// response gate (cli/response_gate.h). Exit 2 for a packing without a rigid
+// response gate (measure/response_gate.h). Exit 2 for a packing without a rigid
 // backbone or out of balance with fresh springs (unless --force), 1 if a
 // relaxation did not converge.
 #include <fmt/format.h>
@@ -160,9 +160,7 @@ void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
   if (gate.forced) fmt::print("moduli: --force: measured although {} fail\n", fmt::join(gate.failed_names(), ", "));
   if (start.polish) print_polish(*start.polish, start.polish_skipped);
   const double dt = start.time_step;
-  const std::optional<RestPolish>& polish = start.polish;
-  const std::string& polish_skipped = start.polish_skipped;
-  const System fresh = moduli_state(packing, 0.0);
+  json summary = moduli_summary_head(packing, start, o.in, o.method, o.alphas);
   const double phi = start.phi, rho_g = start.grain_density;
 
   parse_cadence(o.robustness.checkpoint_every);
@@ -254,15 +252,8 @@ void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
   }
   const bool keyed = o.alphas.size() > 1;
   auto pick = [&](const json& j) { return keyed ? j : j.begin().value(); };
-  json summary{{"input", o.in}, {"N", packing.size()}, {"dim", packing.dim()}, {"phi", phi},
-               {"p", fresh.last_forces().pressure(packing.dim())}, {"method", o.method}, {"alphas", o.alphas},
-               {"strains", o.strains}, {"equilibrium", equilibrium_json(verdict)},
-               {"time_step_s", dt}, {"relative_tolerance", o.relative_tolerance},
-               {"tangential_law", o.tangential}, {"friction_coefficient", o.friction},
-               {"units", {{"moduli", packing.dim() == 2 ? "N/m" : "Pa"}, {"v_p", "m/s"}, {"v_s", "m/s"},
-                          {"convention", "tension-positive stress-strain (B) moduli; Voigt xx yy zz yz xz xy"}}}};
-  summary.update(response_gate_json(gate));
-  if (polish) summary["polish"] = polish_json(*polish, polish_skipped);
+  summary.update({{"strains", o.strains}, {"relative_tolerance", o.relative_tolerance}, {"tangential_law", o.tangential},
+                  {"friction_coefficient", o.friction}});
   if (dynamic) summary["dynamic"] = pick(dyn);
   if (linear) summary["linear"] = pick(lin);
   if (dynamic && linear) summary["relative_difference"] = pick(diff);

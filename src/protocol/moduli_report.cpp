@@ -6,6 +6,7 @@
 
 #include "dynamics/integrator.h"
 #include "dynamics/time_step.h"
+#include "measure/measures_json.h"
 #include "measure/packing_fraction.h"
 #include "protocol/relaxation.h"
 #include "protocol/strain_step.h"
@@ -126,6 +127,19 @@ ModuliStart start_moduli(System& packing, const io::RunRecord& record, const std
   m.phi = packing_fraction(packing);
   m.grain_density = material.density;
   return m;
+}
+
+json moduli_summary_head(const System& packing, const ModuliStart& start, const std::string& file, const std::string& method,
+                         const std::vector<double>& alphas) {
+  const int dim = packing.dim();
+  json j{{"input", file}, {"N", packing.size()}, {"dim", dim}, {"phi", start.phi},
+         {"p", moduli_state(packing, 0.0).last_forces().pressure(dim)}, {"method", method}, {"alphas", alphas},
+         {"equilibrium", equilibrium_json(start.verdict)}, {"time_step_s", start.time_step},
+         {"units", {{"moduli", dim == 2 ? "N/m" : "Pa"}, {"v_p", "m/s"}, {"v_s", "m/s"},
+                    {"convention", "tension-positive stress-strain (B) moduli; Voigt xx yy zz yz xz xy"}}}};
+  j.update(response_gate_json(start.gate));
+  if (start.polish) j["polish"] = polish_json(*start.polish, start.polish_skipped);
+  return j;
 }
 
 std::optional<std::string> polish_failure(const ModuliStart& start) {

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "io/state_file.h"
 #include "measure/recorded_verdict.h"
@@ -55,6 +56,12 @@ struct ModuliStartSettings {
 };
 
 ModuliStart start_moduli(System& packing, const io::RunRecord& record, const std::string& file, const ModuliStartSettings& s);
+
+// The head of a moduli report, for the packing as start_moduli left it:
+// input, N, dim, phi, p (with fresh springs), method, alphas, the verdict,
+// the time step, units, the response gate and the polish.
+nlohmann::json moduli_summary_head(const System& packing, const ModuliStart& start, const std::string& file,
+                                   const std::string& method, const std::vector<double>& alphas);
 
 // The failed polish, as the error the caller raises after writing its outputs (none if it came to rest or did not apply).
 std::optional<std::string> polish_failure(const ModuliStart& start);

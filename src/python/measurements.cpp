@@ -8,7 +8,6 @@
 #include <optional>
 
 #include "core/error.h"
-#include "measure/measures_json.h"
 #include "protocol/modes_report.h"
 #include "protocol/moduli_report.h"
 #include "protocol/sound_report.h"
@@ -79,13 +78,8 @@ py::dict moduli(const Packing& p, const std::vector<double>& alphas, const std::
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       linear[fmt::format("{}", alpha)] = linear_json(responses.back(), start.phi, start.grain_density, wall);
     }
-    summary = {{"input", p.source}, {"N", packing.size()}, {"dim", packing.dim()}, {"phi", start.phi},
-               {"p", start.measures.pressure}, {"method", method}, {"alphas", alphas},
-               {"equilibrium", equilibrium_json(start.verdict)}, {"time_step_s", start.time_step},
-               {"units", {{"moduli", packing.dim() == 2 ? "N/m" : "Pa"}, {"v_p", "m/s"}, {"v_s", "m/s"},
-                          {"convention", "tension-positive stress-strain (B) moduli; Voigt xx yy zz yz xz xy"}}},
-               {"polish", polish_json(*start.polish, start.polish_skipped)}, {"linear", linear}};
-    summary.update(response_gate_json(start.gate));
+    summary = moduli_summary_head(packing, start, p.source, method, alphas);
+    summary["linear"] = linear;
     if (const std::optional<std::string> failure = polish_failure(start)) throw PhysicsError(*failure);
   }
   py::dict out = to_python(summary);
