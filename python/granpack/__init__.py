@@ -14,7 +14,8 @@ from ._granpack import (  # noqa: F401
     modes,
     moduli,
     read,
+    set_threads,
     sound,
 )
 
-__all__ = ["ConvergenceError", "Packing", "modes", "moduli", "read", "sound", "__version__"]
+__all__ = ["ConvergenceError", "Packing", "modes", "moduli", "read", "set_threads", "sound", "__version__"]

@@ -8,7 +8,10 @@
 // state as packing.h5 and packing.data, which bench/peers/lammps feeds to
 // LAMMPS.
 #include <fmt/format.h>
-#include <omp.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <optional>
@@ -17,6 +20,7 @@
 #include "cli/model_options.h"
 #include "cli/run_output.h"
 #include "core/error.h"
+#include "core/thread_governor.h"
 #include "dynamics/step_monitor.h"
 #include "dynamics/time_step.h"
 #include "io/lammps_data.h"
@@ -34,8 +38,8 @@ struct BenchOptions {
   int dim = 3;
   double pressure = 1e6;
   std::uint64_t steps = 2000, seed = 1;
-  std::vector<int> threads{1, 2};
-  bool json = false;
+  std::vector<std::string> threads{"1", "2", "auto"};
+  bool json = false, competing_load = false;
   ModelOptions model;
 };
 
@@ -64,16 +68,40 @@ System build_bench_packing(const BenchOptions& o, const Model& model, double& dt
   return system;
 }
 
+// A CPU-bound process beside the timed runs (--competing-load): a forked
+// child that spins until it is killed, and dies with its parent.
+class CompetingLoad {
+ public:
+  CompetingLoad() : pid_(fork()) {
+    if (pid_ < 0) throw PhysicsError("--competing-load: fork failed");
+    if (pid_ == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      volatile std::uint64_t spin = 0;
+      for (;;) spin = spin + 1;
+    }
+  }
+  ~CompetingLoad() {
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+  CompetingLoad(const CompetingLoad&) = delete;
+  CompetingLoad& operator=(const CompetingLoad&) = delete;
+
+ private:
+  pid_t pid_;
+};
+
 struct Timing {
-  int threads;
+  std::string threads;  // "1", "2", ... or "auto" (the governor's choice, core/thread_governor.h)
   double wall_s, particle_steps_per_s;
   std::uint64_t neighbor_builds;
+  int threads_at_end;  // the count the last steps ran with
 };
 
 // Advances `system` (a copy of the start state) by `steps` undamped steps.
 // With the blow-up detection the commands run with (dynamics/step_monitor.h).
-Timing time_run(System& system, double dt, std::uint64_t steps, int threads) {
-  omp_set_num_threads(threads);
+Timing time_run(System& system, double dt, std::uint64_t steps, const std::string& threads) {
+  apply_thread_policy(parse_thread_policy(threads, "--threads"));
   StepMonitor monitor{BlowUpLimits{}};
   const ScopedStepMonitor monitoring(monitor);
   const std::uint64_t builds0 = system.neighbor_builds();
@@ -81,7 +109,7 @@ Timing time_run(System& system, double dt, std::uint64_t steps, int threads) {
   for (std::uint64_t s = 0; s < steps; ++s) velocity_verlet_step(system, dt, Mat3::Zero(), GlobalDamping{});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return {threads, wall, static_cast<double>(system.size()) * static_cast<double>(steps) / wall,
-          system.neighbor_builds() - builds0};
+          system.neighbor_builds() - builds0, thread_governor().chosen()};
 }
 
 bool same_state(const System& a, const System& b) {
@@ -94,8 +122,7 @@ void run_bench(const BenchOptions& o, const CLI::App& cmd) {
   const Model model = build_model(o.model);
   model.config.finish();
   if (o.steps == 0) throw InputError("--steps 0: need at least one step");
-  for (int t : o.threads)
-    if (t < 1) throw InputError(fmt::format("--threads {}: each thread count must be >= 1", t));
+  for (const std::string& t : o.threads) parse_thread_policy(t, "--threads");
   const bool from_file = cmd.count("--in") > 0;
   double dt = 0.0;
   std::optional<io::LoadedState> loaded;
@@ -115,7 +142,9 @@ void run_bench(const BenchOptions& o, const CLI::App& cmd) {
   std::vector<Timing> timings;
   std::optional<System> first_end;
   bool identical = true;
-  for (int t : o.threads) {
+  std::optional<CompetingLoad> load;
+  if (o.competing_load) load.emplace();
+  for (const std::string& t : o.threads) {
     System end = start;
     timings.push_back(time_run(end, dt, o.steps, t));
     if (!first_end)
@@ -125,14 +154,16 @@ void run_bench(const BenchOptions& o, const CLI::App& cmd) {
   }
 
   nlohmann::json runs = nlohmann::json::array();
+  const double first = timings.front().particle_steps_per_s;
   for (const Timing& t : timings)
     runs.push_back({{"threads", t.threads}, {"wall_s", t.wall_s}, {"particle_steps_per_s", t.particle_steps_per_s},
-                    {"neighbor_builds", t.neighbor_builds}});
+                    {"over_first", t.particle_steps_per_s / first}, {"neighbor_builds", t.neighbor_builds},
+                    {"threads_at_end", t.threads_at_end}});
   nlohmann::json result = {
-      {"particle_steps_per_s", timings.front().particle_steps_per_s},
+      {"particle_steps_per_s", first},
       {"threads", timings.front().threads},
       {"runs", runs},
-      {"speedup", timings.back().particle_steps_per_s / timings.front().particle_steps_per_s},
+      {"competing_load", o.competing_load},
       {"identical_across_threads", identical},
       {"N", start.size()}, {"dim", start.dim()}, {"steps", o.steps}, {"time_step_s", dt},
       {"p", m.pressure}, {"phi", m.packing_fraction}, {"Z", m.coordination.Z},
@@ -155,11 +186,12 @@ void run_bench(const BenchOptions& o, const CLI::App& cmd) {
   }
   fmt::print("bench: N = {}, {} steps, p = {:.4g} Pa, phi = {:.4f}, Z = {:.3f}, {}\n", start.size(), o.steps, m.pressure,
              m.packing_fraction, m.coordination.Z, start.law().describe());
+  if (o.competing_load) fmt::print("  with one competing CPU-bound process\n");
   for (const Timing& t : timings)
-    fmt::print("  {} thread(s): {:.3e} particle-steps/s ({:.2f} s, {} neighbour builds)\n", t.threads, t.particle_steps_per_s,
-               t.wall_s, t.neighbor_builds);
-  fmt::print("  speedup {:.2f}x; final states {} across thread counts\n", result["speedup"].get<double>(),
-             identical ? "bitwise identical" : "DIFFER");
+    fmt::print("  threads {:>4}: {:.3e} particle-steps/s, {:.2f}x the first ({:.2f} s, {} neighbour builds{})\n", t.threads,
+               t.particle_steps_per_s, t.particle_steps_per_s / first, t.wall_s, t.neighbor_builds,
+               t.threads == "auto" ? fmt::format(", ending on {}", t.threads_at_end) : "");
+  fmt::print("  final states {} across thread counts\n", identical ? "bitwise identical" : "DIFFER");
 }
 
 }  // namespace
@@ -173,7 +205,10 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--seed", options->seed, "seed of the generated packing")->excludes(in);
   cmd->add_option("--dim", options->dim, "2 or 3")->check(CLI::IsMember({2, 3}));
   cmd->add_option("--steps", options->steps, "timed steps per thread count");
-  cmd->add_option("--threads", options->threads, "thread counts to time, e.g. 1,2")->delimiter(',');
+  cmd->add_option("--threads", options->threads, "thread counts to time, each a count or auto (default 1,2,auto)")
+      ->delimiter(',');
+  cmd->add_flag("--competing-load", options->competing_load,
+                "time with one other CPU-bound process running (a spinning child process)");
   cmd->add_flag("--json", options->json, "print one JSON object {\"particle_steps_per_s\": ...} on stdout");
   cmd->add_option("--out", options->out, "also write packing.h5, packing.data (for bench/peers/lammps), summary.json");
   options->model.add_to(*cmd);

@@ -8,6 +8,7 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/thread_governor.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"granpack: jammed packings of Hertz-Mindlin spheres, their elastic moduli and the theories of "
@@ -15,6 +16,14 @@ int main(int argc, char** argv) {
                "granpack"};
   app.set_version_flag("--version", std::string("granpack ") + GRANPACK_VERSION);
   app.require_subcommand(1);
+  app.fallthrough();  // --threads may follow the subcommand
+  granpack::apply_thread_policy(granpack::default_thread_policy());
+  app.add_option_function<std::string>(
+         "--threads",
+         [](const std::string& text) { granpack::apply_thread_policy(granpack::parse_thread_policy(text, "--threads")); },
+         "threads of the step loops: auto (default: up to the cores, the count measured fastest, "
+         "docs/performance.md \"Threads under load\") or a fixed count")
+      ->type_name("auto|N");
   granpack::cli::add_prepare_command(app);
   granpack::cli::add_forces_command(app);
   granpack::cli::add_convert_command(app);

@@ -12,6 +12,7 @@
 
 #include "contact/pair_kernel.h"
 #include "core/parallel.h"
+#include "core/thread_governor.h"
 #include "dynamics/system.h"
 
 namespace granpack {
@@ -30,6 +31,7 @@ struct BlockTotals {
 }  // namespace
 
 ForceSummary System::compute_forces(const StepIncrement& increment) {
+  tick_thread_governor();  // one force evaluation is one step of the governor's clock
   update_neighbors();
   const PairList& pl = list_.pairs();
   const std::size_t n = size();
@@ -64,7 +66,8 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   const std::size_t blocks = (n + kForceBlock - 1) / kForceBlock;
   std::vector<BlockTotals> totals(blocks);
 
-#pragma omp parallel for schedule(static) if (n >= parallel_min_grains())
+  const int threads = parallel_threads(n);  // both passes
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t blk = 0; blk < blocks; ++blk) {
     BlockTotals acc;
     const std::size_t end = std::min(n, (blk + 1) * kForceBlock);
@@ -118,7 +121,7 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   Vec3* T = particles_.torque.data();
   const std::uint32_t* pbegin = pl.partner_begin.data();
   const std::uint32_t* ppairs = pl.partner_pairs.data();
-#pragma omp parallel for schedule(static) if (n >= parallel_min_grains())
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f = Vec3::Zero();
     Vec3 t = Vec3::Zero();

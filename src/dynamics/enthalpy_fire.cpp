@@ -165,7 +165,8 @@ ForceSummary enthalpy_fire_step(System& system, const EnthalpyFireSettings& s, E
 
   // Semi-implicit Euler: u += dt F/m, then the mixing, then the drift.
   const double dt = st.dt;
-#pragma omp parallel for schedule(static) if (n >= parallel_min_grains())
+  const int threads = parallel_threads(n);
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t i = 0; i < n; ++i) {
     p.velocity[i] = grains.keep * (p.velocity[i] + dt * p.force[i] / p.mass[i]) + grains.force * p.force[i];
     if (spins) {

@@ -10,7 +10,8 @@ namespace {
 void half_kick(Particles& p, double dt, const GlobalDamping& damping) {
   const double h = 0.5 * dt;
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(static) if (n >= parallel_min_grains())
+  const int threads = parallel_threads(n);
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t i = 0; i < n; ++i) {
     p.velocity[i] += h * (p.force[i] / p.mass[i] - damping.translational * p.velocity[i]);
     p.omega[i] += h * (p.torque[i] / p.inertia[i] - damping.rotational * p.omega[i]);
@@ -34,7 +35,8 @@ ForceSummary drift(System& system, double dt, const Mat3& strain_increment) {
   const std::size_t n = p.size();
   const bool strained = !strain_increment.isZero(0.0);
   const Mat3 map = Mat3::Identity() + strain_increment;
-#pragma omp parallel for schedule(static) if (n >= parallel_min_grains())
+  const int threads = parallel_threads(n);
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t i = 0; i < n; ++i) {
     p.position[i] += p.velocity[i] * dt;
     if (strained) p.position[i] = map * p.position[i];

@@ -79,7 +79,8 @@ void VerletList::build(const Cell& reference_cell, const std::vector<Vec3>& redu
   std::vector<std::vector<std::uint8_t>> block_image(blocks);
   std::vector<std::uint32_t> row_count(n, 0);
 
-#pragma omp parallel for schedule(dynamic, 1) if (n >= parallel_min_grains())
+  const int threads = parallel_threads(n);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1)
   for (std::size_t blk = 0; blk < blocks; ++blk) {
     auto& partner = block_partner[blk];
     auto& image = block_image[blk];
@@ -134,7 +135,8 @@ bool VerletList::needs_rebuild(const Cell& cell, const std::vector<Vec3>& positi
   const double e = (F - Mat3::Identity()).norm();
   const Mat3& H = cell.matrix();
   double delta2 = 0.0;
-#pragma omp parallel for reduction(max : delta2) schedule(static) if (positions.size() >= parallel_min_grains())
+  const int threads = parallel_threads(positions.size());
+#pragma omp parallel for reduction(max : delta2) schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t i = 0; i < positions.size(); ++i) delta2 = std::max(delta2, (positions[i] - H * s0_[i]).squaredNorm());
   return skin_ * (1.0 - e) - 2.0 * max_radius_ * e - 2.0 * std::sqrt(delta2) <= 0.0;
 }

@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 
 #include "core/error.h"
+#include "core/thread_governor.h"
 #include "python/measurements.h"
 #include "python/packing.h"
 
@@ -27,4 +28,14 @@ PYBIND11_MODULE(_granpack, m) {
   });
   granpack::python::bind_packing(m);
   granpack::python::bind_measurements(m);
+  // As on the command line: a fixed count where OMP_NUM_THREADS is set, else auto.
+  granpack::apply_thread_policy(granpack::default_thread_policy());
+  m.def(
+      "set_threads",
+      [](const py::object& threads) {
+        granpack::apply_thread_policy(granpack::parse_thread_policy(py::str(threads), "threads ="));
+      },
+      py::arg("threads"),
+      "Threads of the step loops: 'auto' (the default: up to the cores, the count measured fastest; "
+      "docs/performance.md \"Threads under load\") or a count from 1 to the cores. Results do not depend on it.");
 }

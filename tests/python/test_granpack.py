@@ -114,6 +114,10 @@ def test_bad_input_raises_value_error_naming_the_argument(packing, tmp_path):
         packing.write(str(tmp_path / "x.xyz"))
     with pytest.raises(ValueError, match="no-such-file"):
         granpack.read(str(tmp_path / "no-such-file.h5"))
+    with pytest.raises(ValueError, match="threads = 0"):
+        granpack.set_threads(0)
+    granpack.set_threads(1)
+    granpack.set_threads("auto")
 
 
 def test_a_packing_out_of_balance_raises_convergence_error(packing, tmp_path):
