@@ -90,6 +90,8 @@ TEST_F(BadInput, OutOfRangeValues) {
   write(dir / "range.toml", "[material]\npoisson = 0.7\n");
   expect_refused("forces --in '" + good_dump.string() + "' --config '" + (dir / "range.toml").string() + "'", "poisson");
   expect_refused("forces --in '" + good_dump.string() + "' --alpha 2", "alpha");
+  expect_refused("forces --in '" + good_dump.string() + "' --threads 0", "--threads 0");
+  expect_refused("forces --in '" + good_dump.string() + "' --threads 100000", "thread count from 1 to");
 }
 
 TEST_F(BadInput, PrepareRefusesImpossibleRuns) {
