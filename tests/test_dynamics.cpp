@@ -129,3 +129,51 @@ TEST(TimeStep, FlagsAStepTooLargeForTheStiffestContact) {
   EXPECT_NEAR(bad.safe_dt, 3e-8, 1e-20);
   EXPECT_NE(bad.message.find("use dt <="), std::string::npos);
 }
+
+// The pair loop's instantiations (dynamics/system.h PairKernel) against the
+// reference kernel, on the same state: a shaken, sheared dense gas with
+// tangential history built over 50 steps, then one more step with each.
+// The instantiations evaluate the same expressions with the law's tests
+// folded away. A compiler may contract them into fused multiply-adds
+// differently, so the promise is round-off, not bits: bound 1e-12 of the
+// largest force. Measured with GCC 12 -O3 -march=native: 0 (bitwise equal),
+// in 3D and 2D.
+TEST(PairKernel, EachInstantiationGivesTheReferenceForces) {
+  const Material glass;
+  ContactLaw frictionless = ContactLaw::frictionless(glass);
+  ContactLaw mindlin = ContactLaw::from_material(glass);
+  ContactLaw microslip = mindlin;
+  microslip.tangential = TangentialLaw::Microslip;
+  ContactLaw damped = mindlin;
+  damped.damping.brilliantov_A = 1e-7;
+  EXPECT_EQ(pair_kernel_for(frictionless), PairKernel::HertzFrictionless);
+  EXPECT_EQ(pair_kernel_for(mindlin), PairKernel::HertzMindlin);
+  EXPECT_EQ(pair_kernel_for(microslip), PairKernel::Reference);
+  EXPECT_EQ(pair_kernel_for(damped), PairKernel::Reference);
+  for (int dim : {2, 3})
+    for (const ContactLaw& law : {frictionless, mindlin}) {
+      System s = gas_system(400, dim, dim == 3 ? 0.62 : 0.84, 5, law);
+      shake(s, 0.05, 11);
+      const double dt = paper_time_step(0.05, s.particles().min_radius(), glass);
+      Mat3 de = Mat3::Zero();
+      de(0, 1) = de(1, 0) = 1e-6;
+      s.use_pair_kernel(PairKernel::Reference);
+      prime_forces(s);
+      for (int k = 0; k < 50; ++k) velocity_verlet_step(s, dt, de, GlobalDamping{});
+      System fast = s;
+      fast.use_pair_kernel(std::nullopt);
+      const ForceSummary ref = velocity_verlet_step(s, dt, de, GlobalDamping{});
+      const ForceSummary got = velocity_verlet_step(fast, dt, de, GlobalDamping{});
+      ASSERT_GT(ref.contacts, 0u);
+      EXPECT_EQ(ref.contacts, got.contacts);
+      double largest = 0.0, worst = 0.0;
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        largest = std::max(largest, s.particles().force[i].norm());
+        worst = std::max(worst, (s.particles().force[i] - fast.particles().force[i]).norm());
+        worst = std::max(worst, (s.particles().torque[i] - fast.particles().torque[i]).norm() / s.particles().radius[i]);
+      }
+      for (std::size_t p = 0; p < s.history().size(); ++p) worst = std::max(worst, (s.history()[p] - fast.history()[p]).norm());
+      EXPECT_LT(worst, 1e-12 * largest) << "dim " << dim << ", " << law.describe() << ": " << worst / largest;
+      EXPECT_LT((ref.stress - got.stress).norm(), 1e-12 * ref.stress.norm());
+    }
+}

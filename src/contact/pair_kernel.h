@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "contact/contact_law.h"
 #include "contact/microslip.h"
@@ -43,12 +44,15 @@ struct NormalForce {
 
 // Eq. (3): F_n = (2/3) k_n R^(1/2) xi^(3/2) = (2/3) k_n (R xi)^(1/2) xi, or the
 // power law F_n = c xi^b of Appendix C. sqrt_R_xi = (R xi)^(1/2).
-inline NormalForce normal_elastic(const ContactLaw& law, double xi, double sqrt_R_xi) {
-  if (law.normal.kind == NormalLaw::Kind::Hertz)
+inline NormalForce normal_elastic(const ContactLaw& law, double xi, double sqrt_R_xi, bool hertz) {
+  if (hertz)
     return {(2.0 / 3.0) * law.k_n * sqrt_R_xi * xi, law.k_n * sqrt_R_xi};
   const double b = law.normal.exponent;
   const double f = law.normal.coefficient * std::pow(xi, b);
   return {f, b * f / xi};
+}
+inline NormalForce normal_elastic(const ContactLaw& law, double xi, double sqrt_R_xi) {
+  return normal_elastic(law, xi, sqrt_R_xi, law.normal.kind == NormalLaw::Kind::Hertz);
 }
 
 // Carries the stored spring force into the plane normal to the current n,
@@ -71,6 +75,28 @@ inline bool coulomb_cap(Vec3& ft, double limit) {
   return true;
 }
 
+// The parts of the law an instantiation of the kernel evaluates. The pair
+// loop (dynamics/contact_forces.cpp) picks one per force evaluation, so
+// that no pair tests what the law is; Any decides from the law at each
+// call, and the default, LawParts<>, is the reference kernel.
+enum class Part : std::uint8_t { Off, On, Any };
+template <Part Tangential = Part::Any, Part Microslip = Part::Any, Part Damping = Part::Any, Part Hertz = Part::Any>
+struct LawParts {
+  static bool tangential(const ContactLaw& law) { return pick<Tangential>(law.has_tangential()); }
+  static bool microslip(const ContactLaw& law) { return pick<Microslip>(law.tangential == TangentialLaw::Microslip); }
+  static bool damping(const ContactLaw& law) { return pick<Damping>(law.has_contact_damping()); }
+  static bool hertz(const ContactLaw& law) { return pick<Hertz>(law.normal.kind == NormalLaw::Kind::Hertz); }
+
+ private:
+  template <Part P>
+  static bool pick(bool from_law) {
+    if constexpr (P == Part::Any)
+      return from_law;
+    else
+      return P == Part::On;
+  }
+};
+
 // 1. geometry of a touching pair: half overlap xi > 0 and reduced radius R.
 struct PairGeometry {
   double xi;
@@ -81,13 +107,16 @@ struct PairGeometry {
 // branch vector. ft is the pair's history (updated); slip is the pair's
 // microslip state, used when the law is TangentialLaw::Microslip (without
 // one, that law falls back to the no-slip spring: a static evaluation).
-inline PairForce contact_force(const ContactLaw& law, const PairGeometry& g, const Vec3& n, const PairMotion& motion,
-                               Vec3& ft, MicroslipState* slip = nullptr) {
+// Parts must agree with the law (LawParts<> always does). Inlined into the
+// pair loop: as a call it cost 8 % of the bench (docs/performance.md).
+template <class Parts = LawParts<>>
+[[gnu::always_inline]] inline PairForce contact_force(const ContactLaw& law, const PairGeometry& g, const Vec3& n,
+                                                      const PairMotion& motion, Vec3& ft, MicroslipState* slip = nullptr) {
   PairForce out;
   const double xi = g.xi;
   const double sqrt_R_xi = std::sqrt(g.reduced_radius * xi);
   // 3. normal elastic
-  const NormalForce elastic = normal_elastic(law, xi, sqrt_R_xi);
+  const NormalForce elastic = normal_elastic(law, xi, sqrt_R_xi, Parts::hertz(law));
   out.normal_elastic = elastic.force;
   out.normal_stiffness = elastic.stiffness;
   double fn = elastic.force;
@@ -96,14 +125,15 @@ inline PairForce contact_force(const ContactLaw& law, const PairGeometry& g, con
   const double rel_n = rel.dot(n);
   const Vec3 rel_t = rel - rel_n * n;
   // 4. normal damping: dxi/dt = -(1/2) dr/dt; no attraction
-  if (motion.dt > 0.0 && (law.damping.beta_n > 0.0 || law.damping.brilliantov_A > 0.0)) {
+  const bool damped = Parts::damping(law) && motion.dt > 0.0;
+  if (damped && (law.damping.beta_n > 0.0 || law.damping.brilliantov_A > 0.0)) {
     const double xi_rate = -0.5 * rel_n / motion.dt;
     const double beta = law.damping.beta_n + (2.0 / 3.0) * law.damping.brilliantov_A * law.k_n * sqrt_R_xi;
     fn = std::max(0.0, fn + beta * xi_rate);
   }
   out.normal = fn;
   out.on_i = -fn * n;
-  if (!law.has_tangential()) {
+  if (!Parts::tangential(law)) {
     ft.setZero();
     return out;
   }
@@ -111,7 +141,7 @@ inline PairForce contact_force(const ContactLaw& law, const PairGeometry& g, con
   const double k_s = law.alpha * law.k_t * sqrt_R_xi;
   out.tangential_stiffness = 0.5 * k_s;
   ft = rotate_into_tangent_plane(ft, n);
-  if (slip && law.tangential == TangentialLaw::Microslip) {  // Appendix A
+  if (Parts::microslip(law) && slip) {  // Appendix A
     slip->direction = rotate_into_tangent_plane(slip->direction, n);
     microslip_increment(k_s, 0.5 * rel_t, elastic.force, law.friction, ft, *slip);
   } else {
@@ -121,7 +151,7 @@ inline PairForce contact_force(const ContactLaw& law, const PairGeometry& g, con
   out.sliding = coulomb_cap(ft, law.friction * elastic.force);
   // 7. tangential damping (acts now, not stored)
   Vec3 ft_total = ft;
-  if (motion.dt > 0.0 && law.damping.beta_t > 0.0) ft_total += law.damping.beta_t * (0.5 * rel_t / motion.dt);
+  if (damped && law.damping.beta_t > 0.0) ft_total += law.damping.beta_t * (0.5 * rel_t / motion.dt);
   // 8. force and torque arm
   out.on_i += ft_total;
   out.n_cross_ft = n.cross(ft_total);

@@ -28,7 +28,88 @@ struct BlockTotals {
   double max_frequency2 = 0.0;
 };
 
+// What pass 1 reads and writes.
+struct PairPass {
+  std::size_t n;
+  std::array<Vec3, 27> shift;
+  const Vec3 *x, *u, *w;
+  const double *R, *inv_m, *inv_R, *pair_R;
+  const std::uint32_t *row, *partner;
+  const std::uint8_t* image;
+  Vec3* hist;
+  MicroslipState* slip;  // nullptr unless the law is microslip
+  Vec3 *pf, *pt;
+  ContactLaw law;
+  double dt;
+  bool strained;
+  Mat3 de;
+};
+
+// Pass 1 with the law's parts fixed at compile time (pair_kernel.h LawParts).
+template <class Parts>
+void evaluate_pairs(const PairPass& in, std::vector<BlockTotals>& totals, int threads) {
+  const std::size_t n = in.n;
+  const std::size_t blocks = totals.size();
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (std::size_t blk = 0; blk < blocks; ++blk) {
+    BlockTotals acc;
+    const std::size_t end = std::min(n, (blk + 1) * kForceBlock);
+    for (std::size_t i = blk * kForceBlock; i < end; ++i) {
+      const Vec3 xi = in.x[i];
+      const Vec3 ui = in.u[i];
+      const Vec3 Rwi = in.R[i] * in.w[i];
+      const double Ri = in.R[i];
+      for (std::uint32_t p = in.row[i]; p < in.row[i + 1]; ++p) {
+        const std::uint32_t j = in.partner[p];
+        const Vec3 d = in.x[j] - xi + in.shift[in.image[p]];
+        const double r2 = d.squaredNorm();
+        const double Rj = in.R[j];
+        const double contact = Ri + Rj;
+        if (r2 >= contact * contact) {
+          in.hist[p].setZero();
+          if (in.slip) in.slip[p] = MicroslipState{};
+          in.pf[p].setZero();
+          in.pt[p].setZero();
+          continue;
+        }
+        const double r = std::sqrt(r2);
+        const Vec3 nrm = d * (1.0 / r);
+        PairMotion motion;
+        motion.dt = in.dt;
+        motion.translation = (in.u[j] - ui) * in.dt;
+        if (in.strained) motion.translation += in.de * d;
+        motion.rotation = (Rwi + Rj * in.w[j]) * in.dt;
+        const double overlap = 0.5 * (contact - r);
+        const PairForce f = contact_force<Parts>(in.law, PairGeometry{overlap, in.pair_R[p]}, nrm, motion, in.hist[p],
+                                                 in.slip ? in.slip + p : nullptr);
+        in.pf[p] = f.on_i;
+        in.pt[p] = f.n_cross_ft;
+        // Love–Weber (Eq. (27)): d (x) f_j with f_j = -f_i, compressive positive.
+        const Vec3 fj = -f.on_i;
+        acc.s[0] += d.x() * fj.x();
+        acc.s[1] += d.y() * fj.y();
+        acc.s[2] += d.z() * fj.z();
+        acc.s[3] += 0.5 * (d.x() * fj.y() + d.y() * fj.x());
+        acc.s[4] += 0.5 * (d.x() * fj.z() + d.z() * fj.x());
+        acc.s[5] += 0.5 * (d.y() * fj.z() + d.z() * fj.y());
+        ++acc.contacts;
+        acc.max_overlap_ratio = std::max(acc.max_overlap_ratio, overlap * std::max(in.inv_R[i], in.inv_R[j]));
+        // Normal stiffness along r is (1/2) dF_n/dxi; the pair's reduced mass sets its frequency.
+        acc.max_frequency2 = std::max(acc.max_frequency2, 0.5 * f.normal_stiffness * (in.inv_m[i] + in.inv_m[j]));
+      }
+    }
+    totals[blk] = acc;
+  }
+}
+
 }  // namespace
+
+PairKernel pair_kernel_for(const ContactLaw& law) {
+  if (law.has_contact_damping() || law.normal.kind != NormalLaw::Kind::Hertz) return PairKernel::Reference;
+  if (!law.has_tangential()) return PairKernel::HertzFrictionless;
+  if (law.tangential == TangentialLaw::Mindlin) return PairKernel::HertzMindlin;
+  return PairKernel::Reference;
+}
 
 ForceSummary System::compute_forces(const StepIncrement& increment) {
   tick_thread_governor();  // one force evaluation is one step of the governor's clock
@@ -41,82 +122,46 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   pair_force_.resize(pairs);
   pair_torque_.resize(pairs);
 
-  std::array<Vec3, 27> shift;
-  for (std::uint8_t c = 0; c < 27; ++c) shift[c] = cell_.image_shift(unpack_image(c));
+  PairPass in;
+  in.n = n;
+  for (std::uint8_t c = 0; c < 27; ++c) in.shift[c] = cell_.image_shift(unpack_image(c));
+  in.x = particles_.position.data();
+  in.u = particles_.velocity.data();
+  in.w = particles_.omega.data();
+  in.R = particles_.radius.data();
+  in.inv_m = inverse_mass_.data();
+  in.inv_R = inverse_radius_.data();
+  in.pair_R = pair_reduced_radius_.data();
+  in.row = pl.row_begin.data();
+  in.partner = pl.partner.data();
+  in.image = pl.image.data();
+  in.hist = history_.data();
+  in.slip = uses_microslip() ? slip_.data() : nullptr;
+  in.pf = pair_force_.data();
+  in.pt = pair_torque_.data();
+  in.law = law_;
+  in.dt = increment.dt;
+  in.strained = increment.has_strain;
+  in.de = increment.strain;
 
-  const Vec3* x = particles_.position.data();
-  const Vec3* u = particles_.velocity.data();
-  const Vec3* w = particles_.omega.data();
-  const double* R = particles_.radius.data();
-  const double* inv_m = inverse_mass_.data();
-  const double* inv_R = inverse_radius_.data();
-  const double* pair_R = pair_reduced_radius_.data();
-  const std::uint32_t* row = pl.row_begin.data();
-  const std::uint32_t* partner = pl.partner.data();
-  const std::uint8_t* image = pl.image.data();
-  Vec3* hist = history_.data();
-  MicroslipState* slip = uses_microslip() ? slip_.data() : nullptr;
-  Vec3* pf = pair_force_.data();
-  Vec3* pt = pair_torque_.data();
-  const ContactLaw law = law_;
-  const double dt = increment.dt;
-  const bool strained = increment.has_strain;
-  const Mat3 de = increment.strain;
-
-  const std::size_t blocks = (n + kForceBlock - 1) / kForceBlock;
-  std::vector<BlockTotals> totals(blocks);
-
+  std::vector<BlockTotals> totals((n + kForceBlock - 1) / kForceBlock);
   const int threads = parallel_threads(n);  // both passes
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
-  for (std::size_t blk = 0; blk < blocks; ++blk) {
-    BlockTotals acc;
-    const std::size_t end = std::min(n, (blk + 1) * kForceBlock);
-    for (std::size_t i = blk * kForceBlock; i < end; ++i) {
-      const Vec3 xi = x[i];
-      const Vec3 ui = u[i];
-      const Vec3 Rwi = R[i] * w[i];
-      const double Ri = R[i];
-      for (std::uint32_t p = row[i]; p < row[i + 1]; ++p) {
-        const std::uint32_t j = partner[p];
-        const Vec3 d = x[j] - xi + shift[image[p]];
-        const double r2 = d.squaredNorm();
-        const double Rj = R[j];
-        const double contact = Ri + Rj;
-        if (r2 >= contact * contact) {
-          hist[p].setZero();
-          if (slip) slip[p] = MicroslipState{};
-          pf[p].setZero();
-          pt[p].setZero();
-          continue;
-        }
-        const double r = std::sqrt(r2);
-        const Vec3 nrm = d * (1.0 / r);
-        PairMotion motion;
-        motion.dt = dt;
-        motion.translation = (u[j] - ui) * dt;
-        if (strained) motion.translation += de * d;
-        motion.rotation = (Rwi + Rj * w[j]) * dt;
-        const double overlap = 0.5 * (contact - r);
-        const PairForce f = contact_force(law, PairGeometry{overlap, pair_R[p]}, nrm, motion, hist[p], slip ? slip + p : nullptr);
-        pf[p] = f.on_i;
-        pt[p] = f.n_cross_ft;
-        // Love–Weber (Eq. (27)): d (x) f_j with f_j = -f_i, compressive positive.
-        const Vec3 fj = -f.on_i;
-        acc.s[0] += d.x() * fj.x();
-        acc.s[1] += d.y() * fj.y();
-        acc.s[2] += d.z() * fj.z();
-        acc.s[3] += 0.5 * (d.x() * fj.y() + d.y() * fj.x());
-        acc.s[4] += 0.5 * (d.x() * fj.z() + d.z() * fj.x());
-        acc.s[5] += 0.5 * (d.y() * fj.z() + d.z() * fj.y());
-        ++acc.contacts;
-        acc.max_overlap_ratio = std::max(acc.max_overlap_ratio, overlap * std::max(inv_R[i], inv_R[j]));
-        // Normal stiffness along r is (1/2) dF_n/dxi; the pair's reduced mass sets its frequency.
-        acc.max_frequency2 = std::max(acc.max_frequency2, 0.5 * f.normal_stiffness * (inv_m[i] + inv_m[j]));
-      }
-    }
-    totals[blk] = acc;
+  switch (kernel_override_ ? *kernel_override_ : pair_kernel_for(law_)) {
+    case PairKernel::HertzFrictionless:
+      evaluate_pairs<LawParts<Part::Off, Part::Off, Part::Off, Part::On>>(in, totals, threads);
+      break;
+    case PairKernel::HertzMindlin:
+      evaluate_pairs<LawParts<Part::On, Part::Off, Part::Off, Part::On>>(in, totals, threads);
+      break;
+    case PairKernel::Reference:
+      evaluate_pairs<LawParts<>>(in, totals, threads);
+      break;
   }
 
+  const Vec3* pf = in.pf;
+  const Vec3* pt = in.pt;
+  const double* R = in.R;
+  const std::uint32_t* row = in.row;
   Vec3* F = particles_.force.data();
   Vec3* T = particles_.torque.data();
   const std::uint32_t* pbegin = pl.partner_begin.data();

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "contact/contact_law.h"
@@ -31,6 +32,12 @@ struct ForceSummary {
   double max_contact_frequency2 = 0.0;  // max over contacts of k (1/m_i + 1/m_j) [1/s^2]
   double pressure(int dim) const { return stress.trace() / dim; }
 };
+
+// The instantiations of the pair loop (contact/pair_kernel.h LawParts): one
+// per common law, with nothing to test per pair; the reference kernel
+// decides each part from the law and serves every other law.
+enum class PairKernel { Reference, HertzFrictionless, HertzMindlin };
+PairKernel pair_kernel_for(const ContactLaw& law);
 
 class System {
  public:
@@ -75,6 +82,9 @@ class System {
 
   // Contact forces and torques into particles().force / torque.
   ForceSummary compute_forces(const StepIncrement& increment);
+  // Makes compute_forces use `kernel` (nullopt: pair_kernel_for(law())):
+  // tests compare each instantiation with the reference this way.
+  void use_pair_kernel(std::optional<PairKernel> kernel) { kernel_override_ = kernel; }
   const ForceSummary& last_forces() const { return summary_; }
   // Sum over contacts of |f| in the last evaluation [N] (on demand: kept
   // out of the hot loop).
@@ -104,6 +114,7 @@ class System {
   void refresh_pair_constants();
   std::vector<double> pair_reduced_radius_, inverse_mass_, inverse_radius_;
   ForceSummary summary_;
+  std::optional<PairKernel> kernel_override_;
   std::uint64_t builds_ = 0;
   int sort_interval_ = 20;
 };

@@ -79,15 +79,17 @@ INSTANTIATE_TEST_SUITE_P(Relaxers, ResumePrepare, ::testing::ValuesIn(kCases),
 TEST(ResumePrepare, SigtermCheckpointsExitsZeroAndTheResumedRunIsTheSame) {
   const auto scratch = testing::scratch_dir("resume_prepare_sigterm");
   const auto reference = scratch / "reference", dir = scratch / "stopped";
-  const char* args = kCases[0].arguments;
+  // 500 grains: about 1 s on this machine, 17,400 steps, so that the signal
+  // comes well before the end (200 grains ran in 0.3 s and finished first).
+  const char* args = "prepare --N 500 --p 1e5 --relaxer fire --seed 3 --checkpoint-every 700";
   ASSERT_EQ(testing::run_granpack(in_dir(args, reference), scratch).exit_code, 0);
 
   // Stop it once it is under way (its first checkpoint exists), at whatever step that is.
-  std::vector<std::string> argv{"prepare", "--N", "200", "--p", "1e5", "--relaxer", "fire", "--seed", "3",
+  std::vector<std::string> argv{"prepare", "--N", "500", "--p", "1e5", "--relaxer", "fire", "--seed", "3",
                                 "--checkpoint-every", "700", "--out", dir.string()};
   const pid_t pid = testing::start_granpack(argv, scratch / "stopped.log");
   ASSERT_TRUE(testing::wait_for_file(dir / "checkpoint" / "state.h5", pid, 60.0));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   kill(pid, SIGTERM);
   EXPECT_EQ(testing::wait_exit_code(pid), 0);
   const std::string message = file_text(scratch / "stopped.log");
