@@ -140,17 +140,20 @@ template <class Parts = LawParts<>>
   // 5. Mindlin spring, Eq. (38): dF_t = alpha k_t (R xi)^(1/2) ds, ds = rel_t / 2
   const double k_s = law.alpha * law.k_t * sqrt_R_xi;
   out.tangential_stiffness = 0.5 * k_s;
-  ft = rotate_into_tangent_plane(ft, n);
+  // The spring is worked on in a local and stored once: through the
+  // reference every update went to memory (the history may alias the inputs).
+  Vec3 spring = rotate_into_tangent_plane(ft, n);
   if (Parts::microslip(law) && slip) {  // Appendix A
     slip->direction = rotate_into_tangent_plane(slip->direction, n);
-    microslip_increment(k_s, 0.5 * rel_t, elastic.force, law.friction, ft, *slip);
+    microslip_increment(k_s, 0.5 * rel_t, elastic.force, law.friction, spring, *slip);
   } else {
-    ft += (0.5 * k_s) * rel_t;
+    spring += (0.5 * k_s) * rel_t;
   }
   // 6. Coulomb cap on the stored spring
-  out.sliding = coulomb_cap(ft, law.friction * elastic.force);
+  out.sliding = coulomb_cap(spring, law.friction * elastic.force);
+  ft = spring;
   // 7. tangential damping (acts now, not stored)
-  Vec3 ft_total = ft;
+  Vec3 ft_total = spring;
   if (damped && law.damping.beta_t > 0.0) ft_total += law.damping.beta_t * (0.5 * rel_t / motion.dt);
   // 8. force and torque arm
   out.on_i += ft_total;
