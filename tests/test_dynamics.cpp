@@ -1,10 +1,13 @@
 // Integrator and force loop on small systems: a head-on Hertz collision
 // (energy and restitution), momentum conservation in a periodic packing,
-// and bitwise independence of the thread count.
+// bitwise independence of the thread count, the pair loop's instantiations
+// against the reference kernel, and tiled packings.
 #include <gtest/gtest.h>
 
 #include <omp.h>
 
+#include "core/error.h"
+#include "core/tiling.h"
 #include "dynamics/integrator.h"
 #include "dynamics/time_step.h"
 #include "test_support.h"
@@ -176,4 +179,46 @@ TEST(PairKernel, EachInstantiationGivesTheReferenceForces) {
       EXPECT_LT(worst, 1e-12 * largest) << "dim " << dim << ", " << law.describe() << ": " << worst / largest;
       EXPECT_LT((ref.stress - got.stress).norm(), 1e-12 * ref.stress.norm());
     }
+}
+
+// core/tiling.h: every copy of a grain sees the same neighbours as the
+// grain in its tile, so it feels the same force and torque, and the tiled
+// cell carries the same stress. The pair order differs between the two
+// lists, so the sums agree to round-off: bound 1e-12 of the largest force
+// (a few ulps of sums over ~10 contacts), in 3D and 2D.
+TEST(Tiling, CopiesFeelTheForcesOfTheirTile) {
+  for (int dim : {2, 3}) {
+    const ContactLaw law = ContactLaw::from_material(Material{});
+    System tile = gas_system(300, dim, dim == 3 ? 0.62 : 0.84, 8, law);
+    shake(tile, 0.05, 3);
+    const double dt = paper_time_step(0.05, tile.particles().min_radius(), Material{});
+    prime_forces(tile);
+    for (int k = 0; k < 20; ++k) velocity_verlet_step(tile, dt, Mat3::Zero(), GlobalDamping{});  // tangential springs
+    // The copies start with fresh springs: compare the normal forces of a static evaluation.
+    tile.clear_history();
+    const ForceSummary tile_forces = prime_forces(tile);
+    const std::array<int, 3> copies{2, 3, dim == 3 ? 2 : 1};
+    TiledPacking tiled = tile_packing(tile.cell(), tile.particles(), copies);
+    const std::size_t count = static_cast<std::size_t>(copies[0] * copies[1] * copies[2]);
+    ASSERT_EQ(tiled.particles.size(), count * tile.size());
+    System big(tiled.cell, std::move(tiled.particles), law, tile.neighbors().skin());
+    const ForceSummary big_forces = prime_forces(big);
+    EXPECT_EQ(big_forces.contacts, count * tile_forces.contacts);
+    EXPECT_NEAR(big.cell().volume(), static_cast<double>(count) * tile.cell().volume(), 1e-12 * big.cell().volume());
+    // Grains are sorted spatially when the list is built: match copies by id.
+    const Index stride = *std::max_element(tile.particles().id.begin(), tile.particles().id.end()) + 1;
+    std::vector<std::size_t> by_id(static_cast<std::size_t>(stride));
+    for (std::size_t i = 0; i < tile.size(); ++i) by_id[static_cast<std::size_t>(tile.particles().id[i])] = i;
+    double largest = 0.0, worst = 0.0;
+    for (const Vec3& f : tile.particles().force) largest = std::max(largest, f.norm());
+    for (std::size_t k = 0; k < big.size(); ++k) {
+      const std::size_t i = by_id[static_cast<std::size_t>(big.particles().id[k] % stride)];
+      worst = std::max(worst, (big.particles().force[k] - tile.particles().force[i]).norm());
+    }
+    EXPECT_LT(worst, 1e-12 * largest) << "dim " << dim;
+    EXPECT_LT((big_forces.stress - tile_forces.stress).norm(), 1e-12 * tile_forces.stress.norm()) << "dim " << dim;
+  }
+  const System tile = gas_system(50, 2, 0.5, 1, ContactLaw::from_material(Material{}));
+  EXPECT_THROW(tile_packing(tile.cell(), tile.particles(), {2, 2, 2}), InputError);
+  EXPECT_THROW(tile_packing(tile.cell(), tile.particles(), {0, 1, 1}), InputError);
 }
