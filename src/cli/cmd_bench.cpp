@@ -37,11 +37,15 @@ namespace granpack::cli {
 
 namespace {
 
+// The default pressure in 2D is a line pressure: 1 MPa times a grain's
+// diameter (0.2 mm) is 200 N/m; 10^6 N/m would crush the discs.
+constexpr double kDefaultPressure3D = 1e6, kDefaultLinePressure2D = 200.0;
+
 struct BenchOptions {
   std::string in, out;
   std::size_t n = 10000;
   int dim = 3;
-  double pressure = 1e6;
+  double pressure = kDefaultPressure3D;
   std::uint64_t steps = 2000, seed = 1;
   std::vector<std::string> threads{"1", "2", "auto"};
   bool json = false, competing_load = false;
@@ -79,7 +83,7 @@ System compressed_bench_packing(const BenchOptions& o, const Model& model, std::
   c.max_steps = 100000;
   const CompressionResult r = compress_to_pressure(system, c);
   if (r.pressure < 0.5 * o.pressure)
-    throw PhysicsError(fmt::format("bench packing reached only p = {:.4g} Pa of {} Pa in {} steps", r.pressure, o.pressure, r.steps));
+    throw PhysicsError(fmt::format("bench packing reached only p = {:.4g} of {} in {} steps", r.pressure, o.pressure, r.steps));
   ContactLaw frictional = model.law;
   if (!frictional.has_tangential()) frictional.tangential = TangentialLaw::Mindlin;
   system.set_law(frictional);
@@ -218,7 +222,8 @@ BenchStart write_start(const BenchOptions& o, bool from_file, const Model& model
   return {start.size(), start.dim(), start.law().describe(), tile_measures ? *tile_measures : measure_packing(start), dt};
 }
 
-void run_bench(const BenchOptions& o, const CLI::App& cmd) {
+void run_bench(BenchOptions o, const CLI::App& cmd) {
+  if (cmd.count("--p") == 0) o.pressure = o.dim == 3 ? kDefaultPressure3D : kDefaultLinePressure2D;
   const Model model = build_model(o.model);
   model.config.finish();
   if (o.steps == 0) throw InputError("--steps 0: need at least one step");
@@ -226,7 +231,7 @@ void run_bench(const BenchOptions& o, const CLI::App& cmd) {
   const bool from_file = cmd.count("--in") > 0;
   if (!from_file) {
     if (o.n < 2) throw InputError(fmt::format("--N {}: need at least 2 grains", o.n));
-    if (!(o.pressure > 0.0)) throw InputError(fmt::format("--p {}: must be > 0 [Pa]", o.pressure));
+    if (!(o.pressure > 0.0)) throw InputError(fmt::format("--p {}: must be > 0 [Pa; N/m in 2D]", o.pressure));
     require_memory(fmt::format("--N {}", o.n), system_memory(static_cast<double>(o.n), o.dim, model.dynamics.skin_fraction));
   }
   // Only one System is held while timing (a million grains in 1 GiB): the
@@ -294,7 +299,9 @@ void add_bench_command(CLI::App& app) {
   auto* in = cmd->add_option("--in", options->in, "time this packing (packing.h5 or LAMMPS dump) instead of building one");
   cmd->add_option("--N", options->n, "grains of the generated packing (above 20000: a compressed one tiled k x k x k)")
       ->excludes(in);
-  cmd->add_option("--p", options->pressure, "pressure of the generated packing [Pa]")->excludes(in);
+  cmd->add_option("--p", options->pressure,
+                  "pressure of the generated packing [Pa; N/m in 2D] (default 1e6 Pa; 2D: 200 N/m, 1 MPa on 0.2 mm grains)")
+      ->excludes(in);
   cmd->add_option("--seed", options->seed, "seed of the generated packing")->excludes(in);
   cmd->add_option("--dim", options->dim, "2 or 3")->check(CLI::IsMember({2, 3}));
   cmd->add_option("--steps", options->steps, "timed steps per thread count");
