@@ -24,6 +24,7 @@
 #include "cli/run_output.h"
 #include "core/error.h"
 #include "core/memory_estimate.h"
+#include "core/parallel.h"
 #include "core/tiling.h"
 #include "core/thread_governor.h"
 #include "dynamics/step_monitor.h"
@@ -136,7 +137,7 @@ struct Timing {
   std::string threads;  // "1", "2", ... or "auto" (the governor's choice, core/thread_governor.h)
   double wall_s, particle_steps_per_s;
   std::uint64_t neighbor_builds;
-  int threads_at_end;  // the count the last steps ran with
+  int threads_at_end;  // the count the step loops ran with at the end (1 below parallel_min_grains)
 };
 
 // Advances `system` (a copy of the start state) by `steps` undamped steps.
@@ -150,7 +151,7 @@ Timing time_run(System& system, double dt, std::uint64_t steps, const std::strin
   for (std::uint64_t s = 0; s < steps; ++s) velocity_verlet_step(system, dt, Mat3::Zero(), GlobalDamping{});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return {threads, wall, static_cast<double>(system.size()) * static_cast<double>(steps) / wall,
-          system.neighbor_builds() - builds0, thread_governor().chosen()};
+          system.neighbor_builds() - builds0, parallel_threads(system.size())};
 }
 
 // FNV-1a over the bits of the end state (positions, velocities, spins,
@@ -222,6 +223,21 @@ BenchStart write_start(const BenchOptions& o, bool from_file, const Model& model
   return {start.size(), start.dim(), start.law().describe(), tile_measures ? *tile_measures : measure_packing(start), dt};
 }
 
+void print_bench(const BenchOptions& o, bool from_file, const BenchStart& start, const std::vector<Timing>& timings,
+                 bool identical) {
+  const PackingMeasures& m = start.measures;
+  fmt::print("bench: N = {}, {} steps, p = {:.4g} {}, phi = {:.4f}, Z = {:.3f}, {}\n", start.n, o.steps, m.pressure,
+             start.dim == 3 ? "Pa" : "N/m", m.packing_fraction, m.coordination.Z, start.law);
+  if (!from_file && start.n != generated_base(o)) fmt::print("  {}\n", generated_source(o, start.n));
+  if (o.competing_load) fmt::print("  with one competing CPU-bound process\n");
+  const double first = timings.front().particle_steps_per_s;
+  for (const Timing& t : timings)
+    fmt::print("  threads {:>4}: {:.3e} particle-steps/s, {:.2f}x the first ({:.2f} s, {} neighbour builds{})\n", t.threads,
+               t.particle_steps_per_s, t.particle_steps_per_s / first, t.wall_s, t.neighbor_builds,
+               t.threads == "auto" ? fmt::format(", ending on {}", t.threads_at_end) : "");
+  fmt::print("  final states {} across thread counts\n", identical ? "bitwise identical" : "DIFFER");
+}
+
 void run_bench(BenchOptions o, const CLI::App& cmd) {
   if (cmd.count("--p") == 0) o.pressure = o.dim == 3 ? kDefaultPressure3D : kDefaultLinePressure2D;
   const Model model = build_model(o.model);
@@ -280,15 +296,7 @@ void run_bench(BenchOptions o, const CLI::App& cmd) {
     fmt::print("{}\n", result.dump());
     return;
   }
-  fmt::print("bench: N = {}, {} steps, p = {:.4g} Pa, phi = {:.4f}, Z = {:.3f}, {}\n", n, o.steps, m.pressure,
-             m.packing_fraction, m.coordination.Z, start.law);
-  if (!from_file && n != generated_base(o)) fmt::print("  {}\n", generated_source(o, n));
-  if (o.competing_load) fmt::print("  with one competing CPU-bound process\n");
-  for (const Timing& t : timings)
-    fmt::print("  threads {:>4}: {:.3e} particle-steps/s, {:.2f}x the first ({:.2f} s, {} neighbour builds{})\n", t.threads,
-               t.particle_steps_per_s, t.particle_steps_per_s / first, t.wall_s, t.neighbor_builds,
-               t.threads == "auto" ? fmt::format(", ending on {}", t.threads_at_end) : "");
-  fmt::print("  final states {} across thread counts\n", identical ? "bitwise identical" : "DIFFER");
+  print_bench(o, from_file, start, timings, identical);
 }
 
 }  // namespace
