@@ -5,7 +5,7 @@
 // barrier: two threads then run slower than one (0.5x measured), whatever
 // the wait policy or schedule. So in adaptive mode the governor times the
 // steps with the most threads and with one, keeps the faster, and checks
-// again at growing intervals (doubling after each check that confirms the
+// again at growing intervals (fourfold after each check that confirms the
 // choice, so the checks cost under 1 % once the choice is settled).
 // What is compared is the mean step time: that of the kept count since the
 // last check, against that of a short trial of the other. Most steps with
@@ -15,8 +15,8 @@
 //
 // The clock is a step boundary: System::compute_forces ticks it once per
 // force evaluation. Each interval between ticks counts for the thread count
-// that ran it. Results do not
-// depend on the choice (core/parallel.h), only the wall time does.
+// that ran it. Results do not depend on the choice (core/parallel.h), only
+// the wall time does.
 #pragma once
 
 #include <cstdint>
@@ -55,15 +55,11 @@ class ThreadGovernor {
     std::uint64_t longest_gap = 16384;  // the gap between checks grows fourfold up to this
     double margin = 0.05;              // the other count must be this much faster to be chosen
   };
-  ThreadGovernor() = default;
-  explicit ThreadGovernor(Schedule schedule) : schedule_(schedule) {}
-
   // The count for the step loops now, under `policy`.
   int threads(const ThreadPolicy& policy) const;
   // A step boundary at time `now` [s].
   void tick(double now, const ThreadPolicy& policy);
 
-  int chosen() const { return chosen_; }  // 0 before the first tick
   std::uint64_t checks() const { return checks_; }
 
  private:
