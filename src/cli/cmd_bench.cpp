@@ -33,6 +33,7 @@
 #include "io/packing_input.h"
 #include "measure/packing_measures.h"
 #include "protocol/compression.h"
+#include "protocol/model_system.h"
 
 namespace granpack::cli {
 

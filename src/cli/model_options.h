@@ -8,9 +8,6 @@
 #include <optional>
 #include <string>
 
-#include "contact/contact_law.h"
-#include "dynamics/system.h"
-#include "io/config.h"
 #include "io/model_config.h"
 
 namespace granpack::cli {
@@ -22,19 +19,11 @@ struct ModelOptions {
   std::optional<double> time_step_factor;
 
   void add_to(CLI::App& cmd);
+  io::ModelOverrides overrides() const;
 };
-
 
 using io::Model;
 
 Model build_model(const ModelOptions& options);
-
-// A seeded, non-overlapping random gas of the model's grains (the start of
-// every preparation, docs/preparation.md) at packing fraction phi, as a System
-// with the given law.
-System make_gas_system(const Model& model, std::size_t n, int dim, double phi, std::uint64_t seed, const ContactLaw& law,
-                       const Vec3& aspect = Vec3::Ones());
-// The model's time step, dt = a R_min (rho/mu)^(1/2) (Appendix D).
-double model_time_step(const Model& model, const System& system);
 
 }  // namespace granpack::cli

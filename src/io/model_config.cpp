@@ -74,4 +74,18 @@ Model read_model(ConfigReader config) {
   return m;
 }
 
+Model read_model(const std::string& config_path, const ModelOverrides& overrides) {
+  Model m = read_model(config_path.empty() ? ConfigReader() : ConfigReader::from_file(config_path));
+  if (overrides.alpha) m.law.alpha = *overrides.alpha;
+  if (overrides.friction) m.law.friction = *overrides.friction;
+  if (overrides.tangential) m.law.tangential = *overrides.tangential ? TangentialLaw::Mindlin : TangentialLaw::None;
+  if (overrides.time_step_factor) {
+    if (!(*overrides.time_step_factor > 0.0 && *overrides.time_step_factor < 1.0))
+      throw InputError(fmt::format("--time-step-factor = {}: must lie in (0, 1)", *overrides.time_step_factor));
+    m.dynamics.time_step_factor = *overrides.time_step_factor;
+  }
+  m.law.validate();
+  return m;
+}
+
 }  // namespace granpack::io

@@ -11,6 +11,9 @@
 //               damping [1/s], rotational_damping [1/s]
 #pragma once
 
+#include <optional>
+#include <string>
+
 #include "contact/contact_law.h"
 #include "core/material.h"
 #include "core/size_distribution.h"
@@ -43,5 +46,18 @@ struct Model {
 // The model of `config` (defaults: glass, docs/physics.md "Grains");
 // range errors name the key and the file.
 Model read_model(ConfigReader config);
+
+// What a command names over its configuration (the command line's
+// --alpha, --friction-coefficient, --tangential, --time-step-factor; the
+// Python functions' arguments of the same names). Values win over the file.
+struct ModelOverrides {
+  std::optional<double> alpha, friction;
+  std::optional<bool> tangential;  // Mindlin (true) or frictionless (false)
+  std::optional<double> time_step_factor;
+};
+
+// The model of the TOML file at `config_path` (empty: the defaults) with
+// the overrides applied and the law validated (InputError naming the option).
+Model read_model(const std::string& config_path, const ModelOverrides& overrides);
 
 }  // namespace granpack::io
