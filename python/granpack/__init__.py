@@ -13,9 +13,10 @@ from ._granpack import (  # noqa: F401
     __version__,
     modes,
     moduli,
+    prepare,
     read,
     set_threads,
     sound,
 )
 
-__all__ = ["ConvergenceError", "Packing", "modes", "moduli", "read", "set_threads", "sound", "__version__"]
+__all__ = ["ConvergenceError", "Packing", "modes", "moduli", "prepare", "read", "set_threads", "sound", "__version__"]

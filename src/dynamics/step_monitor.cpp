@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "contact/pair_kernel.h"
+#include "core/option_names.h"
 #include "dynamics/time_step.h"
 
 namespace granpack {
@@ -62,7 +63,8 @@ WorstContact worst_contact(const System& s) {
 
 StepMonitor::StepMonitor(const BlowUpLimits& limits) : limits_(limits) {
   if (!(limits.max_overlap_ratio > 0.0))
-    throw InputError(fmt::format("--max-overlap {}: must be > 0 (a fraction of the smaller radius)", limits.max_overlap_ratio));
+    throw InputError(fmt::format("{}: must be > 0 (a fraction of the smaller radius)",
+                                 option_value("max-overlap", limits.max_overlap_ratio)));
   if (limits.check_interval == 0) throw InputError("blow-up check interval must be >= 1 step");
   if (!(limits.energy_growth > 1.0)) throw InputError(fmt::format("energy growth factor {}: must be > 1", limits.energy_growth));
 }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/option_names.h"
 
 namespace granpack::io {
 
@@ -81,7 +82,7 @@ Model read_model(const std::string& config_path, const ModelOverrides& overrides
   if (overrides.tangential) m.law.tangential = *overrides.tangential ? TangentialLaw::Mindlin : TangentialLaw::None;
   if (overrides.time_step_factor) {
     if (!(*overrides.time_step_factor > 0.0 && *overrides.time_step_factor < 1.0))
-      throw InputError(fmt::format("--time-step-factor = {}: must lie in (0, 1)", *overrides.time_step_factor));
+      throw InputError(fmt::format("{}: must lie in (0, 1)", option_value("time-step-factor", *overrides.time_step_factor)));
     m.dynamics.time_step_factor = *overrides.time_step_factor;
   }
   m.law.validate();

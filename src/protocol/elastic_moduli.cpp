@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "core/error.h"
+#include "core/option_names.h"
 #include "protocol/moduli_progress.h"
 #include "protocol/relaxation.h"
 
@@ -68,9 +69,9 @@ std::vector<StrainTest> strain_tests(int dim) {
 
 ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& s, const ModuliObserver& observer, CheckpointSink* sink,
                              ModuliResume* resume) {
-  if (s.strains.empty()) throw InputError("--strain: give at least one amplitude");
+  if (s.strains.empty()) throw InputError(option("strain") + ": give at least one amplitude");
   for (double d : s.strains)
-    if (!(d > 0.0 && d <= 1e-2)) throw InputError(fmt::format("--strain {}: amplitudes must lie in (0, 1e-2]", d));
+    if (!(d > 0.0 && d <= 1e-2)) throw InputError(fmt::format("{}: amplitudes must lie in (0, 1e-2]", option_value("strain", d)));
   const int dim = packing.dim(), nv = voigt_size(dim);
   const double k_factor = 2.0 - 2.0 / dim;  // K = M_aa - (4/3) mu in 3D, M_aa - mu in 2D
   const std::vector<StrainTest> tests = strain_tests(dim);

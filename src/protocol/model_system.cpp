@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/memory_estimate.h"
+#include "core/option_names.h"
 #include "core/random_gas.h"
 #include "dynamics/time_step.h"
 
@@ -10,7 +11,7 @@ namespace granpack {
 
 System make_gas_system(const io::Model& model, std::size_t n, int dim, double phi, std::uint64_t seed, const ContactLaw& law,
                        const Vec3& aspect) {
-  require_memory(fmt::format("--N {}", n), system_memory(static_cast<double>(n), dim, model.dynamics.skin_fraction));
+  require_memory(option_value("N", n), system_memory(static_cast<double>(n), dim, model.dynamics.skin_fraction));
   GasSpec gas;
   gas.n = n;
   gas.dim = dim;

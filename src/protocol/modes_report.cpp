@@ -5,12 +5,13 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/option_names.h"
 #include "response/linear_response.h"
 
 namespace granpack {
 
 ModesReport modes_report(const System& packing, const ModesOptions& options, int bins) {
-  if (bins < 1) throw InputError(fmt::format("--bins {}: must be >= 1", bins));
+  if (bins < 1) throw InputError(fmt::format("{}: must be >= 1", option_value("bins", bins)));
   ModesReport r;
   r.bins = bins;
   LinearResponseOptions lo;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/option_names.h"
 #include "dynamics/enthalpy_fire.h"
 #include "measure/contacts.h"
 #include "measure/force_distribution.h"
@@ -25,12 +26,13 @@ double densest_phi(int dim) { return dim == 3 ? 0.74 : 0.91; }
 Vec3 aspect_of(const PrepareRequest& o) {
   if (o.aspect.empty()) return Vec3::Ones();
   if (o.aspect.size() != static_cast<std::size_t>(o.dim))
-    throw InputError(fmt::format("--aspect: {} side ratios given for a {}D cell (e.g. --aspect 8,1{})", o.aspect.size(), o.dim,
-                                 o.dim == 3 ? ",1" : ""));
+    throw InputError(fmt::format("{}: {} side ratios given for a {}D cell (e.g. {})", option("aspect"), o.aspect.size(), o.dim,
+                                 option_value("aspect", o.dim == 3 ? "8,1,1" : "8,1")));
   Vec3 a = Vec3::Ones();
   for (int k = 0; k < o.dim; ++k) {
     if (!(o.aspect[static_cast<std::size_t>(k)] > 0.0) || !std::isfinite(o.aspect[static_cast<std::size_t>(k)]))
-      throw InputError(fmt::format("--aspect: side ratio {} must be a finite number > 0", o.aspect[static_cast<std::size_t>(k)]));
+      throw InputError(
+          fmt::format("{}: side ratio {} must be a finite number > 0", option("aspect"), o.aspect[static_cast<std::size_t>(k)]));
     a[k] = o.aspect[static_cast<std::size_t>(k)];
   }
   return a;
@@ -38,34 +40,43 @@ Vec3 aspect_of(const PrepareRequest& o) {
 
 // The request's own ranges, before anything is built; fills in the defaults.
 void validate_request(PrepareRequest& o) {
-  if (o.dim != 2 && o.dim != 3) throw InputError(fmt::format("--dim {}: must be 2 or 3", o.dim));
-  if (!(o.pressure > 0.0)) throw InputError(fmt::format("--p {}: the target pressure must be > 0 [Pa] (2D: [N/m])", o.pressure));
-  if (o.n == 0) throw InputError("--N 0: need at least one grain");
+  if (o.dim != 2 && o.dim != 3) throw InputError(fmt::format("{}: must be 2 or 3", option_value("dim", o.dim)));
+  if (!(o.pressure > 0.0))
+    throw InputError(fmt::format("{}: the target pressure must be > 0 [Pa] (2D: [N/m])", option_value("p", o.pressure)));
+  if (o.n == 0) throw InputError(option_value("N", 0) + ": need at least one grain");
   if (o.protocol != "servo" && o.protocol != "relax" && o.protocol != "uniaxial")
-    throw InputError(fmt::format("--protocol {}: must be servo, relax or uniaxial", o.protocol));
-  if (o.friction != "on" && o.friction != "off") throw InputError(fmt::format("--friction {}: must be on or off", o.friction));
-  if (o.relaxer != "fire" && o.relaxer != "damped") throw InputError(fmt::format("--relaxer {}: must be fire or damped", o.relaxer));
-  if (o.cell != "isotropic" && o.cell != "relaxed") throw InputError(fmt::format("--cell {}: must be isotropic or relaxed", o.cell));
-  if (o.max_steps == 0) throw InputError("--max-steps 0: the step budget must be at least one step");
+    throw InputError(fmt::format("{}: must be servo, relax or uniaxial", option_value("protocol", o.protocol)));
+  if (o.friction != "on" && o.friction != "off")
+    throw InputError(fmt::format("{}: must be on or off", option_value("friction", o.friction)));
+  if (o.relaxer != "fire" && o.relaxer != "damped")
+    throw InputError(fmt::format("{}: must be fire or damped", option_value("relaxer", o.relaxer)));
+  if (o.cell != "isotropic" && o.cell != "relaxed")
+    throw InputError(fmt::format("{}: must be isotropic or relaxed", option_value("cell", o.cell)));
+  if (o.max_steps == 0) throw InputError(option_value("max-steps", 0) + ": the step budget must be at least one step");
   if (!(o.max_time >= 0.0) || !std::isfinite(o.max_time))
-    throw InputError(fmt::format("--max-time {}: the wall-time budget must be a finite number of seconds >= 0 (0: none)", o.max_time));
+    throw InputError(fmt::format("{}: the wall-time budget must be a finite number of seconds >= 0 (0: none)",
+                                 option_value("max-time", o.max_time)));
   if (o.protocol == "uniaxial" && o.cell != "isotropic")
-    throw InputError(fmt::format("--cell {}: the uniaxial protocol strains the last axis only", o.cell));
+    throw InputError(fmt::format("{}: the uniaxial protocol strains the last axis only", option_value("cell", o.cell)));
   if (o.protocol == "uniaxial" && o.relaxer == "fire") o.cell = "uniaxial";
   if (o.initial_phi == 0.0) o.initial_phi = o.dim == 3 ? 0.3 : 0.5;
   if (!(o.initial_phi > 0.0 && o.initial_phi <= (o.dim == 3 ? 0.35 : 0.55)))
-    throw InputError(fmt::format("--initial-phi {}: must lie in (0, {}] (random sequential addition of the gas)", o.initial_phi,
-                                 o.dim == 3 ? 0.35 : 0.55));
+    throw InputError(fmt::format("{}: must lie in (0, {}] (random sequential addition of the gas)",
+                                 option_value("initial-phi", o.initial_phi), o.dim == 3 ? 0.35 : 0.55));
   const bool polished = o.relaxer == "fire" && o.friction == "off";
   if (o.pressure_tolerance == 0.0) o.pressure_tolerance = polished ? 1e-8 : 1e-3;
   if (o.force_tolerance == 0.0) o.force_tolerance = polished ? 1e-10 : 1e-5;
-  if (!(o.pressure_tolerance > 0.0)) throw InputError(fmt::format("--pressure-tolerance {}: must be > 0", o.pressure_tolerance));
-  if (!(o.force_tolerance > 0.0)) throw InputError(fmt::format("--force-tolerance {}: must be > 0", o.force_tolerance));
-  if (!(o.fire_tolerance > 0.0)) throw InputError(fmt::format("--fire-tolerance {}: must be > 0", o.fire_tolerance));
+  if (!(o.pressure_tolerance > 0.0))
+    throw InputError(fmt::format("{}: must be > 0", option_value("pressure-tolerance", o.pressure_tolerance)));
+  if (!(o.force_tolerance > 0.0))
+    throw InputError(fmt::format("{}: must be > 0", option_value("force-tolerance", o.force_tolerance)));
+  if (!(o.fire_tolerance > 0.0))
+    throw InputError(fmt::format("{}: must be > 0", option_value("fire-tolerance", o.fire_tolerance)));
   if (o.time_step < 0.0 || !std::isfinite(o.time_step))
-    throw InputError(fmt::format("--time-step {}: must be > 0 [s] (or 0: the model's)", o.time_step));
+    throw InputError(fmt::format("{}: must be > 0 [s] (or 0: the model's)", option_value("time-step", o.time_step)));
   if (o.compression_rate < 0.0 || !std::isfinite(o.compression_rate))
-    throw InputError(fmt::format("--compression-rate {}: must be > 0 [1/s] (or 0: the default)", o.compression_rate));
+    throw InputError(
+        fmt::format("{}: must be > 0 [1/s] (or 0: the default)", option_value("compression-rate", o.compression_rate)));
 }
 
 void check_feasible(const PrepareRequest& o, const System& gas, const PreparationSettings& s) {
@@ -87,9 +98,10 @@ void check_feasible(const PrepareRequest& o, const System& gas, const Preparatio
   const double cutoff = 2.0 * gas.particles().max_radius() + gas.neighbors().skin();
   if (side < 2.0 * cutoff) {
     const double needed = static_cast<double>(o.n) * std::pow(2.0 * cutoff / side, o.dim);
-    throw InputError(fmt::format("--N {}: too few grains: the {}D cell would shrink to {:.3g} m, less than two neighbour "
-                                 "cut-offs ({:.3g} m); use at least {:.0f} grains",
-                                 o.n, o.dim, side, 2.0 * cutoff, std::ceil(needed)));
+    throw InputError(
+        fmt::format("{}: too few grains: the {}D cell would shrink to {:.3g} m, less than two neighbour "
+                    "cut-offs ({:.3g} m); use at least {:.0f} grains",
+                    option_value("N", o.n), o.dim, side, 2.0 * cutoff, std::ceil(needed)));
   }
   // Reaching jamming (phi about 0.64 in 3D, 0.84 in 2D) from the gas takes
   // at least this many steps (FIRE's steps grow to dt_max).
@@ -97,9 +109,10 @@ void check_feasible(const PrepareRequest& o, const System& gas, const Preparatio
   const double longest_step = s.relaxer == Relaxer::Fire ? EnthalpyFireSettings{}.dt_max_factor * s.time_step : s.time_step;
   const double minimum = strain / (s.compression_rate * longest_step);
   if (static_cast<double>(s.max_steps) < minimum)
-    throw InputError(fmt::format("--max-steps {}: impossible budget: compressing the gas to jamming at the compression "
-                                 "rate {:.4g} /s alone takes about {:.0f} steps",
-                                 s.max_steps, s.compression_rate, minimum));
+    throw InputError(
+        fmt::format("{}: impossible budget: compressing the gas to jamming at the compression "
+                    "rate {:.4g} /s alone takes about {:.0f} steps",
+                    option_value("max-steps", s.max_steps), s.compression_rate, minimum));
 }
 
 EquilibriumTolerances tolerances_of(const PreparationSettings& s) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/option_names.h"
 #include "protocol/relaxation.h"
 
 namespace granpack {
@@ -58,8 +59,8 @@ GlobalDamping default_moduli_damping(double alpha, double time_step) {
 
 System moduli_state(const System& packing, const ModuliLaw& moduli) {
   const double alpha = moduli.alpha;
-  if (!(alpha >= 0.0 && alpha <= 1.0)) throw InputError(fmt::format("--alpha {}: must lie in [0, 1]", alpha));
-  if (!(moduli.friction > 0.0)) throw InputError(fmt::format("--friction-coefficient {}: must be > 0", moduli.friction));
+  if (!(alpha >= 0.0 && alpha <= 1.0)) throw InputError(fmt::format("{}: must lie in [0, 1]", option_value("alpha", alpha)));
+  if (!(moduli.friction > 0.0)) throw InputError(fmt::format("{}: must be > 0", option_value("friction-coefficient", moduli.friction)));
   if (moduli.tangential == TangentialLaw::None) throw InputError("--tangential none: use --alpha 0 for frictionless moduli");
   System state = packing;
   ContactLaw law = packing.law();

@@ -5,9 +5,11 @@
 #include <pybind11/pybind11.h>
 
 #include "core/error.h"
+#include "core/option_names.h"
 #include "core/thread_governor.h"
 #include "python/measurements.h"
 #include "python/packing.h"
+#include "python/preparation.h"
 
 namespace py = pybind11;
 
@@ -28,6 +30,9 @@ PYBIND11_MODULE(_granpack, m) {
   });
   granpack::python::bind_packing(m);
   granpack::python::bind_measurements(m);
+  granpack::python::bind_preparation(m);
+  // The library's checks name the Python argument (max_steps = 0), not the option (--max-steps 0).
+  granpack::set_option_spelling(granpack::OptionSpelling::Python);
   // As on the command line: a fixed count where OMP_NUM_THREADS is set, else auto.
   granpack::apply_thread_policy(granpack::default_thread_policy());
   m.def(

@@ -134,3 +134,44 @@ def test_a_packing_out_of_balance_raises_convergence_error(packing, tmp_path):
     moved = granpack.read(str(dump))
     with pytest.raises(granpack.ConvergenceError, match="not at equilibrium"):
         granpack.modes(moved)
+
+
+def test_prepare_makes_the_command_lines_packing(tmp_path):
+    granpack_cli("prepare", "--N", "150", "--p", "1e5", "--seed", "4", "--out", str(tmp_path / "prep"), cwd=tmp_path)
+    cli = json.loads((tmp_path / "prep" / "summary.json").read_text())
+    records = []
+    py = granpack.prepare(N=150, p=1e5, seed=4, progress=records.append)
+    assert py["converged"] and py["equilibrium"]["verdict"] == cli["equilibrium"]["verdict"]
+    for key in ("p", "phi", "Z", "Z_nonrattler", "unbalanced_force_ratio", "steps", "newton_iterations"):
+        assert py[key] == cli[key]  # the same library run, bit for bit
+    from_file = granpack.read(str(tmp_path / "prep" / "packing.h5"))
+    assert np.array_equal(py["packing"].positions, from_file.positions)
+    assert np.array_equal(py["packing"].cell, from_file.cell)
+    # The progress records are log.jsonl's lines, and the trajectory its points.
+    log = [json.loads(l) for l in (tmp_path / "prep" / "log.jsonl").read_text().splitlines()]
+    assert [r["step"] for r in records] == [r["step"] for r in log]
+    assert list(py["trajectory"]["step"]) == [r["step"] for r in log]
+    assert py["trajectory"]["p"][-1] == cli["p"]
+
+
+def test_prepare_refuses_bad_input_naming_the_argument():
+    with pytest.raises(ValueError, match=r"p = 0: the target pressure must be > 0"):
+        granpack.prepare(N=150, p=0)
+    with pytest.raises(ValueError, match=r"N = 10: too few grains"):
+        granpack.prepare(N=10)
+    with pytest.raises(ValueError, match=r"aspect: side ratio 0 must be"):
+        granpack.prepare(N=150, aspect=[1, 1, 0])
+    with pytest.raises(ValueError, match=r"max_steps = 0"):
+        granpack.prepare(N=150, max_steps=0)
+    with pytest.raises(ValueError, match=r"protocol = 'squeeze'|protocol = squeeze"):
+        granpack.prepare(N=150, protocol="squeeze")
+
+
+def test_prepare_out_of_budget_raises_convergence_error_with_the_last_state():
+    # 3000 iterations leave the 150 grains of the test above far from
+    # balance (it needs about 10,000): the run must say so, not return.
+    with pytest.raises(granpack.ConvergenceError, match="step budget spent") as caught:
+        granpack.prepare(N=150, p=1e5, seed=4, max_steps=3000)
+    last = caught.value.result
+    assert not last["converged"] and last["equilibrium"]["verdict"] == "not at equilibrium"
+    assert last["packing"].N == 150 and last["steps"] <= 3000

@@ -1,0 +1,126 @@
+#include "python/preparation.h"
+
+#include <fmt/format.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <optional>
+
+#include "core/error.h"
+#include "protocol/packing_preparation.h"
+#include "python/json_to_python.h"
+#include "python/packing.h"
+
+namespace granpack::python {
+
+namespace py = pybind11;
+
+namespace {
+
+py::dict trajectory_arrays(const std::vector<TrajectoryPoint>& points) {
+  const auto n = static_cast<py::ssize_t>(points.size());
+  py::array_t<std::uint64_t> step(n);
+  py::array_t<double> p(n), phi(n), z(n), z_nr(n), ratio(n);
+  py::list stage;
+  for (py::ssize_t k = 0; k < n; ++k) {
+    const TrajectoryPoint& t = points[static_cast<std::size_t>(k)];
+    step.mutable_at(k) = t.step;
+    p.mutable_at(k) = t.pressure;
+    phi.mutable_at(k) = t.phi;
+    z.mutable_at(k) = t.Z;
+    z_nr.mutable_at(k) = t.Z_nonrattler;
+    ratio.mutable_at(k) = t.unbalanced_force_ratio;
+    stage.append(t.stage);
+  }
+  py::dict out;
+  out["step"] = step;
+  out["stage"] = stage;
+  out["p"] = p;
+  out["phi"] = phi;
+  out["Z"] = z;
+  out["Z_nonrattler"] = z_nr;
+  out["unbalanced_force_ratio"] = ratio;
+  return out;
+}
+
+// Raises granpack.ConvergenceError with the diagnosis, carrying the result
+// (the last state and its summary) as its attribute `result`.
+[[noreturn]] void raise_not_converged(const std::string& message, const py::dict& result) {
+  const py::object type = py::module_::import("granpack._granpack").attr("ConvergenceError");
+  py::object error = type(message);
+  error.attr("result") = result;
+  PyErr_SetObject(type.ptr(), error.ptr());
+  throw py::error_already_set();
+}
+
+py::dict prepare(std::size_t n, double p, int dim, bool friction, const std::string& protocol, const std::string& relaxer,
+                 const std::string& cell, std::uint64_t seed, const std::vector<double>& aspect, double initial_phi,
+                 double compression_rate, double pressure_tolerance, double force_tolerance, std::uint64_t max_steps,
+                 double time_step, const std::optional<std::string>& config, const std::optional<double>& alpha,
+                 const std::optional<double>& friction_coefficient, const py::object& progress) {
+  PrepareRequest request;
+  request.n = n;
+  request.pressure = p;
+  request.dim = dim;
+  request.friction = friction ? "on" : "off";
+  request.protocol = protocol;
+  request.relaxer = relaxer;
+  request.cell = cell;
+  request.seed = seed;
+  request.aspect = aspect;
+  request.initial_phi = initial_phi;
+  request.compression_rate = compression_rate;
+  request.pressure_tolerance = pressure_tolerance;
+  request.force_tolerance = force_tolerance;
+  request.max_steps = max_steps;
+  request.time_step = time_step;
+  io::ModelOverrides overrides;
+  overrides.alpha = alpha;
+  overrides.friction = friction_coefficient;
+  io::Model model = io::read_model(config.value_or(""), overrides);
+  model.config.finish();
+  PreparationPlan plan = plan_preparation(request, model);
+  PreparationResult result;
+  nlohmann::json summary;
+  {
+    const py::gil_scoped_release release;
+    const auto t0 = std::chrono::steady_clock::now();
+    // Ctrl-C is seen at each report (every few hundred steps) and stops the run.
+    result = run_preparation(plan.system, plan.request, plan.settings, [&](const nlohmann::json& record, const std::string&) {
+      const py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      if (!progress.is_none()) progress(to_python(record));
+    });
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    plan.record.protocol = protocol_record(plan.request, result.converged);
+    summary = preparation_summary(plan.system, plan.request, plan.settings, result, wall, false);
+  }
+  py::dict out = to_python(summary);
+  out["trajectory"] = trajectory_arrays(result.trajectory);
+  out["packing"] = Packing{io::LoadedState{std::move(plan.system), std::move(plan.record)}, "granpack.prepare"};
+  if (!result.converged) raise_not_converged(result.diagnosis, out);
+  return out;
+}
+
+}  // namespace
+
+void bind_preparation(py::module_& m) {
+  m.def("prepare", &prepare, py::arg("N") = 10000, py::arg("p") = 1e5, py::arg("dim") = 3, py::arg("friction") = false,
+        py::arg("protocol") = "servo", py::arg("relaxer") = "fire", py::arg("cell") = "isotropic", py::arg("seed") = 1,
+        py::arg("aspect") = std::vector<double>{}, py::arg("initial_phi") = 0.0, py::arg("compression_rate") = 0.0,
+        py::arg("pressure_tolerance") = 0.0, py::arg("force_tolerance") = 0.0, py::arg("max_steps") = 20000000,
+        py::arg("time_step") = 0.0, py::arg("config") = py::none(), py::arg("alpha") = py::none(),
+        py::arg("friction_coefficient") = py::none(), py::arg("progress") = py::none(),
+        "A jammed packing of N grains at the target pressure p [Pa] (2D: N/m), from a seeded random gas, as `granpack "
+        "prepare` makes it (docs/preparation.md): the same arguments (0 means the command's default), the same "
+        "equilibrium verdict and the same bits. Returns a dict: the summary's fields (p, phi, Z, Z_nonrattler, the "
+        "verdict under 'equilibrium', steps, wall_s, ...), 'packing' (a granpack.Packing) and 'trajectory' (numpy "
+        "arrays step, p, phi, Z, Z_nonrattler, unbalanced_force_ratio, and the list stage). friction=True: tangential "
+        "springs and Coulomb friction (friction_coefficient, default the config's 0.3) from the gas. config: a TOML "
+        "model file (default glass). progress(record) is called with each log record (a dict) as it runs; Ctrl-C "
+        "stops it. Raises ConvergenceError when no equilibrium is reached; its `result` attribute holds this dict "
+        "for the last state.");
+}
+
+}  // namespace granpack::python
