@@ -365,8 +365,7 @@ def fig_alpha(rep):
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "^--", label="EMT")
         if dyn and "dynamic" in dyn:
             d = dyn["dynamic"]
-            items = d.items() if "K" not in d else [("%g" % dyn["alphas"][0], d)]
-            xs = [(float(a), v[field], v[field + "_affine"]) for a, v in items if isinstance(v.get(field), (int, float))]
+            xs = [(float(a), v[field], v[field + "_affine"]) for a, v in d.items() if isinstance(v.get(field), (int, float))]
             ax.plot([x[0] for x in xs], [x[1] for x in xs], "D", ms=8, mfc="none", label="MD (strain steps, seed 1)")
             ax.plot([x[0] for x in xs], [x[2] for x in xs], "x", ms=8, label="MD AM (strain steps, seed 1)")
             rows += [[field, "strain steps", x[0], x[1], "", 1] for x in xs]

@@ -57,7 +57,7 @@ def paper_estimate(run):
             if not s or "linear" not in s:
                 return None
             lin = s["linear"]
-            vals = [lin["wall_s"]] if "wall_s" in lin else [v["wall_s"] for v in lin.values()]
+            vals = [v["wall_s"] for v in lin.values()]  # keyed by alpha
             return sum(vals) / len(vals)
         return f
     lin_x = _exponent(run, linear_wall)
@@ -68,7 +68,7 @@ def paper_estimate(run):
     t_dyn = 0.0
     if dyn and "dynamic" in dyn:
         d = dyn["dynamic"]
-        vals = [d["wall_s"]] if "wall_s" in d else [v["wall_s"] for v in d.values()]
+        vals = [v["wall_s"] for v in d.values()]
         t_dyn = sum(vals) / len(vals)
     dynamic = PAPER_DYNAMIC_ALPHAS * t_dyn * ratio ** x_prep
     total = prep + prep2d + prep_fric + prep_uni + lin + dynamic

@@ -86,10 +86,7 @@ class Run:
         s = read_json(self.path("moduli", sweep, name, "summary.json"))
         if s is None or "linear" not in s:
             return None
-        lin = s["linear"]
-        if "K" in lin:  # a single alpha: not keyed
-            return lin if math.isclose(s["alphas"][0], alpha) else None
-        return lin.get(alpha_key(alpha))
+        return s["linear"].get(alpha_key(alpha))  # keyed by alpha
 
     def theory(self, sweep, name, file):
         return read_json(self.path("theory", sweep, name, file))

@@ -138,7 +138,7 @@ TEST_F(EquilibriumCli, ModuliRefusesAPackingWithoutBackboneUnlessForced) {
   for (const char* name : {"backbone_fraction", "Z_nonrattler"})
     EXPECT_NE(std::find(past.begin(), past.end(), name), past.end()) << name << " in " << s["forced_past"];
   EXPECT_EQ(s["fresh_springs"]["limit"], 1e-4);  // --max-unbalanced
-  EXPECT_EQ(s["linear"]["status"], "no_rigid_network");
+  EXPECT_EQ(s["linear"]["1"]["status"], "no_rigid_network");
 }
 
 TEST_F(EquilibriumCli, AnalyzeZetaRefusesAPackingWithoutBackboneUnlessForced) {

@@ -44,23 +44,26 @@ TEST_F(ModuliCli, BothMethodsWriteTheDocumentedFields) {
                                        dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json s = summary(out);
-  for (const char* method : {"dynamic", "linear"}) {
-    ASSERT_TRUE(s.contains(method)) << s.dump(1);
-    for (const char* key : {"K", "mu", "K_affine", "mu_affine", "K_over_mu", "poisson", "v_p", "v_s"})
-      EXPECT_TRUE(s[method][key].is_number()) << method << "." << key << " in " << s[method].dump(1);
+  // Keyed by alpha, also for a single --alpha.
+  for (const char* method : {"dynamic", "linear", "relative_difference"}) {
+    ASSERT_TRUE(s.contains(method) && s[method].contains("0.5")) << s.dump(1);
+    EXPECT_EQ(s[method].size(), 1u) << s[method].dump(1);
   }
-  EXPECT_EQ(s["linear"]["C"].size(), 6u);
-  EXPECT_EQ(s["linear"]["status"], "ok");
-  EXPECT_EQ(s["dynamic"]["tests"].size(), 7u);  // 3 uniaxial, 3 simple shears, 1 pure shear
-  EXPECT_TRUE(s["dynamic"]["converged"].get<bool>());
-  ASSERT_TRUE(s.contains("relative_difference"));
+  for (const char* method : {"dynamic", "linear"})
+    for (const char* key : {"K", "mu", "K_affine", "mu_affine", "K_over_mu", "poisson", "v_p", "v_s"})
+      EXPECT_TRUE(s[method]["0.5"][key].is_number()) << method << "." << key << " in " << s[method].dump(1);
+  const json &linear = s["linear"]["0.5"], &dynamic = s["dynamic"]["0.5"], &difference = s["relative_difference"]["0.5"];
+  EXPECT_EQ(linear["C"].size(), 6u);
+  EXPECT_EQ(linear["status"], "ok");
+  EXPECT_EQ(dynamic["tests"].size(), 7u);  // 3 uniaxial, 3 simple shears, 1 pure shear
+  EXPECT_TRUE(dynamic["converged"].get<bool>());
   // Same packing, same definitions: loose here (a 120-grain packing), tight in test_moduli.
-  EXPECT_LT(std::abs(s["relative_difference"]["K"].get<double>()), 0.02);
+  EXPECT_LT(std::abs(difference["K"].get<double>()), 0.02);
   // Affine: 1e-6 in test_moduli; here a 120-grain packing can hold a contact
   // whose overlap is comparable to d r, where the central difference of
   // Hertz (xi^(3/2)) is not yet linear: measured 2.7e-5 at d = 1e-6 (8e-6 at
   // 1e-7, 2e-6 at 1e-8) on one such packing. Bound 1e-4.
-  EXPECT_LT(std::abs(s["relative_difference"]["K_affine"].get<double>()), 1e-4);
+  EXPECT_LT(std::abs(difference["K_affine"].get<double>()), 1e-4);
   const std::string traces = read(out / "traces.csv");
   EXPECT_EQ(traces.rfind("alpha,strain,test,sign,step,time_s,dsigma_xx", 0), 0u) << traces.substr(0, 200);
   EXPECT_NE(traces.find(",simple xy,-1,"), std::string::npos);
@@ -129,7 +132,7 @@ TEST_F(ModuliCli, LinearResponsePolishesAPackingNotAtRest) {
   EXPECT_GT(a["force_ratio_before"].get<double>(), 1e-10) << a.dump(1);
   EXPECT_LE(a["force_ratio_after"].get<double>(), 1e-10) << a.dump(1);
   EXPECT_LT(std::abs(a["pressure_change"].get<double>()), 5e-6) << a.dump(1);
-  EXPECT_LE(summary(polished)["linear"]["unbalanced_force_ratio"].get<double>(), 1e-9);
+  EXPECT_LE(summary(polished)["linear"]["0"]["unbalanced_force_ratio"].get<double>(), 1e-9);
 
   const auto n = testing::run_granpack("moduli --in '" + (prep / "packing.h5").string() +
                                            "' --method linear --alpha 0 --no-polish --out '" + as_given.string() + "'",
@@ -165,9 +168,9 @@ TEST_F(ModuliCli, SingularResponseIsReportedNotANumber) {
   const auto r = testing::run_granpack("moduli --in '" + file.string() + "' --method linear --force --out '" + out.string() + "'", dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json s = summary(out);
-  EXPECT_EQ(s["linear"]["status"], "no_rigid_network");
-  EXPECT_TRUE(s["linear"]["K"].is_null());
-  EXPECT_TRUE(s["linear"]["mu"].is_null());
+  EXPECT_EQ(s["linear"]["1"]["status"], "no_rigid_network");
+  EXPECT_TRUE(s["linear"]["1"]["K"].is_null());
+  EXPECT_TRUE(s["linear"]["1"]["mu"].is_null());
 }
 
 TEST_F(ModuliCli, BadOptionsAreRefused) {

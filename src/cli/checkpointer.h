@@ -13,7 +13,6 @@
 
 #include <chrono>
 #include <filesystem>
-#include <functional>
 #include <string>
 
 #include "dynamics/step_monitor.h"
@@ -78,21 +77,6 @@ class RunCheckpointer : public CheckpointSink {
   double wall_budget_ = 0.0;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   bool budget_spent() const;
-};
-
-// Adds a command's own context (e.g. the results of finished outer loops)
-// to the progress of the protocol it runs: {"context": ..., "protocol": ...}.
-class ContextSink : public CheckpointSink {
- public:
-  ContextSink(CheckpointSink& inner, std::function<nlohmann::json()> context) : inner_(inner), context_(std::move(context)) {}
-  bool due(const System& system) override { return inner_.due(system); }
-  void write(const System& system, const nlohmann::json& progress, const ExtraStates& extras) override {
-    inner_.write(system, {{"context", context_()}, {"protocol", progress}}, extras);
-  }
-
- private:
-  CheckpointSink& inner_;
-  std::function<nlohmann::json()> context_;
 };
 
 // The options and progress a command stored in its checkpoint.

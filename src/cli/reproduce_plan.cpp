@@ -200,11 +200,7 @@ std::optional<MeasuredBulk> measured_bulk(const fs::path& dir, const Packing& pa
   if (!fs::exists(file)) return std::nullopt;  // the moduli job failed (exit 1): no K
   const json m = read_json(file);
   if (!m.contains("linear")) return std::nullopt;
-  const json& linear = m.at("linear");
-  // Keyed by alpha when the job measured several (cmd_moduli.cpp).
-  const bool keyed = m.at("alphas").size() > 1;
-  if (!keyed && m.at("alphas").at(0).get<double>() != 1.0) return std::nullopt;
-  const json& at_one = keyed ? linear.value("1", json()) : linear;
+  const json at_one = m.at("linear").value("1", json());  // keyed by alpha
   if (!at_one.is_object() || !at_one.value("K", json()).is_number()) return std::nullopt;
   const double K = at_one.at("K").get<double>();
   if (!(K > 0.0) || !std::isfinite(K)) return std::nullopt;

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -35,6 +36,21 @@ class CheckpointSink {
 class RunInterrupted : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// Adds a caller's own context (e.g. the results of finished outer loops)
+// to the progress of the protocol it runs: {"context": ..., "protocol": ...}.
+class ContextSink : public CheckpointSink {
+ public:
+  ContextSink(CheckpointSink& inner, std::function<nlohmann::json()> context) : inner_(inner), context_(std::move(context)) {}
+  bool due(const System& system) override { return inner_.due(system); }
+  void write(const System& system, const nlohmann::json& progress, const ExtraStates& extras) override {
+    inner_.write(system, {{"context", context_()}, {"protocol", progress}}, extras);
+  }
+
+ private:
+  CheckpointSink& inner_;
+  std::function<nlohmann::json()> context_;
 };
 
 // The usual call at a safe point: `progress` builds the JSON only when needed.

@@ -10,7 +10,9 @@
 #include "core/error.h"
 #include "protocol/modes_report.h"
 #include "protocol/moduli_report.h"
+#include "protocol/moduli_run.h"
 #include "protocol/sound_report.h"
+#include "python/convergence.h"
 #include "python/json_to_python.h"
 #include "python/packing.h"
 
@@ -51,46 +53,75 @@ std::function<void(const std::string&, double)> python_progress(const py::object
   };
 }
 
+// The rows of a Voigt matrix in a report as a numpy array (NaN for null).
+py::array_t<double> rows_to_numpy(const nlohmann::json& rows) {
+  const auto n = static_cast<py::ssize_t>(rows.size());
+  py::array_t<double> a({n, n});
+  auto v = a.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < n; ++i)
+    for (py::ssize_t j = 0; j < n; ++j) {
+      const nlohmann::json& x = rows.at(static_cast<std::size_t>(i)).at(static_cast<std::size_t>(j));
+      v(i, j) = x.is_number() ? x.get<double>() : NAN;
+    }
+  return a;
+}
+
 py::dict moduli(const Packing& p, const std::vector<double>& alphas, const std::string& method, bool force, bool polish,
-                double max_unbalanced) {
-  if (method != "linear")
-    throw InputError(fmt::format("method = '{}': granpack.moduli computes the exact linear response ('linear'); the strain "
-                                 "steps run with `granpack moduli --method dynamic`",
-                                 method));
-  if (alphas.empty()) throw InputError("alpha = []: give at least one tangential stiffness scale in [0, 1]");
-  for (double a : alphas)
-    if (!(a >= 0.0 && a <= 1.0)) throw InputError(fmt::format("alpha = {}: must lie in [0, 1]", a));
+                double max_unbalanced, const std::vector<double>& strains, const std::string& tangential,
+                double friction_coefficient, double damping, double relative_tolerance, std::uint64_t max_steps,
+                const py::object& progress) {
+  ModuliRequest request;
+  request.method = method;
+  request.alphas = alphas;
+  request.strains = strains;
+  request.tangential = tangential;
+  request.friction = friction_coefficient;
+  request.damping = damping;
+  request.relative_tolerance = relative_tolerance;
+  request.max_steps = max_steps;
+  request.validate();
   if (!(max_unbalanced > 0.0)) throw InputError(fmt::format("max_unbalanced = {}: must be > 0", max_unbalanced));
   System packing = p.state.system;  // the polish moves grains: the Packing stays as read
-  nlohmann::json summary, linear = nlohmann::json::object();
-  std::vector<LinearResponse> responses;
+  nlohmann::json summary;
+  ModuliTally tally;
+  std::optional<std::string> failure;
   {
     const py::gil_scoped_release release;
     ModuliStartSettings s;
     s.max_unbalanced = max_unbalanced;
     s.force = force;
+    s.linear = request.linear();
     s.no_polish = !polish;
     s.no_polish_name = "polish=False";
     const ModuliStart start = start_moduli(packing, p.state.record, p.source, s);
-    for (double alpha : alphas) {
-      const auto t0 = std::chrono::steady_clock::now();
-      responses.push_back(linear_response(packing, {alpha}));
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      linear[fmt::format("{}", alpha)] = linear_json(responses.back(), start.phi, start.grain_density, wall);
-    }
+    ModuliReporter report;
+    // Ctrl-C is seen after each strain step and stops the run.
+    report.step = [&](const nlohmann::json& record, const std::string&) {
+      const py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      if (!progress.is_none()) progress(to_python(record));
+    };
+    tally = measure_moduli(packing, request, start, report);
     summary = moduli_summary_head(packing, start, p.source, method, alphas);
-    summary["linear"] = linear;
-    if (const std::optional<std::string> failure = polish_failure(start)) throw PhysicsError(*failure);
+    summary.update(moduli_results_json(request, tally));
+    failure = polish_failure(start);
   }
   py::dict out = to_python(summary);
-  // The tensors as numpy arrays beside their JSON rows.
-  for (std::size_t k = 0; k < alphas.size(); ++k) {
-    py::dict entry = out["linear"][py::str(fmt::format("{}", alphas[k]))];
-    entry["B"] = to_numpy(responses[k].B);
-    entry["C"] = to_numpy(responses[k].C);
-    entry["B_affine"] = to_numpy(responses[k].B_affine);
-    entry["C_affine"] = to_numpy(responses[k].C_affine);
+  // The tensors as numpy arrays in place of their JSON rows.
+  for (const char* m : {"dynamic", "linear"}) {
+    if (!summary.contains(m)) continue;
+    for (const auto& [key, entry] : summary[m].items()) {
+      py::dict row = out[m][py::str(key)];
+      for (const char* tensor : {"B", "C", "B_affine", "C_affine"})
+        if (entry.contains(tensor)) row[tensor] = rows_to_numpy(entry[tensor]);
+    }
   }
+  if (failure) throw PhysicsError(*failure);
+  if (!tally.all_converged)
+    raise_not_converged(fmt::format("a strain-step relaxation did not reach its tolerance within max_steps = {}; raise "
+                                    "max_steps or damping",
+                                    max_steps),
+                        out);
   return out;
 }
 
@@ -183,11 +214,19 @@ py::dict sound(const Packing& p, const std::string& polarisation, const std::vec
 void bind_measurements(py::module_& m) {
   m.def("moduli", &moduli, py::arg("packing"), py::arg("alpha") = std::vector<double>{0.0, 1.0}, py::arg("method") = "linear",
         py::arg("force") = false, py::arg("polish") = true, py::arg("max_unbalanced") = 1e-4,
-        "Elastic moduli of a packing by its exact linear response (docs/linear_response.md), as `granpack moduli "
-        "--method linear` reports them: a dict with 'linear' keyed by alpha (str(alpha)), each with K, mu [Pa] (2D: N/m), "
-        "K_over_mu, poisson, v_p, v_s [m/s], and the Voigt tensors B, C (6 x 6, 3 x 3 in 2D) as numpy arrays. A frictionless "
-        "packing is first polished to rest at fixed cell (polish=False: measured as given). Raises ConvergenceError for a "
-        "packing without a rigid, balanced network (force=True measures it anyway) or one that did not come to rest.");
+        py::arg("strain") = std::vector<double>{1e-6}, py::arg("tangential") = "mindlin",
+        py::arg("friction_coefficient") = kModuliFriction, py::arg("damping") = 0.0, py::arg("relative_tolerance") = 1e-5,
+        py::arg("max_steps") = 2000000, py::arg("progress") = py::none(),
+        "Elastic moduli of a packing, as `granpack moduli` reports them: method 'linear' (the exact linear response, "
+        "docs/linear_response.md), 'dynamic' (the paper's strain steps, docs/physics.md) or 'both'. A dict with 'linear' "
+        "and/or 'dynamic' keyed by alpha (str(alpha)), each with K, mu [Pa] (2D: N/m), K_over_mu, poisson, v_p, v_s "
+        "[m/s], and the Voigt tensors (B, B_affine; linear also C, C_affine; 6 x 6, 3 x 3 in 2D) as numpy arrays. The "
+        "strain steps take strain (the amplitudes d), tangential ('mindlin' or 'microslip'), friction_coefficient, "
+        "damping [1/s] (0: the default), relative_tolerance and max_steps (per relaxation); progress(record) gets each "
+        "step's log record. A frictionless packing is first polished to rest at fixed cell for the linear response "
+        "(polish=False: measured as given). Raises ConvergenceError for a packing without a rigid, balanced network "
+        "(force=True measures it anyway), one that did not come to rest, or a strain step that did not relax (its "
+        "`result` holds the report).");
   m.def("modes", &modes, py::arg("packing"), py::arg("alpha") = py::none(), py::arg("method") = "automatic",
         py::arg("count") = 200, py::arg("bins") = 40, py::arg("force") = false,
         "Vibrational modes (docs/modes.md), as `granpack modes` reports them: a dict with omega2 [1/s^2] and participation "

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "protocol/packing_preparation.h"
+#include "python/convergence.h"
 #include "python/json_to_python.h"
 #include "python/packing.h"
 
@@ -42,16 +43,6 @@ py::dict trajectory_arrays(const std::vector<TrajectoryPoint>& points) {
   out["Z_nonrattler"] = z_nr;
   out["unbalanced_force_ratio"] = ratio;
   return out;
-}
-
-// Raises granpack.ConvergenceError with the diagnosis, carrying the result
-// (the last state and its summary) as its attribute `result`.
-[[noreturn]] void raise_not_converged(const std::string& message, const py::dict& result) {
-  const py::object type = py::module_::import("granpack._granpack").attr("ConvergenceError");
-  py::object error = type(message);
-  error.attr("result") = result;
-  PyErr_SetObject(type.ptr(), error.ptr());
-  throw py::error_already_set();
 }
 
 py::dict prepare(std::size_t n, double p, int dim, bool friction, const std::string& protocol, const std::string& relaxer,

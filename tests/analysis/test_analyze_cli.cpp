@@ -69,7 +69,7 @@ TEST_F(AnalyzeCli, FullZetaNetworkIsTheModuliCommandsShearModulus) {
   ASSERT_EQ(testing::run_granpack("analyze --in '" + packing3.string() + "' --zeta --alpha 1 --out '" + a.string() + "'", dir).exit_code, 0);
   const auto r = testing::run_granpack("moduli --in '" + packing3.string() + "' --method linear --alpha 1 --out '" + m.string() + "'", dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const double mu_zeta = summary(a)["zeta"]["mu_full"], mu = summary(m)["linear"]["mu"];
+  const double mu_zeta = summary(a)["zeta"]["mu_full"], mu = summary(m)["linear"]["1"]["mu"];
   // Same linear response, summed contact by contact: round-off and the
   // unbalanced-force term of a packing balanced to 1e-10 (contact_moduli.h).
   EXPECT_NEAR(mu_zeta, mu, 1e-8 * std::abs(mu));

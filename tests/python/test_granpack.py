@@ -88,6 +88,19 @@ def test_moduli_equal_the_command_lines(packing, tmp_path):
         assert np.array_equal(py["linear"][alpha]["B"], np.array(cli["linear"][alpha]["B"]))
 
 
+def test_strain_step_moduli_equal_the_command_lines(packing, tmp_path):
+    granpack_cli("moduli", "--in", PACKING, "--method", "dynamic", "--alpha", "1", "--out", str(tmp_path / "m"), cwd=tmp_path)
+    cli = json.loads((tmp_path / "m" / "summary.json").read_text())
+    records = []
+    py = granpack.moduli(packing, alpha=[1], method="dynamic", progress=records.append)
+    assert list(py["dynamic"]) == ["1"] and list(cli["dynamic"]) == ["1"]  # keyed by alpha, also for one
+    for key in ("K", "mu", "K_affine", "mu_affine", "poisson", "v_p", "v_s", "converged"):
+        assert py["dynamic"]["1"][key] == cli["dynamic"]["1"][key]  # the same strain steps, bit for bit
+    assert np.array_equal(py["dynamic"]["1"]["B"], np.array(cli["dynamic"]["1"]["B"]))
+    log = [json.loads(l) for l in (tmp_path / "m" / "log.jsonl").read_text().splitlines()]
+    assert [(r["test"], r["sign"], r["steps"]) for r in records] == [(r["test"], r["sign"], r["steps"]) for r in log]
+
+
 def test_modes_equal_the_command_lines(packing, tmp_path):
     granpack_cli("modes", "--in", PACKING, "--no-plots", "--out", str(tmp_path / "modes"), cwd=tmp_path)
     cli = json.loads((tmp_path / "modes" / "summary.json").read_text())
@@ -102,8 +115,10 @@ def test_modes_equal_the_command_lines(packing, tmp_path):
 def test_bad_input_raises_value_error_naming_the_argument(packing, tmp_path):
     with pytest.raises(ValueError, match="alpha = 2"):
         granpack.moduli(packing, alpha=[2])
-    with pytest.raises(ValueError, match="method = 'dynamic'"):
-        granpack.moduli(packing, method="dynamic")
+    with pytest.raises(ValueError, match="method = fast: must be dynamic, linear or both"):
+        granpack.moduli(packing, method="fast")
+    with pytest.raises(ValueError, match=r"strain = 0.1: amplitudes must lie in \(0, 1e-2\]"):
+        granpack.moduli(packing, method="dynamic", strain=[0.1])
     with pytest.raises(ValueError, match="bins = 0"):
         granpack.modes(packing, bins=0)
     with pytest.raises(ValueError, match="polarisation = 'up'"):
