@@ -111,6 +111,13 @@ if(GRANPACK_PYTHON_MODULE AND NOT GRANPACK_SANITIZE)
     get_filename_component(name ${f} NAME)
     configure_file(${f} ${CMAKE_BINARY_DIR}/python/granpack/${name} COPYONLY)
   endforeach()
+  # Where `granpack sweep --executor dask://...` finds granpack.sweep, and
+  # the granpack command this build made, which granpack.sweep runs on its
+  # workers (docs/python.md "Sweeps on Dask or MPI").
+  target_compile_definitions(granpack PRIVATE GRANPACK_PYTHON_PACKAGE_DIR="${CMAKE_BINARY_DIR}/python"
+                                              GRANPACK_MODULE_PYTHON="${Python_EXECUTABLE}")
+  file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/python/granpack/_build.py
+       CONTENT "BINARY = \"$<TARGET_FILE:granpack>\"\n")
 endif()
 
 if(GRANPACK_TESTS)

@@ -21,6 +21,7 @@
 
 #include "cli/checkpointer.h"
 #include "cli/commands.h"
+#include "cli/executor_jobs.h"
 #include "cli/model_options.h"
 #include "cli/process_pool.h"
 #include "cli/run_output.h"
@@ -39,13 +40,16 @@ struct SweepOptions {
   long long seeds = 3, n = 500, jobs = 0;  // jobs 0: the available cores
   long long max_steps = 0;                  // 0: prepare's default budget
   std::string resume;                       // --resume DIR
+  std::string executor = "local";           // cli/executor_jobs.h
 };
 
 // DIR/sweep_options.json: what `sweep --resume DIR` continues with.
 nlohmann::json options_json(const SweepOptions& o) {
   return {{"pressures", o.pressures}, {"dims", o.dims}, {"friction", o.friction}, {"alpha", o.alpha}, {"relaxer", o.relaxer},
           {"protocol", o.protocol}, {"config", o.config.empty() ? "" : std::filesystem::absolute(o.config).string()},
-          {"seeds", o.seeds}, {"N", o.n}, {"jobs", o.jobs}, {"max_steps", o.max_steps}};
+          {"seeds", o.seeds}, {"N", o.n}, {"jobs", o.jobs}, {"max_steps", o.max_steps},
+          // A resumed sweep goes back to the same Dask scheduler; pipes are this run's own.
+          {"executor", parse_executor(o.executor).kind == Executor::Kind::Pipe ? "local" : o.executor}};
 }
 
 SweepOptions resumed_options(const std::string& dir) {
@@ -66,6 +70,7 @@ SweepOptions resumed_options(const std::string& dir) {
     o.n = j.at("N");
     o.jobs = j.at("jobs");
     o.max_steps = j.at("max_steps");
+    o.executor = j.value("executor", "local");
   } catch (const std::exception& e) {
     throw InputError(fmt::format("{}: malformed ({})", file.string(), e.what()));
   }
@@ -81,6 +86,7 @@ struct SweepPlan {
   std::vector<bool> friction;
   std::vector<SweepRun> runs;  // name, dim, frictional, p_target, seed
   std::size_t jobs = 1;
+  Executor executor;
 };
 
 std::vector<std::string> split_list(const std::string& key, const std::string& text) {
@@ -140,6 +146,7 @@ SweepPlan plan_sweep(const SweepOptions& o) {
   if (o.n < 1) throw InputError(fmt::format("--N {}: need at least one grain", o.n));
   if (o.max_steps < 0) throw InputError(fmt::format("--max-steps {}: must be >= 1 (or 0: prepare's default)", o.max_steps));
   if (o.jobs < 0) throw InputError(fmt::format("--jobs {}: must be >= 1 (or 0: one per available core)", o.jobs));
+  plan.executor = parse_executor(o.executor);
   if (!o.config.empty()) {  // the same checks as prepare's, before anything runs
     ModelOptions m;
     m.config_path = o.config;
@@ -287,29 +294,38 @@ void run_sweep(const SweepOptions& o) {
   if (!resuming) io::write_text_atomically(root / "sweep_options.json", options_json(o).dump(2) + "\n");
   RunOutput out(root, "sweep");
   out.log({{"event", "start"}, {"runs", runs.size()}, {"jobs", plan.jobs}});
-  fmt::print("sweep: {} runs ({} finished before), {} at a time -> {}\n", runs.size(), finished, plan.jobs, o.out);
+  fmt::print("sweep: {} runs ({} finished before), {} -> {}\n", runs.size(), finished,
+             plan.executor.kind == Executor::Kind::Local ? fmt::format("{} at a time", plan.jobs)
+             : plan.executor.kind == Executor::Kind::Dask ? "on " + o.executor
+                                                          : "on granpack.sweep's executor",
+             o.out);
   std::fflush(stdout);
 
   const auto t0 = std::chrono::steady_clock::now();
   std::string rejected;
   const PoolSettings pool{current_executable(), {"OMP_NUM_THREADS=1"}, plan.jobs};
-  run_jobs(jobs, pool, [&](const JobOutcome& outcome) {
-    SweepRun& r = runs[run_of_job[outcome.index]];
-    const std::filesystem::path dir = root / "runs" / r.name;
-    if (outcome.exit_code == 2) {
-      rejected = fmt::format("run {}: prepare rejected the input: {}", r.name, error_message(dir / "output.log"));
-      return false;
-    }
-    read_run(r, dir, outcome);
-    ++finished;
-    out.log({{"event", "run"}, {"name", r.name}, {"exit_code", r.exit_code}, {"converged", r.converged}, {"p", r.p},
-             {"phi", r.phi}, {"Z_nonrattler", r.Z_nonrattler}, {"wall_s", r.wall_s}, {"note", r.note}});
-    fmt::print("sweep: [{}/{}] {}: {} p = {:.4g}, phi = {:.4f}, Z = {:.3f}, Z without rattlers = {:.3f} ({:.1f} s){}\n",
-               finished, runs.size(), r.name, r.converged ? "converged," : "NOT converged,", r.p, r.phi, r.Z,
-               r.Z_nonrattler, r.wall_s, r.note.empty() ? "" : " -- " + r.note);
-    std::fflush(stdout);
-    return true;
-  });
+  try {
+    run_jobs_on(plan.executor, jobs, pool, [&](const JobOutcome& outcome) {
+      SweepRun& r = runs[run_of_job[outcome.index]];
+      const std::filesystem::path dir = root / "runs" / r.name;
+      if (outcome.exit_code == 2) {
+        rejected = fmt::format("run {}: prepare rejected the input: {}", r.name, error_message(dir / "output.log"));
+        return false;
+      }
+      read_run(r, dir, outcome);
+      ++finished;
+      out.log({{"event", "run"}, {"name", r.name}, {"exit_code", r.exit_code}, {"converged", r.converged}, {"p", r.p},
+               {"phi", r.phi}, {"Z_nonrattler", r.Z_nonrattler}, {"wall_s", r.wall_s}, {"note", r.note}});
+      fmt::print("sweep: [{}/{}] {}: {} p = {:.4g}, phi = {:.4f}, Z = {:.3f}, Z without rattlers = {:.3f} ({:.1f} s){}\n",
+                 finished, runs.size(), r.name, r.converged ? "converged," : "NOT converged,", r.p, r.phi, r.Z,
+                 r.Z_nonrattler, r.wall_s, r.note.empty() ? "" : " -- " + r.note);
+      std::fflush(stdout);
+      return true;
+    });
+  } catch (const InputError&) {  // an executor that cannot be used: nothing is left behind
+    if (!existed) std::filesystem::remove_all(root);
+    throw;
+  }
   if (!rejected.empty()) {
     if (!existed) std::filesystem::remove_all(root);
     throw InputError(rejected);
@@ -337,6 +353,7 @@ void run_sweep(const SweepOptions& o) {
                      {"converged_runs", converged},
                      {"failed_runs", runs.size() - converged},
                      {"wall_s", wall},
+                     {"executor", plan.executor.kind == Executor::Kind::Pipe ? "granpack.sweep" : o.executor},
                      {"fits", fits_j},
                      {"notes", notes},
                      {"files", {"sweep.csv", "sweep.json", "runs.csv", "runs/<name>/"}}});
@@ -376,10 +393,19 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--jobs", o->jobs, "runs at a time (default: the available cores), each with OMP_NUM_THREADS=1");
   cmd->add_option("--config", o->config, "TOML model file passed to every prepare run");
   cmd->add_option("--max-steps", o->max_steps, "step budget of each prepare run (default: prepare's)");
+  cmd->add_option("--executor", o->executor,
+                  "where the runs go: local (processes here, the default) or dask://HOST:PORT (a Dask scheduler; on MPI: "
+                  "mpirun -n K /usr/bin/python3 -m mpi4py.futures -m granpack.sweep ..., docs/python.md); with --resume: "
+                  "instead of the stored one");
   cmd->callback([o, cmd] {
     if (!o->resume.empty()) {
+      const std::string executor = o->executor;
+      const bool other_executor = cmd->get_option("--executor")->count() > 0;
+      if (other_executor) cmd->get_option("--executor")->clear();
       RobustnessOptions::refuse_other_options(*cmd);
-      run_sweep(resumed_options(o->resume));
+      SweepOptions resumed = resumed_options(o->resume);
+      if (other_executor) resumed.executor = executor;
+      run_sweep(resumed);
     } else if (o->out.empty()) {
       throw InputError("--out DIR is required (or --resume DIR to continue a stopped sweep)");
     } else {
