@@ -19,7 +19,7 @@
 #include <thread>
 
 #include "cli/commands.h"
-#include "cli/process_pool.h"
+#include "cli/executor_jobs.h"
 #include "cli/reproduce_plan.h"
 #include "cli/run_output.h"
 #include "core/error.h"
@@ -35,6 +35,7 @@ using Clock = std::chrono::steady_clock;
 
 struct ReproduceOptions {
   std::string scale, out, resume;  // scale empty: the one DIR was made with, else quick
+  std::string executor = "local";  // cli/executor_jobs.h
 };
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -123,7 +124,10 @@ struct StageReport {
   bool completed = false;
 };
 
-StageReport run_stage(const Stage& stage, const fs::path& dir, const std::string& head, const std::string& python) {
+// The parallel granpack stages run on the executor, and the sweeps take it
+// for their runs; the Python stages and the single all-core jobs run here.
+StageReport run_stage(const Stage& stage, const fs::path& dir, const std::string& head, const std::string& python,
+                      const Executor& executor) {
   const auto t0 = Clock::now();
   std::vector<StageJob> all = stage.jobs(dir), todo;
   for (const StageJob& j : all)
@@ -134,6 +138,8 @@ StageReport run_stage(const Stage& stage, const fs::path& dir, const std::string
     fs::create_directories(j.log.parent_path());
     if (!j.done.empty()) fs::create_directories(j.done.parent_path());
     jobs.push_back({j.arguments, j.log});
+    if (executor.kind != Executor::Kind::Local && !stage.python && j.arguments.at(0) == "sweep")
+      jobs.back().arguments.insert(jobs.back().arguments.end(), {"--executor", executor.url});
   }
   fmt::print(stderr, "{}: {}: {} jobs{}\n", head, stage.title, jobs.size(),
              skipped > 0 ? fmt::format(" ({} finished earlier, skipped)", skipped) : "");
@@ -148,7 +154,8 @@ StageReport run_stage(const Stage& stage, const fs::path& dir, const std::string
     const PoolSettings pool{stage.python ? fs::path(python) : current_executable(),
                             stage.parallel ? std::vector<std::string>{"OMP_NUM_THREADS=1"} : std::vector<std::string>{},
                             stage.parallel ? available_cores() : 1};
-    run_jobs(jobs, pool, [&](const JobOutcome& o) {
+    const bool distributed = stage.parallel && !stage.python;
+    run_jobs_on(distributed ? executor : Executor{}, jobs, pool, [&](const JobOutcome& o) {
       const StageJob& j = todo[o.index];
       ++finished;
       bool ok = o.exit_code == 0;
@@ -185,6 +192,8 @@ void run_reproduce(const ReproduceOptions& o, bool has_analyze) {
   if (out_dir.empty()) throw InputError("--out DIR (or --resume DIR) is required");
   if (!o.resume.empty() && !fs::exists(fs::path(o.resume) / "plan.json"))
     throw InputError(fmt::format("--resume {}: no plan.json there (not a granpack reproduce directory)", o.resume));
+  const Executor executor = parse_executor(o.executor);
+  if (executor.kind == Executor::Kind::Pipe) throw InputError(fmt::format("--executor {}: granpack.sweep's own form, not for reproduce", o.executor));
   const fs::path dir = fs::absolute(out_dir);
   if (fs::exists(dir) && !fs::is_directory(dir)) throw InputError(fmt::format("--out {}: exists and is not a directory", out_dir));
   const json earlier = read_json_or_null(dir / "plan.json");
@@ -226,7 +235,7 @@ void run_reproduce(const ReproduceOptions& o, bool has_analyze) {
       status = "unavailable";
       if (stage.id == "figures") problems.push_back(fmt::format("no report: {}", why));
     } else {
-      const StageReport r = run_stage(stage, dir, head, python);
+      const StageReport r = run_stage(stage, dir, head, python, executor);
       m = r.marker;
       io::write_text_atomically(marker, m.dump(2) + "\n");
       status = r.completed ? "ran" : "not finished";
@@ -265,6 +274,9 @@ void add_reproduce_command(CLI::App& app) {
       ->check(CLI::IsMember({"quick", "paper", "tiny"}));
   cmd->add_option("--out", o->out, "output directory; a rerun into it skips the finished stages");
   cmd->add_option("--resume", o->resume, "continue an interrupted reproduction in DIR (the same as --out DIR)");
+  cmd->add_option("--executor", o->executor,
+                  "where the parallel jobs and the sweeps' runs go: local (the default) or dask://HOST:PORT (docs/python.md "
+                  "\"Sweeps on Dask or MPI\"); the figures are drawn here. Not stored: a rerun takes it again");
   CLI::App* root = &app;
   cmd->callback([o, root] { run_reproduce(*o, has_command(*root, "analyze")); });
 }

@@ -121,6 +121,22 @@ def test_a_worker_killed_mid_sweep_loses_nothing(local_sweep, cluster, tmp_path)
     assert_same_sweep(local_sweep, out)
 
 
+def test_a_reproduction_on_dask_draws_the_local_ones_tables(cluster, tmp_path):
+    # The smallest scale (about 15 s each way): every figure's data table is
+    # the same, byte for byte, when the jobs ran on the cluster.
+    runs = {}
+    for name, extra in (("local", []), ("dask", ["--executor", "dask://127.0.0.1:%d" % cluster.port])):
+        out = tmp_path / name
+        r = subprocess.run([BIN, "reproduce", "--scale", "tiny", "--out", str(out), *extra], capture_output=True, text=True,
+                           timeout=300)
+        assert r.returncode == 0, r.stdout + r.stderr
+        runs[name] = out / "figures"
+    tables = sorted(f for f in os.listdir(runs["local"]) if f.endswith(".csv"))
+    assert len(tables) > 10
+    for f in tables:
+        assert (runs["local"] / f).read_bytes() == (runs["dask"] / f).read_bytes(), f
+
+
 def test_an_mpi_sweep_equals_the_local_one(local_sweep, tmp_path):
     out = tmp_path / "mpi"
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
