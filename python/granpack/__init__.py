@@ -9,6 +9,7 @@ SI units throughout (m, kg, s, N, Pa; 2D: N/m). See docs/python.md.
 """
 from ._granpack import (  # noqa: F401
     ConvergenceError,
+    analyze,
     Packing,
     __version__,
     modes,
@@ -19,4 +20,4 @@ from ._granpack import (  # noqa: F401
     sound,
 )
 
-__all__ = ["ConvergenceError", "Packing", "modes", "moduli", "prepare", "read", "set_threads", "sound", "__version__"]
+__all__ = ["ConvergenceError", "analyze", "Packing", "modes", "moduli", "prepare", "read", "set_threads", "sound", "__version__"]

@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/option_names.h"
 #include "core/thread_governor.h"
+#include "python/analysis.h"
 #include "python/measurements.h"
 #include "python/packing.h"
 #include "python/preparation.h"
@@ -31,6 +32,7 @@ PYBIND11_MODULE(_granpack, m) {
   granpack::python::bind_packing(m);
   granpack::python::bind_measurements(m);
   granpack::python::bind_preparation(m);
+  granpack::python::bind_analysis(m);
   // The library's checks name the Python argument (max_steps = 0), not the option (--max-steps 0).
   granpack::set_option_spelling(granpack::OptionSpelling::Python);
   // As on the command line: a fixed count where OMP_NUM_THREADS is set, else auto.

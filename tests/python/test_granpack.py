@@ -112,6 +112,27 @@ def test_modes_equal_the_command_lines(packing, tmp_path):
     assert np.allclose(py["omega2"], omega2, rtol=1e-11, atol=1e-11 * np.abs(omega2).max())
 
 
+def test_analyze_equals_the_command_lines(packing, tmp_path):
+    granpack_cli("analyze", "--in", PACKING, "--zeta", "--chains", "--out", str(tmp_path / "a"), cwd=tmp_path)
+    cli = json.loads((tmp_path / "a" / "summary.json").read_text())
+    py = granpack.analyze(packing, zeta=True, chains=True)
+    for key in ("Z", "Z_nonrattler", "phi"):
+        assert py[key] == cli[key]
+    assert np.array_equal(py["contacts_per_grain"]["count"], cli["contacts_per_grain"]["count"])
+    assert np.array_equal(py["force_distribution"]["P"], cli["force_distribution"]["P"])
+    assert np.array_equal(py["fabric"]["tensor"], np.array(cli["fabric"]["tensor"]))
+    for key in ("mu_full", "transition", "weak_network_Z"):
+        assert py["zeta"][key] == cli["zeta"][key]  # the same library call, bit for bit
+    zeta = np.loadtxt(tmp_path / "a" / "zeta.csv", delimiter=",", skiprows=1)
+    # zeta.csv holds mu in 10 significant digits
+    assert np.allclose(py["zeta"]["table"]["mu"], zeta[:, 2], rtol=1e-9, atol=0)
+    assert py["chains"]["spanning"] == cli["chains"]["spanning"]
+    chains = np.loadtxt(tmp_path / "a" / "chains.csv", delimiter=",", skiprows=1, ndmin=2)
+    assert len(py["chains"]["segments"]["force"]) == len(chains)
+    with pytest.raises(ValueError, match="chain_axis = w"):
+        granpack.analyze(packing, chains=True, chain_axis="w")
+
+
 def test_bad_input_raises_value_error_naming_the_argument(packing, tmp_path):
     with pytest.raises(ValueError, match="alpha = 2"):
         granpack.moduli(packing, alpha=[2])

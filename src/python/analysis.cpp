@@ -1,0 +1,110 @@
+#include "python/analysis.h"
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+
+#include "protocol/packing_analysis.h"
+#include "python/json_to_python.h"
+#include "python/packing.h"
+
+namespace granpack::python {
+
+namespace py = pybind11;
+
+namespace {
+
+// Segments as arrays: from, to (n, 3) [m], force (n,) [N], path (n,).
+py::dict segment_arrays(const std::vector<io::ForceSegment>& segments) {
+  const auto n = static_cast<py::ssize_t>(segments.size());
+  py::array_t<double> from({n, py::ssize_t{3}}), to({n, py::ssize_t{3}}), force(n);
+  py::array_t<int> path(n);
+  auto f = from.mutable_unchecked<2>(), t = to.mutable_unchecked<2>();
+  for (py::ssize_t k = 0; k < n; ++k) {
+    const io::ForceSegment& s = segments[static_cast<std::size_t>(k)];
+    for (int a = 0; a < 3; ++a) f(k, a) = s.from[a], t(k, a) = s.to[a];
+    force.mutable_at(k) = s.force;
+    path.mutable_at(k) = s.path;
+  }
+  py::dict out;
+  out["from"] = from;
+  out["to"] = to;
+  out["force"] = force;
+  out["path"] = path;
+  return out;
+}
+
+py::dict zeta_arrays(const std::vector<ZetaRow>& rows) {
+  const auto n = static_cast<py::ssize_t>(rows.size());
+  py::array_t<double> zeta(n), z(n), mu(n), mu_xy(n), dsigma(n);
+  py::array_t<std::size_t> contacts(n);
+  for (py::ssize_t k = 0; k < n; ++k) {
+    const ZetaRow& r = rows[static_cast<std::size_t>(k)];
+    zeta.mutable_at(k) = r.zeta_over_mean_force;
+    z.mutable_at(k) = r.Z;
+    mu.mutable_at(k) = r.mu;
+    mu_xy.mutable_at(k) = r.mu_xy;
+    contacts.mutable_at(k) = r.contacts;
+    dsigma.mutable_at(k) = r.dsigma_xy;
+  }
+  py::dict out;
+  out["zeta_over_mean_f"] = zeta;
+  out["Z"] = z;
+  out["mu"] = mu;
+  out["mu_xy"] = mu_xy;
+  out["contacts"] = contacts;
+  out["dsigma_xy"] = dsigma;
+  return out;
+}
+
+py::dict analyze(const Packing& p, bool zeta, bool chains, const std::optional<std::string>& chain_axis, double alpha,
+                 double strain, std::size_t points, bool force, double max_unbalanced) {
+  AnalyzeRequest request;
+  request.zeta = zeta;
+  request.chains = chains;
+  request.chain_axis = chain_axis.value_or("");
+  request.alpha = alpha;
+  request.strain = strain;
+  request.points = points;
+  request.force = force;
+  request.max_unbalanced = max_unbalanced;
+  System packing = p.state.system;  // the Packing stays as read
+  PackingAnalysis a;
+  {
+    const py::gil_scoped_release release;
+    a = analyze_packing(packing, p.state.record, p.source, request);
+  }
+  py::dict out = to_python(a.summary);
+  const py::module_ np = py::module_::import("numpy");
+  for (const char* table : {"contacts_per_grain", "force_distribution"}) {
+    py::dict t = out[table];
+    for (const char* column : {"k", "count", "f_over_mean", "P"})
+      if (t.contains(column)) t[column] = np.attr("asarray")(t[column]);
+  }
+  out["fabric"]["tensor"] = np.attr("asarray")(out["fabric"]["tensor"]);
+  if (zeta) out["zeta"]["table"] = zeta_arrays(a.zeta);
+  if (a.chains) {
+    out["chains"]["segments"] = segment_arrays(a.chains->chains);
+    out["chains"]["network"] = segment_arrays(a.chains->network);
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_analysis(py::module_& m) {
+  m.def("analyze", &analyze, py::arg("packing"), py::arg("zeta") = false, py::arg("chains") = false,
+        py::arg("chain_axis") = py::none(), py::arg("alpha") = 1.0, py::arg("strain") = 1e-6, py::arg("points") = 201,
+        py::arg("force") = false, py::arg("max_unbalanced") = 1e-4,
+        "The microstructure of a packing, as `granpack analyze` reports it (docs/analysis.md): a dict with Z, "
+        "Z_nonrattler, contacts_per_grain (k, count), force_distribution (f_over_mean, P: the normal-force density), "
+        "fabric (tensor, anisotropy), the verdict under 'equilibrium'; numpy arrays for the tables. zeta=True: the "
+        "zeta-network of Eq. (52) from the exact linear response at alpha, with 'zeta' holding mu_full [Pa] (2D: N/m), "
+        "the transition and 'table' (zeta_over_mean_f, Z, mu, mu_xy, contacts, dsigma_xy = 2 mu_xy strain). "
+        "chains=True: the maximum-force paths along chain_axis ('x', 'y', 'z'; default the last) that span the cell, "
+        "with 'segments' and 'network' (from, to [m], force [N], path). Raises ConvergenceError for a zeta-network of a "
+        "packing without a rigid, balanced network (force=True measures it anyway).");
+}
+
+}  // namespace granpack::python
