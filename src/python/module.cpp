@@ -11,6 +11,7 @@
 #include "python/measurements.h"
 #include "python/packing.h"
 #include "python/preparation.h"
+#include "python/theories.h"
 
 namespace py = pybind11;
 
@@ -33,6 +34,7 @@ PYBIND11_MODULE(_granpack, m) {
   granpack::python::bind_measurements(m);
   granpack::python::bind_preparation(m);
   granpack::python::bind_analysis(m);
+  granpack::python::bind_theories(m);
   // The library's checks name the Python argument (max_steps = 0), not the option (--max-steps 0).
   granpack::set_option_spelling(granpack::OptionSpelling::Python);
   // As on the command line: a fixed count where OMP_NUM_THREADS is set, else auto.

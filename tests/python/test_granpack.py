@@ -133,6 +133,27 @@ def test_analyze_equals_the_command_lines(packing, tmp_path):
         granpack.analyze(packing, chains=True, chain_axis="w")
 
 
+def granpack_json(*args):
+    run = subprocess.run([os.environ["GRANPACK_BIN"], *args], capture_output=True, text=True)
+    assert run.returncode == 0, run.stdout + run.stderr
+    return json.loads(run.stdout)
+
+
+def test_theories_equal_the_command_lines(packing):
+    # The same report functions: the same JSON, number for number.
+    assert granpack.theory.emt(packing=packing) == granpack_json("theory", "emt", "--in", PACKING)
+    assert granpack.theory.scema(p=1e6, phi=0.63, contacts=[(5, 1), (7, 1)]) == granpack_json(
+        "theory", "scema", "--p", "1e6", "--phi", "0.63", "--contacts-per-grain", "5:1,7:1")
+    assert granpack.theory.gap(a1=2000.0, fit=[(1e5, 2e8), (1e6, 5e8)]) == granpack_json(
+        "theory", "gap", "--a1", "2000", "--fit", "1e5:2e8,1e6:5e8")
+    assert granpack.theory.acoustics(v_p=400.0, v_s=250.0) == granpack_json("theory", "acoustics", "--v-p", "400", "--v-s", "250")
+    assert granpack.theory.emt(corrected=True, p=1e6)["crossover_pressure"] > 0
+    with pytest.raises(ValueError, match="nu_g = 0.7"):
+        granpack.theory.emt(nu_g=0.7)
+    with pytest.raises(ValueError, match="directions = sideways"):
+        granpack.theory.single_particle(directions="sideways")
+
+
 def test_bad_input_raises_value_error_naming_the_argument(packing, tmp_path):
     with pytest.raises(ValueError, match="alpha = 2"):
         granpack.moduli(packing, alpha=[2])
