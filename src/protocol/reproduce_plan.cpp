@@ -1,4 +1,4 @@
-#include "cli/reproduce_plan.h"
+#include "protocol/reproduce_plan.h"
 
 #include <fmt/format.h>
 
@@ -9,7 +9,7 @@
 
 #include "core/error.h"
 
-namespace granpack::cli {
+namespace granpack {
 
 namespace {
 
@@ -475,4 +475,4 @@ std::vector<Stage> reproduce_stages(const ReproduceScale& s, bool has_analyze, c
   return stages;
 }
 
-}  // namespace granpack::cli
+}  // namespace granpack

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace granpack::cli {
+namespace granpack {
 
 // What one scale simulates. Pressures in Pa (3D) and N/m (2D).
 struct ReproduceScale {
@@ -75,4 +75,4 @@ struct Stage {
 std::vector<Stage> reproduce_stages(const ReproduceScale& s, bool has_analyze, const std::string& python,
                                     const std::filesystem::path& script);
 
-}  // namespace granpack::cli
+}  // namespace granpack

@@ -1,4 +1,4 @@
-// The files of `granpack sweep` (cmd_sweep.cpp): runs.csv (one row per
+// The files of `granpack sweep`: runs.csv (one row per
 // prepare run), sweep.csv and the "rows" of sweep.json (mean and standard
 // error over the converged seeds per (dim, friction, p_target)), and the
 // fits with the paper's values beside them (Eqs. (29), (30), (E1), (E2)).
@@ -13,7 +13,7 @@
 
 #include "protocol/sweep_table.h"
 
-namespace granpack::cli {
+namespace granpack {
 
 std::string runs_csv(const std::vector<SweepRun>& runs);
 std::string sweep_csv(const std::vector<SweepRow>& rows);
@@ -25,4 +25,4 @@ nlohmann::json rows_json(const std::vector<SweepRow>& rows);
 // differences fit - paper in units of the combined uncertainty.
 nlohmann::json fits_json(const std::vector<SweepFits>& fits);
 
-}  // namespace granpack::cli
+}  // namespace granpack

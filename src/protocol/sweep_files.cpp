@@ -1,4 +1,4 @@
-#include "cli/sweep_output.h"
+#include "protocol/sweep_files.h"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 
 #include "theory/corrected_emt.h"
 
-namespace granpack::cli {
+namespace granpack {
 
 namespace {
 
@@ -141,4 +141,4 @@ nlohmann::json fits_json(const std::vector<SweepFits>& fits) {
   return out;
 }
 
-}  // namespace granpack::cli
+}  // namespace granpack
