@@ -41,21 +41,21 @@ nlohmann::json options_json(const SweepOptions& o) {
   return sweep_request_json(stored);
 }
 
-void run_sweep(const SweepOptions& o) {
-  const SweepRequest& request = o.request;
-  const Executor executor = parse_executor(request.executor);
-  const SweepPlan plan = plan_sweep(request, available_cores());
-  if (std::filesystem::exists(o.out) && !std::filesystem::is_directory(o.out))
-    throw InputError(fmt::format("--out {}: exists and is not a directory", o.out));
-  const std::filesystem::path root(o.out);
-  const bool existed = std::filesystem::exists(root);
-  std::vector<SweepRun> runs = plan.runs;
+// The runs of the plan with what is left to do: a job per run that has
+// not ended, and the runs that ended before (--resume) read back.
+struct PendingRuns {
+  std::vector<SweepRun> runs;
   std::vector<Job> jobs;
   std::vector<std::size_t> run_of_job;
   std::size_t finished = 0;
+};
+
+PendingRuns pending_runs(const SweepOptions& o, const SweepPlan& plan) {
+  const std::filesystem::path root(o.out);
   const bool resuming = !o.resume.empty();
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    const std::filesystem::path dir = root / "runs" / runs[k].name;
+  PendingRuns p{plan.runs, {}, {}, 0};
+  for (std::size_t k = 0; k < p.runs.size(); ++k) {
+    const std::filesystem::path dir = root / "runs" / p.runs[k].name;
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) throw InputError(fmt::format("--out {}: cannot create {} ({})", o.out, dir.string(), ec.message()));
@@ -64,9 +64,9 @@ void run_sweep(const SweepOptions& o) {
     // checkpoint continues from it; the others start again.
     const bool checkpointed = resuming && std::filesystem::exists(dir / "checkpoint" / "state.h5");
     if (resuming && !checkpointed && std::filesystem::exists(dir / "summary.json")) {
-      read_run(runs[k], dir, RunEnd{0, true, 0.0});
-      if (!runs[k].converged) runs[k].exit_code = 1;
-      ++finished;
+      read_run(p.runs[k], dir, RunEnd{0, true, 0.0});
+      if (!p.runs[k].converged) p.runs[k].exit_code = 1;
+      ++p.finished;
       continue;
     }
     if (!checkpointed) {  // the files of an earlier sweep into the same DIR
@@ -74,37 +74,95 @@ void run_sweep(const SweepOptions& o) {
       std::filesystem::remove(dir / "log.jsonl", ec);
       std::filesystem::remove_all(dir / "checkpoint", ec);
     }
-    jobs.push_back({checkpointed ? std::vector<std::string>{"prepare", "--resume", dir.string()} : prepare_arguments(request, runs[k], dir),
-                    dir / "output.log"});
-    run_of_job.push_back(k);
+    p.jobs.push_back({checkpointed ? std::vector<std::string>{"prepare", "--resume", dir.string()}
+                                   : prepare_arguments(o.request, p.runs[k], dir),
+                      dir / "output.log"});
+    p.run_of_job.push_back(k);
   }
-  if (!resuming) io::write_text_atomically(root / "sweep_options.json", options_json(o).dump(2) + "\n");
+  return p;
+}
+
+void print_fits(const std::vector<SweepFits>& fits) {
+  for (const SweepFits& f : fits)
+    for (const auto& [label, c] : {std::pair{"Z_nonrattler = Z_c + (p/p0)^a", &f.Z_nonrattler},
+                                   std::pair{"phi = phi_c + (p/p1)^b", &f.phi}}) {
+      if (c->fitted)
+        fmt::print("sweep: {}D friction {}: {}: offset {:.4g} +- {:.2g}, scale {:.3g} +- {:.2g}, exponent {:.3g} +- {:.2g}\n",
+                   f.dim, f.frictional ? "on" : "off", label, c->fit.law.offset, c->fit.sigma_offset, c->fit.law.scale,
+                   c->fit.sigma_scale, c->fit.law.exponent, c->fit.sigma_exponent);
+      else
+        fmt::print("sweep: {}D friction {}: {}: no fit ({})\n", f.dim, f.frictional ? "on" : "off", label, c->note);
+    }
+}
+
+struct SweepTables {
+  std::size_t converged = 0;
+  std::vector<SweepFits> fits;
+};
+
+// runs.csv, sweep.csv, sweep.json and summary.json.
+SweepTables write_tables(const std::vector<SweepRun>& runs, const nlohmann::json& settings, const nlohmann::json& head,
+                         RunOutput& out) {
+  const std::vector<SweepRow> rows = aggregate_runs(runs);
+  const std::vector<SweepFits> fits = fit_sweep(rows);
+  const nlohmann::json fits_j = fits_json(fits);
+  const std::size_t converged = static_cast<std::size_t>(
+      std::count_if(runs.begin(), runs.end(), [](const SweepRun& r) { return r.converged && r.measured; }));
+  nlohmann::json notes = nlohmann::json::array();
+  for (const SweepRun& r : runs)
+    if (!r.note.empty()) notes.push_back(fmt::format("{}: {}", r.name, r.note));
+  io::write_text_atomically(out.file("runs.csv"), runs_csv(runs));
+  io::write_text_atomically(out.file("sweep.csv"), sweep_csv(rows));
+  const nlohmann::json sweep = {{"settings", settings}, {"rows", rows_json(rows)}, {"fits", fits_j},
+                                {"runs", runs_json(runs)}, {"notes", notes},
+                                {"statistics", "mean and standard error (s / sqrt(n)) over the converged seeds"}};
+  io::write_text_atomically(out.file("sweep.json"), sweep.dump(2) + "\n");
+  nlohmann::json summary = head;
+  summary.update({{"settings", settings},
+                  {"runs", runs.size()},
+                  {"converged_runs", converged},
+                  {"failed_runs", runs.size() - converged},
+                  {"fits", fits_j},
+                  {"notes", notes},
+                  {"files", {"sweep.csv", "sweep.json", "runs.csv", "runs/<name>/"}}});
+  out.write_summary(summary);
+  return {converged, fits};
+}
+
+void run_sweep(const SweepOptions& o) {
+  const SweepRequest& request = o.request;
+  const Executor executor = parse_executor(request.executor);
+  const SweepPlan plan = plan_sweep(request, available_cores());
+  if (std::filesystem::exists(o.out) && !std::filesystem::is_directory(o.out))
+    throw InputError(fmt::format("--out {}: exists and is not a directory", o.out));
+  const std::filesystem::path root(o.out);
+  const bool existed = std::filesystem::exists(root);
+  PendingRuns pending = pending_runs(o, plan);
+  std::vector<SweepRun>& runs = pending.runs;
+  if (o.resume.empty()) io::write_text_atomically(root / "sweep_options.json", options_json(o).dump(2) + "\n");
   RunOutput out(root, "sweep");
   out.log({{"event", "start"}, {"runs", runs.size()}, {"jobs", plan.jobs}});
-  fmt::print("sweep: {} runs ({} finished before), {} -> {}\n", runs.size(), finished,
-             executor.kind == Executor::Kind::Local ? fmt::format("{} at a time", plan.jobs)
-             : executor.kind == Executor::Kind::Dask ? "on " + request.executor
-                                                          : "on granpack.sweep's executor",
-             o.out);
+  const std::string where = executor.kind == Executor::Kind::Local  ? fmt::format("{} at a time", plan.jobs)
+                            : executor.kind == Executor::Kind::Dask ? "on " + request.executor
+                                                                    : "on granpack.sweep's executor";
+  fmt::print("sweep: {} runs ({} finished before), {} -> {}\n", runs.size(), pending.finished, where, o.out);
   std::fflush(stdout);
-
   const auto t0 = std::chrono::steady_clock::now();
   std::string rejected;
   const PoolSettings pool{current_executable(), {"OMP_NUM_THREADS=1"}, plan.jobs};
   try {
-    run_jobs_on(executor, jobs, pool, [&](const JobOutcome& outcome) {
-      SweepRun& r = runs[run_of_job[outcome.index]];
+    run_jobs_on(executor, pending.jobs, pool, [&](const JobOutcome& outcome) {
+      SweepRun& r = runs[pending.run_of_job[outcome.index]];
       const std::filesystem::path dir = root / "runs" / r.name;
       if (outcome.exit_code == 2) {
         rejected = fmt::format("run {}: prepare rejected the input: {}", r.name, run_error_message(dir / "output.log"));
         return false;
       }
       read_run(r, dir, RunEnd{outcome.exit_code, outcome.started, outcome.wall_s});
-      ++finished;
       out.log({{"event", "run"}, {"name", r.name}, {"exit_code", r.exit_code}, {"converged", r.converged}, {"p", r.p},
                {"phi", r.phi}, {"Z_nonrattler", r.Z_nonrattler}, {"wall_s", r.wall_s}, {"note", r.note}});
       fmt::print("sweep: [{}/{}] {}: {} p = {:.4g}, phi = {:.4f}, Z = {:.3f}, Z without rattlers = {:.3f} ({:.1f} s){}\n",
-                 finished, runs.size(), r.name, r.converged ? "converged," : "NOT converged,", r.p, r.phi, r.Z,
+                 ++pending.finished, runs.size(), r.name, r.converged ? "converged," : "NOT converged,", r.p, r.phi, r.Z,
                  r.Z_nonrattler, r.wall_s, r.note.empty() ? "" : " -- " + r.note);
       std::fflush(stdout);
       return true;
@@ -118,45 +176,13 @@ void run_sweep(const SweepOptions& o) {
     throw InputError(rejected);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  const std::vector<SweepRow> rows = aggregate_runs(runs);
-  const std::vector<SweepFits> fits = fit_sweep(rows);
-  const nlohmann::json fits_j = fits_json(fits);
-  const std::size_t converged = static_cast<std::size_t>(
-      std::count_if(runs.begin(), runs.end(), [](const SweepRun& r) { return r.converged && r.measured; }));
-  nlohmann::json notes = nlohmann::json::array();
-  for (const SweepRun& r : runs)
-    if (!r.note.empty()) notes.push_back(fmt::format("{}: {}", r.name, r.note));
-  const nlohmann::json settings = sweep_settings_json(request, plan);
-
-  io::write_text_atomically(out.file("runs.csv"), runs_csv(runs));
-  io::write_text_atomically(out.file("sweep.csv"), sweep_csv(rows));
-  const nlohmann::json sweep = {{"settings", settings}, {"rows", rows_json(rows)}, {"fits", fits_j},
-                                {"runs", runs_json(runs)}, {"notes", notes},
-                                {"statistics", "mean and standard error (s / sqrt(n)) over the converged seeds"}};
-  io::write_text_atomically(out.file("sweep.json"), sweep.dump(2) + "\n");
-  out.write_summary({{"settings", settings},
-                     {"runs", runs.size()},
-                     {"converged_runs", converged},
-                     {"failed_runs", runs.size() - converged},
-                     {"wall_s", wall},
-                     {"executor", executor.kind == Executor::Kind::Pipe ? "granpack.sweep" : request.executor},
-                     {"fits", fits_j},
-                     {"notes", notes},
-                     {"files", {"sweep.csv", "sweep.json", "runs.csv", "runs/<name>/"}}});
-  out.log({{"event", "end"}, {"converged_runs", converged}, {"wall_s", wall}});
-  fmt::print("sweep: {} of {} runs converged ({:.1f} s) -> {}/sweep.csv\n", converged, runs.size(), wall, o.out);
-  for (const SweepFits& f : fits)
-    for (const auto& [label, c] : {std::pair{"Z_nonrattler = Z_c + (p/p0)^a", &f.Z_nonrattler},
-                                   std::pair{"phi = phi_c + (p/p1)^b", &f.phi}}) {
-      if (c->fitted)
-        fmt::print("sweep: {}D friction {}: {}: offset {:.4g} +- {:.2g}, scale {:.3g} +- {:.2g}, exponent {:.3g} +- {:.2g}\n",
-                   f.dim, f.frictional ? "on" : "off", label, c->fit.law.offset, c->fit.sigma_offset, c->fit.law.scale,
-                   c->fit.sigma_scale, c->fit.law.exponent, c->fit.sigma_exponent);
-      else
-        fmt::print("sweep: {}D friction {}: {}: no fit ({})\n", f.dim, f.frictional ? "on" : "off", label, c->note);
-    }
-  if (converged == 0) throw PhysicsError("no run of the sweep reached equilibrium (see runs.csv and runs/<name>/output.log)");
+  const SweepTables tables = write_tables(
+      runs, sweep_settings_json(request, plan),
+      {{"wall_s", wall}, {"executor", executor.kind == Executor::Kind::Pipe ? "granpack.sweep" : request.executor}}, out);
+  out.log({{"event", "end"}, {"converged_runs", tables.converged}, {"wall_s", wall}});
+  fmt::print("sweep: {} of {} runs converged ({:.1f} s) -> {}/sweep.csv\n", tables.converged, runs.size(), wall, o.out);
+  print_fits(tables.fits);
+  if (tables.converged == 0) throw PhysicsError("no run of the sweep reached equilibrium (see runs.csv and runs/<name>/output.log)");
 }
 
 }  // namespace
