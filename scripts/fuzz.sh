@@ -14,7 +14,7 @@ shift 2
 readers=("$@")
 # state_file_raw (raw bytes into HDF5) only when named: it finds libhdf5's
 # own memory errors within seconds (docs/robustness-input.md).
-[ ${#readers[@]} -gt 0 ] || readers=(config lammps_dump state_file)
+[ ${#readers[@]} -gt 0 ] || readers=(config lammps_data lammps_dump state_file)
 root=$(cd "$(dirname "$0")/.." && pwd)
 mkdir -p "$build/fuzz-artifacts"
 for reader in "${readers[@]}"; do

@@ -251,6 +251,32 @@ TEST_F(MalformedInput, DumpDegenerateBox) {
                       {"bad.dump:8", "box bounds", "degenerate"});
 }
 
+// --- LAMMPS data file -----------------------------------------------------
+
+std::string data(const std::string& atoms, const std::string& atoms_keyword = "Atoms # sphere", int n = 2) {
+  return "granpack test\n\n" + std::to_string(n) + " atoms\n1 atom types\n0 1e-3 xlo xhi\n0 1e-3 ylo yhi\n0 1e-3 zlo zhi\n\n" +
+         atoms_keyword + "\n\n" + atoms;
+}
+
+TEST_F(MalformedInput, DataFileRefusals) {
+  auto refused = [&](const std::string& text, std::initializer_list<std::string> named) {
+    const fs::path file = write("bad.data", text);
+    expect_refused("forces --in '" + file.string() + "'", named);
+  };
+  const std::string two = "1 1 2e-4 2600 1e-4 1e-4 1e-4\n2 1 2e-4 2600 5e-4 5e-4 5e-4\n";
+  refused(data(two, "Atoms # atomic"), {"bad.data:9", "atom_style sphere"});
+  refused(data(two, "Atoms", 40), {"bad.data", "40 atoms", "truncated"});
+  refused(data("1 1 2e-4 2600 1e-4 1e-4 1e-4\n"), {"bad.data", "ends at line", "Atoms line 2 of 2"});
+  refused(data("1 1 2e-4 2600 1e-4 1e-4\n2 1 2e-4 2600 5e-4 5e-4 5e-4\n"), {"bad.data:11", "id type diameter density x y z"});
+  refused(data("1 1 2e-4 2600 1e-4 1e-4 1e-4\n1 1 2e-4 2600 5e-4 5e-4 5e-4\n"), {"bad.data:12", "duplicate atom id 1"});
+  refused(data("1 1 2e-4 2600 1e-4 1e-4 1e-4\n2 1 2e-4 2500 5e-4 5e-4 5e-4\n"), {"bad.data:12", "density 2500 differs"});
+  refused(data("1 1 0 2600 1e-4 1e-4 1e-4\n2 1 2e-4 2600 5e-4 5e-4 5e-4\n"), {"bad.data:11", "atom id 1", "radius 0 must be"});
+  refused(data(two + "\nBonds\n\n1 1 1 2\n"), {"bad.data:14", "section 'Bonds'"});
+  refused(data(two + "\nVelocities\n\n3 0 0 0 0 0 0\n2 0 0 0 0 0 0\n"), {"bad.data:16", "atom id 3, which Atoms does not have"});
+  refused("t\n\n2 atoms\n0 1e-3 xlo xhi\n0 1e-3 ylo yhi\n\nAtoms\n\n" + two, {"bad.data", "no 'zlo zhi' line"});
+  refused("t\n\n2 atoms\n3 bonds\n", {"bad.data:4", "'3 bonds'", "not a header line"});
+}
+
 // --- resource limits ------------------------------------------------------
 
 TEST_F(MalformedInput, RunsTooLargeForTheMachineAreRefused) {

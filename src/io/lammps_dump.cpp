@@ -14,62 +14,12 @@
 #include "core/error.h"
 #include "core/memory_estimate.h"
 #include "io/atomic_write.h"
+#include "io/line_reader.h"
 #include "io/packing_checks.h"
 
 namespace granpack::io {
 
 namespace {
-
-class LineReader {
- public:
-  explicit LineReader(const std::filesystem::path& path) : path_(path.string()), in_(path) {
-    if (!in_) throw InputError(fmt::format("{}: cannot open LAMMPS dump (missing or unreadable)", path_));
-    std::error_code ec;
-    size_ = std::filesystem::file_size(path, ec);
-    if (ec) size_ = 0;
-  }
-  std::uintmax_t file_size() const { return size_; }
-  std::string next(const std::string& expecting) {
-    std::string line;
-    if (!std::getline(in_, line))
-      throw InputError(fmt::format("{}: ends at line {} while expecting {} (truncated dump?)", path_, number_, expecting));
-    ++number_;
-    return line;
-  }
-  [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(fmt::format("{}:{}: {}", path_, number_, what));
-  }
-  // The next line as exactly `count` whitespace-separated words.
-  std::vector<std::string> words(const std::string& expecting, std::size_t count) {
-    const std::string line = next(expecting);
-    std::istringstream s(line);
-    std::vector<std::string> out;
-    for (std::string w; s >> w;) out.push_back(w);
-    if (out.size() != count) fail(fmt::format("expected {} ({} numbers), got '{}'", expecting, count, line));
-    return out;
-  }
-  // A whole word as a number; `what` names the value for the message.
-  double real(const std::string& word, const std::string& what) const {
-    char* end = nullptr;
-    const double v = std::strtod(word.c_str(), &end);
-    if (word.empty() || *end != '\0') fail(fmt::format("{}: '{}' is not a number", what, word));
-    if (!std::isfinite(v)) fail(fmt::format("{}: '{}' is not a finite number", what, word));
-    return v;
-  }
-  long long integer(const std::string& word, const std::string& what) const {
-    char* end = nullptr;
-    errno = 0;
-    const long long v = std::strtoll(word.c_str(), &end, 10);
-    if (word.empty() || *end != '\0' || errno == ERANGE) fail(fmt::format("{}: '{}' is not an integer", what, word));
-    return v;
-  }
-
- private:
-  std::string path_;
-  std::ifstream in_;
-  std::size_t number_ = 0;
-  std::uintmax_t size_ = 0;
-};
 
 bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
 
@@ -89,9 +39,26 @@ LammpsFrame lammps_frame(const Cell& cell) {
   return {Q.transpose(), R};
 }
 
+Mat3 lammps_cell_matrix(int dim, const double lo[3], const double hi[3], double xy, double xz, double yz) {
+  Mat3 H;
+  H << hi[0] - lo[0], xy, xz, 0.0, hi[1] - lo[1], yz, 0.0, 0.0, hi[2] - lo[2];
+  if (dim == 2) {  // 2D mode: the z extent of LAMMPS's box is not a cell length
+    H(0, 2) = H(1, 2) = 0.0;
+    H(2, 2) = 1.0;
+  }
+  return H;
+}
+
+std::string lammps_cell_problem(int dim, const Mat3& H) {
+  for (int k = 0; k < dim; ++k)
+    if (!(H(k, k) > 0.0) || !std::isfinite(H(k, k))) return fmt::format("box length {} along axis {} must be > 0", H(k, k), k);
+  if (const std::string problem = cell_problem(dim, H); !problem.empty()) return "box bounds: " + problem;
+  return {};
+}
+
 DumpFrame read_lammps_dump(const std::filesystem::path& path, int dim) {
   if (dim != 2 && dim != 3) throw InputError(fmt::format("dim = {}: allowed 2 or 3", dim));
-  LineReader in(path);
+  LineReader in(path, "LAMMPS dump");
   if (!starts_with(in.next("ITEM: TIMESTEP"), "ITEM: TIMESTEP")) in.fail("expected 'ITEM: TIMESTEP' (not a LAMMPS dump?)");
   DumpFrame frame;
   frame.timestep = in.integer(in.words("the timestep", 1)[0], "timestep");
@@ -117,15 +84,8 @@ DumpFrame read_lammps_dump(const std::filesystem::path& path, int dim) {
     lo[1] -= std::min(0.0, yz);
     hi[1] -= std::max(0.0, yz);
   }
-  Mat3 H;
-  H << hi[0] - lo[0], xy, xz, 0.0, hi[1] - lo[1], yz, 0.0, 0.0, hi[2] - lo[2];
-  if (dim == 2) {  // 2D mode: the z extent of LAMMPS's box is not a cell length
-    H(0, 2) = H(1, 2) = 0.0;
-    H(2, 2) = 1.0;
-  }
-  for (int k = 0; k < dim; ++k)
-    if (!(H(k, k) > 0.0) || !std::isfinite(H(k, k))) in.fail(fmt::format("box length {} along axis {} must be > 0", H(k, k), k));
-  if (const std::string problem = cell_problem(dim, H); !problem.empty()) in.fail("box bounds: " + problem);
+  const Mat3 H = lammps_cell_matrix(dim, lo, hi, xy, xz, yz);
+  if (const std::string problem = lammps_cell_problem(dim, H); !problem.empty()) in.fail(problem);
   frame.cell = Cell(dim, H);
   const Vec3 origin(lo[0], lo[1], dim == 3 ? lo[2] : 0.0);
 

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "core/cell.h"
 #include "core/particles.h"
@@ -41,5 +42,10 @@ struct LammpsFrame {
   Mat3 upper;         // R
 };
 LammpsFrame lammps_frame(const Cell& cell);
+
+// The cell matrix of a LAMMPS box with edges lo..hi and tilts (2D: the z
+// extent ignored, H_zz = 1), and what is wrong with it (empty: nothing).
+Mat3 lammps_cell_matrix(int dim, const double lo[3], const double hi[3], double xy, double xz, double yz);
+std::string lammps_cell_problem(int dim, const Mat3& H);
 
 }  // namespace granpack::io

@@ -16,10 +16,10 @@ Format format_of(const std::filesystem::path& path, const std::string& option) {
   const std::string ext = path.extension().string();
   if (ext == ".h5") return Format::State;
   if (ext == ".dump" || ext == ".lammpstrj") return Format::Dump;
-  if (ext == ".data") return Format::Data;
+  if (is_lammps_data_path(path)) return Format::Data;
   if (ext == ".vtk") return Format::Vtk;
   throw InputError(fmt::format("{} {}: unknown extension '{}'; allowed .h5 (granpack state), .dump or .lammpstrj "
-                               "(LAMMPS dump), .data (LAMMPS data file), .vtk (ParaView points)",
+                               "(LAMMPS dump), .data or .lmp (LAMMPS data file), .vtk (ParaView points)",
                                option, path.string(), ext));
 }
 

@@ -44,12 +44,12 @@ py::array_t<double> vectors(const std::vector<Vec3>& v, int dim, py::handle owne
 }
 
 Packing read(const std::filesystem::path& path, int dim, const std::optional<std::string>& config) {
-  if (dim != 2 && dim != 3) throw InputError(fmt::format("dim = {}: must be 2 or 3 (the dimension of a LAMMPS dump)", dim));
-  io::Model model = io::read_model(config ? io::ConfigReader::from_file(*config) : io::ConfigReader());
+  if (dim != 2 && dim != 3) throw InputError(fmt::format("dim = {}: must be 2 or 3 (the dimension of a LAMMPS dump or data file)", dim));
+  io::Model model = io::read_model(config.value_or(""), {});
   model.config.finish();
   const bool from_state = io::is_hdf5_file(path);
   Packing p{io::load_packing(path, {model.material, model.law, model.dynamics.skin_fraction, dim}), path.string()};
-  if (!from_state) prime_forces(p.state.system);  // a dump carries no forces
+  if (!from_state) prime_forces(p.state.system);  // a dump or data file carries no forces
   return p;
 }
 
@@ -90,7 +90,7 @@ py::dict contacts(const Packing& p) {
 
 void bind_packing(py::module_& m) {
   py::class_<Packing>(m, "Packing",
-                      "A packing read from packing.h5 or a LAMMPS dump (granpack.read). SI units: m, kg, s, N, Pa "
+                      "A packing read from packing.h5, a LAMMPS dump or data file (granpack.read). SI units: m, kg, s, N, Pa "
                       "(2D: N/m). The arrays ids, positions, radii, masses, velocities and spins are read-only views of the "
                       "packing's own memory (no copy); cell, contacts() and measures() are copies.")
       .def_property_readonly("N", [](const Packing& p) { return p.state.system.size(); }, "number of grains")
@@ -158,8 +158,9 @@ void bind_packing(py::module_& m) {
         return fmt::format("<granpack.Packing N={} dim={} from '{}'>", p.state.system.size(), p.state.system.dim(), p.source);
       });
   m.def("read", &read, py::arg("path"), py::arg("dim") = 3, py::arg("config") = py::none(),
-        "Reads packing.h5 or a LAMMPS text dump. A dump carries no material or law: they come from `config` (a TOML file; "
-        "default glass), and `dim` says whether it is a 2D packing.");
+        "Reads packing.h5, a LAMMPS text dump, or a LAMMPS data file (atom_style sphere; a path ending in .data or .lmp). "
+        "A dump or data file carries no law: it comes from `config` (a TOML file; default glass), with the material (a "
+        "data file's density is its own), and `dim` says whether it is a 2D packing.");
 }
 
 }  // namespace granpack::python

@@ -76,6 +76,17 @@ def test_round_trips(packing, tmp_path):
     d -= L * np.round(d / L)
     assert np.abs(d).max() < 4 * np.finfo(float).eps * L.max()
     assert np.array_equal(back.radii[back_order], packing.radii[order])
+    # A LAMMPS data file (atom_style sphere) holds the same 17 digits, and
+    # the density the masses follow from.
+    data = tmp_path / "copy.data"
+    packing.write(str(data))
+    again = granpack.read(str(data))
+    again_order = np.argsort(again.ids)
+    d = again.positions[again_order] - packing.positions[order]
+    d -= L * np.round(d / L)
+    assert np.abs(d).max() < 4 * np.finfo(float).eps * L.max()
+    assert np.array_equal(again.radii[again_order], packing.radii[order])
+    assert np.allclose(again.masses[again_order], packing.masses[order], rtol=4 * np.finfo(float).eps, atol=0)
 
 
 def test_moduli_equal_the_command_lines(packing, tmp_path):
