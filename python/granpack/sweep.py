@@ -55,7 +55,9 @@ def _read_tree(root):
 
 
 def _write_tree(root, files):
-    for rel, data in files.items():
+    # summary.json last: a run folder with a summary is a finished run to a
+    # resumed sweep, so it must not appear before the files it sums up.
+    for rel, data in sorted(files.items(), key=lambda item: os.path.basename(item[0]) == "summary.json"):
         path = os.path.join(root, rel)
         os.makedirs(os.path.dirname(path), exist_ok=True)
         with open(path + ".part", "wb") as f:

@@ -121,6 +121,26 @@ def test_a_worker_killed_mid_sweep_loses_nothing(local_sweep, cluster, tmp_path)
     assert_same_sweep(local_sweep, out)
 
 
+def test_a_killed_dask_sweep_resumes_like_a_local_one(local_sweep, cluster, tmp_path):
+    out = tmp_path / "dask_resumed"
+    p = subprocess.Popen([BIN, "sweep", *SWEEP, "--out", str(out), "--executor", "dask://127.0.0.1:%d" % cluster.port],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    try:
+        for line in p.stdout:  # stop the whole sweep (its executor's server too) once a run is back
+            if line.startswith("sweep: [1/"):
+                os.killpg(p.pid, signal.SIGTERM)
+                break
+        p.wait(timeout=60)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+    assert not (out / "sweep.csv").exists()  # it really stopped before the end
+    r = subprocess.run([BIN, "sweep", "--resume", str(out)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "on dask://" in r.stdout  # the executor it started with
+    assert_same_sweep(local_sweep, out)
+
+
 def test_a_reproduction_on_dask_draws_the_local_ones_tables(cluster, tmp_path):
     # The smallest scale (about 15 s each way): every figure's data table is
     # the same, byte for byte, when the jobs ran on the cluster.
