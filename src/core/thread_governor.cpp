@@ -53,7 +53,8 @@ void apply_thread_policy(const ThreadPolicy& policy) {
   thread_governor() = ThreadGovernor{};
 }
 
-void tick_thread_governor() {
+void tick_thread_governor(std::size_t n) {
+  if (n < parallel_min_grains()) return;  // one thread whatever the governor says: nothing to time
   const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   thread_governor().tick(now, thread_policy());
 }

@@ -19,6 +19,7 @@
 // the wall time does.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -85,7 +86,9 @@ class ThreadGovernor {
 
 // The governor of the calling thread (each thread that drives a System has its own).
 ThreadGovernor& thread_governor();
-// tick() with the steady clock and the process policy.
-void tick_thread_governor();
+// tick() with the steady clock and the process policy, for a step of a
+// System of n grains; below parallel_min_grains() (core/parallel.h), where
+// every count means one thread, no clock is read.
+void tick_thread_governor(std::size_t n);
 
 }  // namespace granpack

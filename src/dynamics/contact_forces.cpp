@@ -112,7 +112,7 @@ PairKernel pair_kernel_for(const ContactLaw& law) {
 }
 
 ForceSummary System::compute_forces(const StepIncrement& increment) {
-  tick_thread_governor();  // one force evaluation is one step of the governor's clock
+  tick_thread_governor(size());  // one force evaluation is one step of the governor's clock
   update_neighbors();
   const PairList& pl = list_.pairs();
   const std::size_t n = size();
