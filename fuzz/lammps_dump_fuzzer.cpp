@@ -1,24 +1,7 @@
-// libFuzzer target: a LAMMPS dump, opened as `granpack forces --in` opens
-// it (io/packing_input.h: the dump reader, masses, the System's checks),
-// in 3D and in 2D mode. InputError is the expected rejection; any other
-// exception, a crash, a leak or a hang is a bug.
-#include <cstdint>
-
-#include "core/error.h"
-#include "fuzz_input_file.h"
-#include "io/packing_input.h"
+// libFuzzer target: a LAMMPS dump (packing_text_target.h).
+#include "packing_text_target.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static granpack::fuzz::InputFile file("packing.dump");
-  const std::string& path = file.hold(data, size);
-  for (int dim : {3, 2}) {
-    granpack::io::PackingModel model;
-    model.law = granpack::ContactLaw::from_material(model.material);
-    model.dump_dim = dim;
-    try {
-      granpack::io::load_packing(path, model);
-    } catch (const granpack::InputError&) {
-    }
-  }
-  return 0;
+  return granpack::fuzz::load_packing_text(file, data, size);
 }
