@@ -185,26 +185,40 @@ bool has_command(CLI::App& app, const std::string& name) {
   return false;
 }
 
-void run_reproduce(const ReproduceOptions& o, bool has_analyze) {
+// The run's directory: --out DIR or --resume DIR (one of them).
+std::string reproduce_dir(const ReproduceOptions& o) {
   if (!o.resume.empty() && !o.out.empty() && fs::absolute(o.resume) != fs::absolute(o.out))
     throw InputError(fmt::format("--resume {} and --out {}: give one directory (--resume DIR is --out DIR)", o.resume, o.out));
   const std::string out_dir = o.resume.empty() ? o.out : o.resume;
   if (out_dir.empty()) throw InputError("--out DIR (or --resume DIR) is required");
   if (!o.resume.empty() && !fs::exists(fs::path(o.resume) / "plan.json"))
     throw InputError(fmt::format("--resume {}: no plan.json there (not a granpack reproduce directory)", o.resume));
-  const Executor executor = parse_executor(o.executor);
-  if (executor.kind == Executor::Kind::Pipe) throw InputError(fmt::format("--executor {}: granpack.sweep's own form, not for reproduce", o.executor));
-  const fs::path dir = fs::absolute(out_dir);
-  if (fs::exists(dir) && !fs::is_directory(dir)) throw InputError(fmt::format("--out {}: exists and is not a directory", out_dir));
-  const json earlier = read_json_or_null(dir / "plan.json");
-  std::string scale_name = o.scale;
-  if (scale_name.empty()) scale_name = earlier.is_object() ? earlier["scale"].value("name", "quick") : "quick";
-  const ReproduceScale scale = reproduce_scale(scale_name);
-  const json plan_scale = scale_json(scale);
-  if (!earlier.is_null() && earlier.value("scale", json()) != plan_scale)
+  if (fs::exists(out_dir) && !fs::is_directory(out_dir))
+    throw InputError(fmt::format("--out {}: exists and is not a directory", out_dir));
+  return out_dir;
+}
+
+// The scale asked for, or the one DIR was made with (`earlier`: its
+// plan.json, null for a new DIR); another scale in the same DIR is refused.
+ReproduceScale scale_for(const std::string& asked, const json& earlier, const std::string& out_dir) {
+  const std::string name = !asked.empty() ? asked : earlier.is_object() ? earlier["scale"].value("name", "quick") : "quick";
+  const ReproduceScale scale = reproduce_scale(name);
+  if (!earlier.is_null() && earlier.value("scale", json()) != scale_json(scale))
     throw InputError(fmt::format("--out {}: holds a reproduction at --scale {} with other settings; resume it with that "
                                  "--scale, or use another directory",
                                  out_dir, earlier.value("scale", json::object()).value("name", "?")));
+  return scale;
+}
+
+void run_reproduce(const ReproduceOptions& o, bool has_analyze) {
+  const std::string out_dir = reproduce_dir(o);
+  const Executor executor = parse_executor(o.executor);
+  if (executor.kind == Executor::Kind::Pipe)
+    throw InputError(fmt::format("--executor {}: granpack.sweep's own form, not for reproduce", o.executor));
+  const fs::path dir = fs::absolute(out_dir);
+  const json earlier = read_json_or_null(dir / "plan.json");
+  const ReproduceScale scale = scale_for(o.scale, earlier, out_dir);
+  const json plan_scale = scale_json(scale);
   const std::string python = GRANPACK_PYTHON;
   const fs::path script = fs::path(GRANPACK_SOURCE_DIR) / "python" / "figures.py";
   const std::vector<Stage> stages = reproduce_stages(scale, has_analyze, python, script);
