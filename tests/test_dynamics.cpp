@@ -130,7 +130,7 @@ TEST(TimeStep, FlagsAStepTooLargeForTheStiffestContact) {
   const TimeStepCheck bad = check_time_step(1e-7, f);
   EXPECT_FALSE(bad.ok);
   EXPECT_NEAR(bad.safe_dt, 3e-8, 1e-20);
-  EXPECT_NE(bad.message.find("use dt <="), std::string::npos);
+  EXPECT_NE(bad.message().find("use dt <="), std::string::npos);
 }
 
 // The pair loop's instantiations (dynamics/system.h PairKernel) against the

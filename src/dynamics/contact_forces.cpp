@@ -144,7 +144,11 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   in.strained = increment.has_strain;
   in.de = increment.strain;
 
-  std::vector<BlockTotals> totals((n + kForceBlock - 1) / kForceBlock);
+  // Reused from step to step: a per-step allocation and free costs more
+  // than its size suggests where glibc trims the heap eagerly
+  // (docs/performance.md "Sweeps on Dask").
+  thread_local std::vector<BlockTotals> totals;
+  totals.assign((n + kForceBlock - 1) / kForceBlock, BlockTotals{});
   const int threads = parallel_threads(n);  // both passes
   switch (kernel_override_ ? *kernel_override_ : pair_kernel_for(law_)) {
     case PairKernel::HertzFrictionless:

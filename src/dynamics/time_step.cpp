@@ -16,14 +16,19 @@ double paper_time_step(double a, double min_radius, const Material& material) {
 TimeStepCheck check_time_step(double dt, const ForceSummary& forces, double limit) {
   TimeStepCheck c;
   const double omega = std::sqrt(forces.max_contact_frequency2);
+  c.dt = dt;
+  c.limit = limit;
   c.dt_omega = dt * omega;
   c.safe_dt = omega > 0.0 ? limit / omega : std::numeric_limits<double>::infinity();
   c.ok = c.dt_omega <= limit;
-  c.message = c.ok ? fmt::format("time step {:.4g} s resolves the stiffest contact (dt*omega = {:.3g})", dt, c.dt_omega)
-                   : fmt::format("time step {:.4g} s is too large for the stiffest contact (dt*omega = {:.3g} > {}); "
-                                 "use dt <= {:.4g} s",
-                                 dt, c.dt_omega, limit, c.safe_dt);
   return c;
+}
+
+std::string TimeStepCheck::message() const {
+  return ok ? fmt::format("time step {:.4g} s resolves the stiffest contact (dt*omega = {:.3g})", dt, dt_omega)
+            : fmt::format("time step {:.4g} s is too large for the stiffest contact (dt*omega = {:.3g} > {}); "
+                          "use dt <= {:.4g} s",
+                          dt, dt_omega, limit, safe_dt);
 }
 
 }  // namespace granpack

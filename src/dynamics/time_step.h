@@ -17,9 +17,11 @@ double paper_time_step(double a, double min_radius, const Material& material);
 
 struct TimeStepCheck {
   bool ok = true;
+  double dt = 0.0, limit = 0.0;
   double dt_omega = 0.0;  // dt times the fastest contact frequency
   double safe_dt = 0.0;   // largest dt that passes the check (inf without contacts)
-  std::string message;
+  // In words (built on demand: FIRE checks every step).
+  std::string message() const;
 };
 
 inline constexpr double kMaxStepTimesFrequency = 0.3;
