@@ -195,7 +195,7 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--pressures", o->request.pressures, "target pressures, comma-separated, e.g. 1e4,1e5,1e6 [Pa] (2D: [N/m])");
   cmd->add_option("--resume", o->resume,
                   "continue the stopped sweep in this directory: finished runs are kept, checkpointed ones resumed "
-                  "(prepare --resume), the others run again; takes no other option");
+                  "(prepare --resume), the others run again; takes no other option but --executor");
   cmd->add_option("--seeds", o->request.seeds, "seeds per pressure (seed values 1..S)");
   cmd->add_option("--dims", o->request.dims, "dimensions, comma-separated: 2 and/or 3");
   cmd->add_option("--friction", o->request.friction, "friction during preparation, comma-separated: off and/or on");
