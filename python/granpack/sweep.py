@@ -179,9 +179,9 @@ def serve(executor, binary, jobs_in, outcomes_out):
             job = pending.pop(future)
             try:
                 r = future.result()
-            except Exception as e:  # the job could not run anywhere
-                r = {"exit_code": 127, "output": ("granpack.sweep: the job failed on the executor: %r\n" % e).encode(),
-                     "files": {}, "wall_s": 0.0}
+            except Exception as e:  # not the run's failure: the executor's (scheduler gone, binary missing)
+                raise ExecutorError("the executor could not run %s (%r)"
+                                    % (" ".join(job["arguments"][:1]), e))
             out = _output_dir(job["arguments"])
             if out is not None:
                 _write_tree(out, r["files"])
@@ -218,8 +218,13 @@ def main(argv):
         except ExecutorError as e:
             print("granpack: error: %s" % e, file=sys.stderr)
             return 2
-        serve(executor, args[3], sys.stdin, sys.stdout)
-        executor.shutdown(wait=False)
+        try:
+            serve(executor, args[3], sys.stdin, sys.stdout)
+        except ExecutorError as e:
+            print("granpack: error: %s" % e, file=sys.stderr)
+            return 1
+        finally:
+            executor.shutdown(wait=False)
         return 0
     url = None
     if "--executor" in args:
@@ -251,6 +256,8 @@ def main(argv):
                 serve(executor, binary, jobs_in, outcomes_out)
             except BrokenPipeError:
                 pass  # the sweep stopped (a rejected run); its exit status says why
+            except ExecutorError as e:
+                print("granpack: error: %s" % e, file=sys.stderr)  # the sweep reads the missing outcomes
     finally:
         code = child.wait()
         executor.shutdown(wait=False)

@@ -167,6 +167,9 @@ void run_sweep(const SweepOptions& o) {
       std::fflush(stdout);
       return true;
     });
+  } catch (const ExecutorLost& e) {  // the runs that finished stay
+    throw ExecutorLost(fmt::format("{}; the {} runs that finished are kept: continue with granpack sweep --resume {}", e.what(),
+                                   pending.finished, o.out));
   } catch (const InputError&) {  // an executor that cannot be used: nothing is left behind
     if (!existed) std::filesystem::remove_all(root);
     throw;

@@ -151,7 +151,7 @@ std::vector<JobOutcome> run_remotely(const Executor& executor, const std::vector
   close(server.jobs_fd);
   if (server.pid < 0) {
     if (received < jobs.size() && !stopped)
-      throw std::runtime_error(fmt::format("--executor: the executor ended after {} of {} jobs", received, jobs.size()));
+      throw ExecutorLost(fmt::format("--executor: granpack.sweep's executor ended after {} of {} jobs", received, jobs.size()));
     return outcomes;
   }
   if (stopped) kill(server.pid, SIGTERM);
@@ -161,9 +161,9 @@ std::vector<JobOutcome> run_remotely(const Executor& executor, const std::vector
   std::remove(server.stderr_path.c_str());
   if (received < jobs.size() && !stopped) {
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    if (code == 2) throw InputError(server_message(text));
-    throw std::runtime_error(fmt::format("--executor {}: the executor's server ended after {} of {} jobs (exit {}): {}",
-                                         executor.url, received, jobs.size(), code, server_message(text)));
+    if (code == 2 && received == 0) throw InputError(server_message(text));
+    throw ExecutorLost(fmt::format("--executor {}: the executor's server ended after {} of {} jobs (exit {}): {}",
+                                   executor.url, received, jobs.size(), code, server_message(text)));
   }
   return outcomes;
 }

@@ -14,8 +14,17 @@
 #include <vector>
 
 #include "cli/process_pool.h"
+#include "core/error.h"
 
 namespace granpack::cli {
+
+// The executor went away while jobs were under way (a scheduler or its
+// server that died): exit 2 like an executor that cannot be used, but the
+// jobs that finished are in place, so the caller keeps them.
+class ExecutorLost : public InputError {
+ public:
+  using InputError::InputError;
+};
 
 struct Executor {
   enum class Kind { Local, Dask, Pipe } kind = Kind::Local;

@@ -141,6 +141,30 @@ def test_a_killed_dask_sweep_resumes_like_a_local_one(local_sweep, cluster, tmp_
     assert_same_sweep(local_sweep, out)
 
 
+def test_a_scheduler_that_dies_mid_sweep_stops_it_with_the_finished_runs_kept(local_sweep, cluster, tmp_path):
+    out = tmp_path / "dask_lost"
+    p = subprocess.Popen([BIN, "sweep", *SWEEP, "--out", str(out), "--executor", "dask://127.0.0.1:%d" % cluster.port],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    lines = []
+    try:
+        for line in p.stdout:
+            lines.append(line)
+            if line.startswith("sweep: [1/"):
+                os.killpg(cluster.procs[0].pid, signal.SIGKILL)  # the scheduler
+                break
+        lines += p.stdout.readlines()
+        code = p.wait(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    output = "".join(lines)
+    assert code == 2 and "runs that finished are kept" in output, output  # not a table of failed runs
+    assert not (out / "sweep.csv").exists()
+    r = subprocess.run([BIN, "sweep", "--resume", str(out), "--executor", "local"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert_same_sweep(local_sweep, out)
+
+
 def test_a_reproduction_on_dask_draws_the_local_ones_tables(cluster, tmp_path):
     # The smallest scale (about 15 s each way): every figure's data table is
     # the same, byte for byte, when the jobs ran on the cluster.
