@@ -101,39 +101,39 @@ def test_a_dask_sweep_equals_the_local_one(local_sweep, cluster, tmp_path):
     assert_same_sweep(local_sweep, out)
 
 
-def test_a_worker_killed_mid_sweep_loses_nothing(local_sweep, cluster, tmp_path):
-    out = tmp_path / "dask_killed"
+def sweep_hit_after_the_first_run(out, cluster, hit):
+    """A Dask sweep (in its own session) that calls hit(sweep process) once
+    its first run is back; its exit code and output."""
     p = subprocess.Popen([BIN, "sweep", *SWEEP, "--out", str(out), "--executor", "dask://127.0.0.1:%d" % cluster.port],
-                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
     lines = []
     try:
-        for line in p.stdout:  # kill a worker as soon as the first run is back
+        for line in p.stdout:
             lines.append(line)
             if line.startswith("sweep: [1/"):
-                os.killpg(cluster.workers[0].pid, signal.SIGKILL)
+                hit(p)
                 break
         lines += p.stdout.readlines()
-        assert p.wait(timeout=120) == 0, "".join(lines)
+        code = p.wait(timeout=120)
     finally:
         if p.poll() is None:
-            p.kill()
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+    return code, "".join(lines)
+
+
+def test_a_worker_killed_mid_sweep_loses_nothing(local_sweep, cluster, tmp_path):
+    out = tmp_path / "dask_killed"
+    code, output = sweep_hit_after_the_first_run(out, cluster, lambda p: os.killpg(cluster.workers[0].pid, signal.SIGKILL))
+    assert code == 0, output
     assert cluster.workers[0].poll() is not None  # it really died
     assert_same_sweep(local_sweep, out)
 
 
 def test_a_killed_dask_sweep_resumes_like_a_local_one(local_sweep, cluster, tmp_path):
     out = tmp_path / "dask_resumed"
-    p = subprocess.Popen([BIN, "sweep", *SWEEP, "--out", str(out), "--executor", "dask://127.0.0.1:%d" % cluster.port],
-                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
-    try:
-        for line in p.stdout:  # stop the whole sweep (its executor's server too) once a run is back
-            if line.startswith("sweep: [1/"):
-                os.killpg(p.pid, signal.SIGTERM)
-                break
-        p.wait(timeout=60)
-    finally:
-        if p.poll() is None:
-            os.killpg(p.pid, signal.SIGKILL)
+    # The whole sweep stopped: the command and its executor's server.
+    sweep_hit_after_the_first_run(out, cluster, lambda p: os.killpg(p.pid, signal.SIGTERM))
     assert not (out / "sweep.csv").exists()  # it really stopped before the end
     r = subprocess.run([BIN, "sweep", "--resume", str(out)], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stdout + r.stderr
@@ -143,21 +143,7 @@ def test_a_killed_dask_sweep_resumes_like_a_local_one(local_sweep, cluster, tmp_
 
 def test_a_scheduler_that_dies_mid_sweep_stops_it_with_the_finished_runs_kept(local_sweep, cluster, tmp_path):
     out = tmp_path / "dask_lost"
-    p = subprocess.Popen([BIN, "sweep", *SWEEP, "--out", str(out), "--executor", "dask://127.0.0.1:%d" % cluster.port],
-                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    lines = []
-    try:
-        for line in p.stdout:
-            lines.append(line)
-            if line.startswith("sweep: [1/"):
-                os.killpg(cluster.procs[0].pid, signal.SIGKILL)  # the scheduler
-                break
-        lines += p.stdout.readlines()
-        code = p.wait(timeout=60)
-    finally:
-        if p.poll() is None:
-            p.kill()
-    output = "".join(lines)
+    code, output = sweep_hit_after_the_first_run(out, cluster, lambda p: os.killpg(cluster.procs[0].pid, signal.SIGKILL))
     assert code == 2 and "runs that finished are kept" in output, output  # not a table of failed runs
     assert not (out / "sweep.csv").exists()
     r = subprocess.run([BIN, "sweep", "--resume", str(out), "--executor", "local"], capture_output=True, text=True, timeout=120)
