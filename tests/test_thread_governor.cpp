@@ -65,6 +65,19 @@ TEST(ThreadGovernor, KeepsTwoThreadsOnAQuietMachine) {
   EXPECT_LT(r.steps_on_one, 400u) << r.steps_on_one;
 }
 
+TEST(ThreadGovernor, APauseBetweenStepsDoesNotCount) {
+  // A quiet machine whose run stops for 2 s every 1000 steps between two
+  // force evaluations (a factorisation, a checkpoint, a measurement). Counted
+  // as a step, such a pause makes the kept count look slower than it is
+  // (one pause in a stretch of 1024 two-thread steps triples its mean).
+  ThreadGovernor g;
+  const Steps r = simulate(g, 200000, [](int t, std::uint64_t s) { return quiet(t, s) + (s % 1000 == 999 ? 2.0 : 0.0); });
+  EXPECT_EQ(r.last, 2);
+  // Measured: 255 steps on one thread, as on the quiet machine without
+  // pauses (counted as steps, the pauses put 39,213 there); bound 400.
+  EXPECT_LT(r.steps_on_one, 400u) << r.steps_on_one;
+}
+
 TEST(ThreadGovernor, ChoosesOneThreadWhenTheMeanSaysSo) {
   ThreadGovernor g;
   const Steps r = simulate(g, 200000, loaded);

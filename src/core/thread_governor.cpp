@@ -80,6 +80,10 @@ void ThreadGovernor::settle(std::uint64_t gap) {
   warm_up_ = true;
 }
 
+bool ThreadGovernor::is_pause(double interval) const {
+  return settled_.steps >= schedule_.window_steps && interval > schedule_.pause_factor * settled_.mean();
+}
+
 void ThreadGovernor::check_step(double interval) {
   trial_.time += interval;
   ++trial_.steps;
@@ -113,6 +117,7 @@ void ThreadGovernor::tick(double now, const ThreadPolicy& policy) {
     warm_up_ = false;
     return;
   }
+  if (is_pause(interval)) return;
   if (checking_) {
     check_step(interval);
     return;

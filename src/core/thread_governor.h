@@ -55,6 +55,10 @@ class ThreadGovernor {
     std::uint64_t first_check = 64;    // steps before the first check
     std::uint64_t longest_gap = 16384;  // the gap between checks grows fourfold up to this
     double margin = 0.05;              // the other count must be this much faster to be chosen
+    // An interval this many times the kept count's mean step is a pause
+    // between steps (a factorisation, a checkpoint), not a step: not counted.
+    // A step that waits a whole time slice under load is under 20 times.
+    double pause_factor = 50.0;
   };
   // The count for the step loops now, under `policy`.
   int threads(const ThreadPolicy& policy) const;
@@ -73,6 +77,7 @@ class ThreadGovernor {
   static int most(const ThreadPolicy& policy);
   void settle(std::uint64_t gap);
   void check_step(double interval);
+  bool is_pause(double interval) const;
 
   Schedule schedule_;
   int chosen_ = 0;                // the count kept between checks
