@@ -85,7 +85,12 @@ Server start_server(const std::string& url) {
   posix_spawn_file_actions_destroy(&actions);
   close(to_child[0]);
   close(from_child[1]);
-  if (status != 0) throw InputError(fmt::format("--executor {}: cannot start {} ({})", url, args[0], std::strerror(status)));
+  if (status != 0) {
+    close(to_child[1]);
+    close(from_child[0]);
+    std::remove(name);
+    throw InputError(fmt::format("--executor {}: cannot start {} ({})", url, args[0], std::strerror(status)));
+  }
   s.jobs_fd = to_child[1];
   s.outcomes_fd = from_child[0];
   return s;
