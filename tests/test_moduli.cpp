@@ -22,7 +22,9 @@
 #include "dynamics/time_step.h"
 #include "protocol/elastic_moduli.h"
 #include "protocol/preparation.h"
+#include "protocol/relaxation_schedule.h"
 #include "response/linear_response.h"
+#include "response/vibrational_modes.h"
 #include "test_support.h"
 
 namespace granpack {
@@ -32,6 +34,7 @@ struct Measured {
   std::optional<System> packing;
   ElasticModuli dyn0, dyn1;
   LinearResponse lin0, lin1;
+  RelaxationSchedule schedule0, schedule1;
 };
 
 const Measured& measured() {
@@ -53,8 +56,10 @@ const Measured& measured() {
       ModuliSettings s;
       s.alpha = alpha;
       s.strains = {alpha > 0.0 ? 1e-6 : 1e-7};
-      s.step.time_step = p.time_step;
-      s.step.damping = default_moduli_damping(alpha, p.time_step);
+      // The schedule `granpack moduli` takes by default (relaxation_schedule.h).
+      const RelaxationSchedule& schedule = (alpha > 0.0 ? r.schedule1 : r.schedule0) =
+          relaxation_schedule(moduli_state(packing, alpha), alpha);
+      apply_schedule(schedule, s.step);
       (alpha > 0.0 ? r.dyn1 : r.dyn0) = elastic_moduli(packing, s);
       LinearResponseOptions o;
       o.alpha = alpha;
@@ -91,16 +96,16 @@ TEST(Moduli, RelaxationsConverge) {
 
 TEST(Moduli, DynamicAgreesWithLinearResponse) {
   const Measured& m = measured();
-  // Measured on this packing (deterministic: the same bits on any thread
-  // count): alpha = 1, K 2.2e-7 and mu 1.1e-6; alpha = 0, K 3.7e-8 and mu
-  // 6.4e-6 (its soft shear modes relax slowest, and the relaxation stops at
-  // 1e-5 of the residual right after the step, which can leave a shear
-  // modulus up to ~0.5 % high on other packings; strain_step.h). Bounds
-  // about 10x the measured: 1e-5 (alpha = 1), 1e-6 on K and 1e-4 on mu (alpha = 0).
-  EXPECT_LT(rel(m.dyn1.main().relaxed.bulk, m.lin1.B_moduli.bulk), 1e-5);
-  EXPECT_LT(rel(m.dyn1.main().relaxed.shear, m.lin1.B_moduli.shear), 1e-5);
-  EXPECT_LT(rel(m.dyn0.main().relaxed.bulk, m.lin0.B_moduli.bulk), 1e-6);
-  EXPECT_LT(rel(m.dyn0.main().relaxed.shear, m.lin0.B_moduli.shear), 1e-4);
+  // Measured on this packing with the default schedule (deterministic: the
+  // same bits on any thread count): alpha = 1, K 2.3e-7 and mu 3.9e-7;
+  // alpha = 0, K 7e-9 and mu 8e-6 (its soft shear modes relax slowest; the
+  // stress test of strain_step.h leaves about the relative tolerance, 1e-5,
+  // of the stress change). Bounds about 10x the measured: 4e-6 (alpha = 1),
+  // 1e-7 on K (alpha = 0); on mu at alpha = 0, 3e-5, 3x that promise.
+  EXPECT_LT(rel(m.dyn1.main().relaxed.bulk, m.lin1.B_moduli.bulk), 4e-6);
+  EXPECT_LT(rel(m.dyn1.main().relaxed.shear, m.lin1.B_moduli.shear), 4e-6);
+  EXPECT_LT(rel(m.dyn0.main().relaxed.bulk, m.lin0.B_moduli.bulk), 1e-7);
+  EXPECT_LT(rel(m.dyn0.main().relaxed.shear, m.lin0.B_moduli.shear), 3e-5);
   // Every direction, not only the averages (simple and pure shears):
   // measured at most 1.6e-6 (alpha = 1); bound 2e-5.
   const auto& dirs = m.dyn1.main().relaxed.directions;
@@ -110,6 +115,49 @@ TEST(Moduli, DynamicAgreesWithLinearResponse) {
     EXPECT_LT(rel(dirs[k].modulus, m.lin1.B_moduli.directions[k].modulus), 2e-5) << dirs[k].name;
   }
   std::printf("alpha 1: largest relative difference over the shear directions %.2g\n", worst);
+}
+
+// The default schedule comes from the network's spectrum: dt omega_max =
+// 0.2 with omega_max the top of the whole (dense) spectrum, which Lanczos
+// on D gives as well, and gamma = 2 omega_min (critical damping of the
+// slowest mode), under which every mode decays at least at omega_min, so a
+// relaxation by a factor 1e5 (the relative tolerance) takes about
+// ln(1e5) / (omega_min dt) steps.
+TEST(Moduli, RelaxationScheduleComesFromTheSpectrum) {
+  const Measured& m = measured();
+  for (const double alpha : {0.0, 1.0}) {
+    const RelaxationSchedule& s = alpha > 0.0 ? m.schedule1 : m.schedule0;
+    const System state = moduli_state(*m.packing, alpha);
+    ModesOptions dense;
+    dense.alpha = alpha;
+    dense.method = ModesMethod::dense;
+    const VibrationalModes whole = vibrational_modes(state, dense);
+    ModesOptions lanczos = dense;
+    lanczos.method = ModesMethod::lanczos;
+    lanczos.count = 4;
+    lanczos.highest = true;
+    const VibrationalModes low = vibrational_modes(state, lanczos);
+    ASSERT_TRUE(low.converged) << low.message;
+    // Both are Ritz values of one symmetric matrix, converged to 1e-6 (Lanczos) and round-off (dense).
+    EXPECT_LT(rel(low.highest_eigenvalue, whole.highest_eigenvalue), 1e-6);
+    EXPECT_EQ(s.omega_max_source, "network (Lanczos)");
+    EXPECT_LT(rel(s.omega_max, std::sqrt(whole.highest_eigenvalue)), 1e-6);
+    EXPECT_LT(rel(s.time_step * s.omega_max, kRelaxationStepTimesFrequency), 1e-12);
+    ASSERT_TRUE(s.omega_min);
+    const double lowest = std::sqrt(whole.eigenvalues(static_cast<Eigen::Index>(whole.zero_modes)));
+    EXPECT_LT(rel(*s.omega_min, lowest), 1e-6);
+    EXPECT_DOUBLE_EQ(s.damping.translational, 2.0 * *s.omega_min);
+    const ElasticModuli& e = alpha > 0.0 ? m.dyn1 : m.dyn0;
+    const double predicted = std::log(1e5) / (*s.omega_min * s.time_step);
+    // Measured 0.98-1.6x the prediction (the stress test and the modes'
+    // initial content add to it); bounds 0.8x and 2x.
+    for (const TestResult& t : e.main().tests) {
+      const double per_relaxation = static_cast<double>(t.steps) / 2.0;
+      std::printf("alpha %.0f %s: %.0f steps per relaxation, predicted %.0f\n", alpha, t.name.c_str(), per_relaxation, predicted);
+      EXPECT_GT(per_relaxation, 0.8 * predicted) << t.name;
+      EXPECT_LT(per_relaxation, 2.0 * predicted) << t.name;
+    }
+  }
 }
 
 // Where tangential forces act, a strain step relaxes until the torques are

@@ -192,7 +192,7 @@ void add_moduli_command(CLI::App& app) {
   cmd->add_option("--max-unbalanced", o->max_unbalanced,
                   "largest force ratio (all grains) accepted of the packing with fresh springs (F_t = 0)");
   o->equilibrium.add_to(*cmd);
-  cmd->add_option("--damping", o->request.damping, "global damping gamma of the relaxation [1/s] (default 2e-3 / dt, alpha = 0: 6e-4 / dt)");
+  cmd->add_option("--damping", o->request.damping, "global damping gamma of the relaxation [1/s] (default 2 omega_min, the critical damping of the network's slowest mode; the step is 0.2 / omega_max: docs/physics.md \"Time step and damping of the strain-step relaxation\")");
   cmd->add_option("--relative-tolerance", o->request.relative_tolerance,
                   "relaxed when the unbalanced-force ratio is below this times its value right after the step");
   cmd->add_option("--max-steps", o->request.max_steps, "step budget of each relaxation");

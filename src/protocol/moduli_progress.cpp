@@ -56,7 +56,12 @@ json moduli_progress_json(const ModuliProgress& p) {
          {"in_relaxation", p.in_relaxation}};
   if (p.in_relaxation) {
     j["partial"] = step_json(p.partial);
-    j["point"] = {{"steps", p.point.steps}, {"next_sample", p.point.next_sample}, {"last_stress", mat3_json(p.point.last_stress)}};
+    j["point"] = {{"steps", p.point.steps},
+                  {"next_sample", p.point.next_sample},
+                  {"last_stress", mat3_json(p.point.last_stress)},
+                  {"window_start", p.point.window_start},
+                  {"window_stress", mat3_json(p.point.window_stress)},
+                  {"stress_settled", p.point.stress_settled}};
   }
   return j;
 }
@@ -73,7 +78,8 @@ ModuliProgress moduli_progress_from(const json& j) {
   if (p.in_relaxation) {
     p.partial = step_from(j.at("partial"));
     const json& pt = j.at("point");
-    p.point = {pt.at("steps").get<std::uint64_t>(), pt.at("next_sample").get<std::uint64_t>(), mat3_from(pt.at("last_stress"))};
+    p.point = {pt.at("steps").get<std::uint64_t>(), pt.at("next_sample").get<std::uint64_t>(), mat3_from(pt.at("last_stress")),
+               pt.at("window_start").get<std::uint64_t>(), mat3_from(pt.at("window_stress")), pt.at("stress_settled").get<bool>()};
   }
   return p;
 }

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/option_names.h"
+#include "protocol/relaxation_schedule.h"
 #include "protocol/strain_step.h"
 
 namespace granpack {
@@ -38,6 +39,17 @@ std::string trace_rows(const std::string& test, double alpha, double d, int sign
                        simple ? fmt::format("{:.10g}", t(a, b) / (2.0 * r.strain(a, b))) : "");
   }
   return out;
+}
+
+// How a relaxation's time step and damping were chosen (relaxation_schedule.h).
+json schedule_json(const RelaxationSchedule& s) {
+  return {{"time_step_s", s.time_step},
+          {"damping_per_s", s.damping.translational},
+          {"damping_rule", s.damping_rule},
+          {"omega_max_rad_s", s.omega_max},
+          {"omega_max_source", s.omega_max_source},
+          {"omega_min_rad_s", s.omega_min ? json(*s.omega_min) : json(nullptr)},
+          {"spectrum_s", s.seconds}};
 }
 
 json tally_json(const ModuliTally& t) {
@@ -118,7 +130,6 @@ ModuliTally measure_moduli(const System& packing, const ModuliRequest& r, const 
   json at_alpha_start = tally_json(tally), caller = resume ? resume->caller : json();
   std::optional<ContextSink> with_context;
   if (sink) with_context.emplace(*sink, [&] { return json{{"tally", at_alpha_start}, {"caller", caller}}; });
-  const double dt = start.time_step;
   for (std::size_t index = tally.alpha_index; index < r.alphas.size(); ++index) {
     const bool resuming = resume && index == resume->tally.alpha_index;
     tally.alpha_index = index;
@@ -129,16 +140,17 @@ ModuliTally measure_moduli(const System& packing, const ModuliRequest& r, const 
     const double alpha = r.alphas[index];
     const std::string key = fmt::format("{}", alpha);
     if (r.dynamic()) {
+      const auto t0 = std::chrono::steady_clock::now();  // the spectrum of the schedule counts too
       ModuliSettings s;
       s.alpha = alpha;
       s.tangential = tangential_law_from_string(r.tangential, option("tangential"));
       s.friction = r.friction;
       s.strains = r.strains;
-      s.step.time_step = dt;
-      s.step.damping = r.damping > 0.0 ? GlobalDamping{r.damping, r.damping} : default_moduli_damping(alpha, dt);
+      const RelaxationSchedule schedule =
+          relaxation_schedule(moduli_state(packing, ModuliLaw{.alpha = alpha, .tangential = s.tangential}), alpha, r.damping);
+      apply_schedule(schedule, s.step);
       s.step.relative_tolerance = r.relative_tolerance;
       s.step.max_steps = r.max_steps;
-      const auto t0 = std::chrono::steady_clock::now();
       const ElasticModuli e = elastic_moduli(
           packing, s,
           [&](const std::string& test, double d, int sign, const StrainStepResult& step) {
@@ -153,7 +165,8 @@ ModuliTally measure_moduli(const System& packing, const ModuliRequest& r, const 
           },
           with_context ? &*with_context : nullptr, resuming ? &resume->steps : nullptr);
       tally.dynamic[key] = dynamic_json(e, start.phi, start.grain_density, seconds_since(t0));
-      tally.dynamic[key]["damping_per_s"] = s.step.damping.translational;
+      tally.dynamic[key]["relaxation"] = schedule_json(schedule);
+      tally.dynamic[key]["relaxation"]["stress_window_steps"] = s.step.stress_window;
       tally.all_converged = tally.all_converged && e.converged;
       if (report.note) report.note(result_line(alpha, "dynamic", tally.dynamic[key]));
     }

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "measure/packing_fraction.h"
 #include "protocol/relaxation.h"
+#include "protocol/relaxation_schedule.h"
 #include "response/vibrational_modes.h"
 
 namespace granpack {
@@ -81,7 +82,7 @@ SoundExperiment sound_experiment(const System& given, const SoundSettings& s,
   out.tangential = packing.law().has_tangential();
   out.highest_frequency_bound =
       std::sqrt(highest_frequency_squared_bound(packing, packing.law().has_tangential() ? packing.law().alpha : 0.0));
-  out.time_step = s.time_step > 0.0 ? s.time_step : 0.2 / out.highest_frequency_bound;
+  out.time_step = s.time_step > 0.0 ? s.time_step : kRelaxationStepTimesFrequency / out.highest_frequency_bound;
   out.balance_before = current_balance(packing);
   if (packing.law().has_tangential()) {
     // A frictional packing at its preparation tolerance still creeps (soft

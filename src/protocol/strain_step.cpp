@@ -20,6 +20,9 @@ void validate(const StrainStepSettings& s) {
   if (!(s.relative_tolerance > 0.0 && s.relative_tolerance < 1.0))
     throw InputError(fmt::format("strain step: relative tolerance {} must lie in (0, 1)", s.relative_tolerance));
   if (s.check_interval == 0) throw InputError("strain step: check interval must be >= 1");
+  if (s.stress_window > 0 && s.stress_window < s.check_interval)
+    throw InputError(fmt::format("strain step: stress window {} is shorter than the check interval {}", s.stress_window,
+                                 s.check_interval));
 }
 
 void stop_grains(System& system) {
@@ -28,22 +31,24 @@ void stop_grains(System& system) {
 }
 
 // Damped dynamics at fixed cell until the force and torque ratios are below
-// `tolerance` or the budget is spent; `sample(step, summary)` sees every step, `at_check(steps)`
-// every check that did not end it (a safe point: resuming with start =
-// steps goes on with the next step).
-template <class Sample, class Check>
+// `tolerance` and settled(steps) holds, or the budget is spent;
+// `sample(step, summary)` sees every step, settled(steps) every check,
+// `at_check(steps)` every check that did not end it (a safe point:
+// resuming with start = steps goes on with the next step).
+template <class Sample, class Settled, class Check>
 bool damped_relaxation(System& system, const StrainStepSettings& s, double tolerance, std::uint64_t& steps,
-                       BalanceRatios& ratio, Sample sample, Check at_check, std::uint64_t start) {
+                       BalanceRatios& ratio, Sample sample, Settled settled, Check at_check, std::uint64_t start) {
   if (start == 0) {
     ratio = current_balance(system);
-    if (ratio.worst() < tolerance) return true;
+    if (ratio.worst() < tolerance && settled(0)) return true;
   }
   for (steps = start + 1;; ++steps) {
     const ForceSummary f = velocity_verlet_step(system, s.time_step, Mat3::Zero(), s.damping);
     sample(steps, f);
     if (steps % s.check_interval == 0 || steps >= s.max_steps) {
       ratio = current_balance(system);
-      if (ratio.worst() < tolerance) return true;
+      const bool stress_settled = settled(steps);  // every check: it keeps the stress windows
+      if (ratio.worst() < tolerance && stress_settled) return true;
       if (steps >= s.max_steps) return false;
       at_check(steps);
     }
@@ -80,9 +85,9 @@ bool settle(System& state, const StrainStepSettings& s, double tolerance, std::u
   std::uint64_t n = 0;
   BalanceRatios ratio;
   const bool ok = damped_relaxation(
-      state, s, tolerance, n, ratio, [](std::uint64_t, const ForceSummary&) {},
+      state, s, tolerance, n, ratio, [](std::uint64_t, const ForceSummary&) {}, [](std::uint64_t) { return true; },
       [&](std::uint64_t done) {
-        if (at_check) at_check(state, StrainStepResult{}, RelaxationPoint{done, 0, Mat3::Zero()});
+        if (at_check) at_check(state, StrainStepResult{}, RelaxationPoint{.steps = done, .next_sample = 0});
       },
       resume_steps);
   stop_grains(state);
@@ -96,12 +101,10 @@ StrainStepResult strain_step(const System& state, const Mat3& strain, const Stra
   validate(s);
   System system = resume ? std::move(*resume->system) : state;
   StrainStepResult r;
-  std::uint64_t next = 1;
-  Mat3 last;
+  RelaxationPoint at;  // steps is kept by damped_relaxation; the rest here
   if (resume) {
     r = resume->partial;
-    next = resume->point.next_sample;
-    last = resume->point.last_stress;
+    at = resume->point;
   } else {
     r.strain = strain;
     r.stress_before = prime_forces(system).stress;
@@ -119,7 +122,7 @@ StrainStepResult strain_step(const System& state, const Mat3& strain, const Stra
     r.unbalanced_after_step = after.force;
     r.torque_after_step = after.torque;
     r.tolerance = std::max(s.relative_tolerance * after.worst(), s.force_tolerance);
-    last = r.stress_affine;
+    at.last_stress = at.window_stress = r.stress_affine;
   }
 
   // Relaxation, sampled at steps growing by 10^(1/samples_per_decade).
@@ -128,18 +131,30 @@ StrainStepResult strain_step(const System& state, const Mat3& strain, const Stra
   r.converged = damped_relaxation(
       system, s, r.tolerance, r.steps, final_ratio,
       [&](std::uint64_t step, const ForceSummary& f) {
-        last = f.stress;
-        if (step < next) return;
+        at.last_stress = f.stress;
+        if (step < at.next_sample) return;
         r.trace.push_back({step, static_cast<double>(step) * s.time_step, f.stress});
-        next = std::max(step + 1, static_cast<std::uint64_t>(std::ceil(static_cast<double>(step) * growth)));
+        at.next_sample = std::max(step + 1, static_cast<std::uint64_t>(std::ceil(static_cast<double>(step) * growth)));
+      },
+      [&](std::uint64_t step) {
+        if (s.stress_window == 0) return true;
+        if (step >= at.window_start + s.stress_window) {
+          const double change = (at.last_stress - at.window_stress).norm();
+          at.stress_settled = 2.0 * change <= s.relative_tolerance * (at.last_stress - r.stress_before).norm();
+          at.window_start = step;
+          at.window_stress = at.last_stress;
+        }
+        return at.stress_settled;
       },
       [&](std::uint64_t done) {
-        if (at_check) at_check(system, r, RelaxationPoint{done, next, last});
+        if (!at_check) return;
+        at.steps = done;
+        at_check(system, r, at);
       },
       resume ? resume->point.steps : 0);
   r.unbalanced_final = final_ratio.force;
   r.torque_final = final_ratio.torque;
-  r.stress_relaxed = last;
+  r.stress_relaxed = at.last_stress;
   if (r.trace.back().step != r.steps)
     r.trace.push_back({r.steps, static_cast<double>(r.steps) * s.time_step, r.stress_relaxed});
   return r;

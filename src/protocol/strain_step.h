@@ -11,7 +11,13 @@
 //      sigma(t) sampled at logarithmically spaced steps for the traces,
 //      until the force ratio and, where tangential forces act, the torque
 //      ratio (all grains, measure/packing_measures.h) both fall below a
-//      tolerance: the relaxed (t -> infinity) stress.
+//      tolerance, and the stress has settled: the relaxed (t -> infinity)
+//      stress. The force test alone does not bound the stress: a mode of
+//      frequency omega carries a force omega^2 times its displacement, so
+//      the slow shear modes of a frictionless packing, which hold most of
+//      the stress still to relax, hardly show in the force ratio (N = 10000
+//      at 10 kPa, alpha = 0: with the force ratio at 1e-5 of its start, one
+//      shear modulus was still 1.7 % off the linear response's).
 // Stresses are Love–Weber, COMPRESSIVE positive, as the engine reports them;
 // elastic_moduli.h turns the changes into tension-positive moduli.
 #pragma once
@@ -62,6 +68,12 @@ struct StrainStepSettings {
   // their converged value (1e-4: 4 %, 1e-6: 0.05 %; N = 300, 1 MPa).
   double relative_tolerance = 1e-5;
   double force_tolerance = 1e-12;
+  // The stress has settled when twice its change over the last window of
+  // stress_window steps is at most relative_tolerance times its change
+  // since the step (Frobenius norms): for a residual decaying as
+  // exp(-t / tau), with the window tau, what is left is 1.6x the last
+  // window's change. 0: no stress test (the force test alone).
+  std::uint64_t stress_window = 0;
   std::uint64_t check_interval = 50;   // steps between equilibrium checks
   std::uint64_t max_steps = 2000000;
   int samples_per_decade = 20;         // trace density (log-spaced steps)
@@ -94,6 +106,11 @@ struct RelaxationPoint {
   std::uint64_t steps = 0;          // relaxation steps done
   std::uint64_t next_sample = 1;    // strain step: the step of the next trace sample
   Mat3 last_stress = Mat3::Zero();  // strain step: the stress of the last step
+  // Strain step: the stress at the start of the current stress window, and
+  // whether the last finished window found it settled.
+  std::uint64_t window_start = 0;
+  Mat3 window_stress = Mat3::Zero();
+  bool stress_settled = false;
 };
 using RelaxationCheck = std::function<void(const System& relaxing, const StrainStepResult& partial, const RelaxationPoint& point)>;
 struct ResumedRelaxation {

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/SymEigsShiftSolver.h>
+#include <Spectra/SymEigsSolver.h>
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -172,6 +174,20 @@ VibrationalModes vibrational_modes(const System& system, const ModesOptions& opt
     }
     out.eigenvalues = sorted;
     vectors = std::move(sorted_vectors);
+  }
+  if (out.whole_spectrum) {
+    out.highest_eigenvalue = out.eigenvalues(out.eigenvalues.size() - 1);
+  } else if (options.highest) {
+    Spectra::SparseSymMatProd<double> product(D);
+    Spectra::SymEigsSolver<Spectra::SparseSymMatProd<double>> top(product, 1, std::min(dofs.count, 20));
+    top.init();
+    top.compute(Spectra::SortRule::LargestAlge, 1000, 1e-6);
+    if (top.info() != Spectra::CompInfo::Successful) {
+      out.converged = false;
+      out.message = "Lanczos did not converge on the highest mode";
+    } else {
+      out.highest_eigenvalue = top.eigenvalues()(0);
+    }
   }
   for (Eigen::Index k = 0; k < out.eigenvalues.size(); ++k) {
     if (std::abs(out.eigenvalues(k)) <= out.zero_tolerance) ++out.zero_modes;

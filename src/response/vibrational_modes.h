@@ -37,6 +37,9 @@ struct ModesOptions {
   double lanczos_tolerance = 1e-12;
   double antiparallel_tolerance = 1e-3;  // as in LinearResponseOptions
   bool keep_vectors = false;
+  // Also the highest omega^2 of the network (Lanczos on D itself, to
+  // relative accuracy 1e-6): dense gives it with the rest.
+  bool highest = false;
 };
 
 struct VibrationalModes {
@@ -53,6 +56,7 @@ struct VibrationalModes {
   // grain's part of the mass-weighted eigenvector: 1 for a plane wave,
   // O(1/N) for a mode on a few grains.
   Eigen::VectorXd eigenvalues, participation;
+  double highest_eigenvalue = 0.0;  // omega_max^2 [1/s^2]: dense, or with ModesOptions::highest; else 0
   // |omega^2| below zero_tolerance counts as a zero mode; below minus it, as unstable.
   double zero_tolerance = 0.0;
   std::size_t zero_modes = 0, unstable_modes = 0;
