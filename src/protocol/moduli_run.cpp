@@ -49,7 +49,9 @@ json schedule_json(const RelaxationSchedule& s) {
           {"omega_max_rad_s", s.omega_max},
           {"omega_max_source", s.omega_max_source},
           {"omega_min_rad_s", s.omega_min ? json(*s.omega_min) : json(nullptr)},
-          {"spectrum_s", s.seconds}};
+          {"force_ratio_floor", s.force_floor},
+          {"stress_floor_pa", s.stress_floor},
+          {"wall_s", s.seconds}};  // the spectrum's
 }
 
 json tally_json(const ModuliTally& t) {
@@ -168,7 +170,14 @@ ModuliTally measure_moduli(const System& packing, const ModuliRequest& r, const 
       tally.dynamic[key]["relaxation"] = schedule_json(schedule);
       tally.dynamic[key]["relaxation"]["stress_window_steps"] = s.step.stress_window;
       tally.all_converged = tally.all_converged && e.converged;
-      if (report.note) report.note(result_line(alpha, "dynamic", tally.dynamic[key]));
+      if (report.note) {
+        report.note(result_line(alpha, "dynamic", tally.dynamic[key]));
+        const AmplitudeResult& headline = e.main();
+        if (headline.plus_minus_difference > s.window_tolerance)
+          report.note(fmt::format("moduli: alpha {}: +d and -d differ by {:.2g} % at d = {:g}: the steps leave the linear regime "
+                                  "at this pressure; smaller amplitudes ({}) show where the moduli stop depending on d",
+                                  alpha, 100.0 * headline.plus_minus_difference, headline.strain, option("strain")));
+      }
     }
     if (r.linear()) {
       const auto t0 = std::chrono::steady_clock::now();

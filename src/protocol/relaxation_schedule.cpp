@@ -7,6 +7,8 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "measure/contacts.h"
+#include "protocol/newton_polish.h"
 #include "response/vibrational_modes.h"
 
 namespace granpack {
@@ -66,6 +68,9 @@ RelaxationSchedule relaxation_schedule(const System& state, double alpha, double
   }
   if (!std::isfinite(r.time_step) || !(r.time_step > 0.0))
     throw InputError("relaxation: the packing has no contact to set a time step by");
+  r.force_floor = force_ratio_floor(state);
+  const double contacts = static_cast<double>(std::max<std::size_t>(1, contact_records(state).size()));
+  r.stress_floor = r.force_floor * state.last_forces().stress.norm() / std::sqrt(contacts);
   if (given_damping > 0.0) {
     r.damping = {given_damping, given_damping};
     r.damping_rule = "given (--damping)";
@@ -84,6 +89,8 @@ void apply_schedule(const RelaxationSchedule& schedule, StrainStepSettings& sett
   settings.damping = schedule.damping;
   const double window = std::ceil(2.0 / (schedule.damping.translational * schedule.time_step));
   settings.stress_window = std::max(settings.check_interval, static_cast<std::uint64_t>(window));
+  settings.force_tolerance = std::max(settings.force_tolerance, schedule.force_floor);
+  settings.stress_floor = schedule.stress_floor;
 }
 
 }  // namespace granpack

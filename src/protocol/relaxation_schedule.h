@@ -43,6 +43,13 @@ struct RelaxationSchedule {
   std::string omega_max_source;   // "network (Lanczos)", "stiffest pair" or "Gershgorin bound"
   std::optional<double> omega_min;  // [rad/s]: none where the spectrum could not be computed
   std::string damping_rule;       // how gamma was chosen, in words
+  // The round-off floor of the force ratio (newton_polish.h
+  // force_ratio_floor): a tolerance below it could never be reached.
+  double force_floor = 0.0;
+  // ... and of the stress [Pa]: each contact force carries a relative error
+  // of about force_floor, independently, so their sum, the stress, carries
+  // |sigma| force_floor / N_contacts^(1/2).
+  double stress_floor = 0.0;
   double seconds = 0.0;           // spent on the spectrum
 };
 
@@ -54,9 +61,10 @@ struct RelaxationSchedule {
 // rule, and damping_rule says why.
 RelaxationSchedule relaxation_schedule(const System& state, double alpha, double given_damping = 0.0);
 
-// The schedule in the strain steps' settings: dt, gamma, and the stress
+// The schedule in the strain steps' settings: dt, gamma, the stress
 // window 2 / gamma (1 / omega_min under the rule: the slowest decay time;
-// strain_step.h StrainStepSettings::stress_window), at least one check interval.
+// strain_step.h StrainStepSettings::stress_window; at least one check
+// interval), and the floors of force and stress as the least tolerances.
 void apply_schedule(const RelaxationSchedule& schedule, StrainStepSettings& settings);
 
 }  // namespace granpack

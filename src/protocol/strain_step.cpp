@@ -140,7 +140,8 @@ StrainStepResult strain_step(const System& state, const Mat3& strain, const Stra
         if (s.stress_window == 0) return true;
         if (step >= at.window_start + s.stress_window) {
           const double change = (at.last_stress - at.window_stress).norm();
-          at.stress_settled = 2.0 * change <= s.relative_tolerance * (at.last_stress - r.stress_before).norm();
+          at.stress_settled =
+              2.0 * change <= std::max(s.relative_tolerance * (at.last_stress - r.stress_before).norm(), s.stress_floor);
           at.window_start = step;
           at.window_stress = at.last_stress;
         }

@@ -63,17 +63,19 @@ struct StrainStepSettings {
   double time_step = 0.0;  // dt [s]
   GlobalDamping damping;   // gamma, gamma_r [1/s]
   // Relaxed when the force ratio and the torque ratio are both below
-  // max(relative_tolerance * (the larger of the two right after the step), force_tolerance).
-  // 1e-5 leaves the frictionless (alpha = 0) shear moduli about 0.5 % above
-  // their converged value (1e-4: 4 %, 1e-6: 0.05 %; N = 300, 1 MPa).
+  // max(relative_tolerance * (the larger of the two right after the step),
+  // force_tolerance), and the stress has settled (below).
+  // relaxation_schedule.h raises force_tolerance to the round-off floor.
   double relative_tolerance = 1e-5;
   double force_tolerance = 1e-12;
   // The stress has settled when twice its change over the last window of
   // stress_window steps is at most relative_tolerance times its change
   // since the step (Frobenius norms): for a residual decaying as
   // exp(-t / tau), with the window tau, what is left is 1.6x the last
-  // window's change. 0: no stress test (the force test alone).
+  // window's change. 0: no stress test (the force test alone). A change
+  // below stress_floor [Pa] (round-off: relaxation_schedule.h) also counts as settled.
   std::uint64_t stress_window = 0;
+  double stress_floor = 0.0;
   std::uint64_t check_interval = 50;   // steps between equilibrium checks
   std::uint64_t max_steps = 2000000;
   int samples_per_decade = 20;         // trace density (log-spaced steps)
