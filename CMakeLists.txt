@@ -41,6 +41,10 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release" AND GRANPACK_NATIVE AND NOT GRANPACK_SANI
   # alignment in the library and in the tests that link it.
   add_compile_options(-march=native -Wno-maybe-uninitialized)
 endif()
+# sqrt never sets errno (nothing reads it): without this GCC keeps a branch
+# to the library call beside every sqrt and cannot vectorise the contact
+# loop (dynamics/contact_forces.cpp). Results are the same: sqrt is exact.
+add_compile_options(-fno-math-errno)
 if(GRANPACK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -139,8 +139,10 @@ TEST(TimeStep, FlagsAStepTooLargeForTheStiffestContact) {
 // The instantiations evaluate the same expressions with the law's tests
 // folded away. A compiler may contract them into fused multiply-adds
 // differently, so the promise is round-off, not bits: bound 1e-12 of the
-// largest force. Measured with GCC 12 -O3 -march=native: 0 (bitwise equal),
-// in 3D and 2D.
+// largest force. Measured with GCC 12 -O3 -march=native, 3D and 2D:
+// Mindlin 0 (bitwise equal); the vectorised frictionless pass 4.5e-16 and
+// 3e-16 of the largest force, the stress 6.8e-17 and 1.6e-16 (the vector
+// code fuses multiply-adds where the scalar code does not).
 TEST(PairKernel, EachInstantiationGivesTheReferenceForces) {
   const Material glass;
   ContactLaw frictionless = ContactLaw::frictionless(glass);
@@ -176,6 +178,8 @@ TEST(PairKernel, EachInstantiationGivesTheReferenceForces) {
         worst = std::max(worst, (s.particles().torque[i] - fast.particles().torque[i]).norm() / s.particles().radius[i]);
       }
       for (std::size_t p = 0; p < s.history().size(); ++p) worst = std::max(worst, (s.history()[p] - fast.history()[p]).norm());
+      std::printf("dim %d, %s: largest difference / largest force %.2g, stress %.2g\n", dim, law.describe().c_str(),
+                  worst / largest, (ref.stress - got.stress).norm() / ref.stress.norm());
       EXPECT_LT(worst, 1e-12 * largest) << "dim " << dim << ", " << law.describe() << ": " << worst / largest;
       EXPECT_LT((ref.stress - got.stress).norm(), 1e-12 * ref.stress.norm());
     }

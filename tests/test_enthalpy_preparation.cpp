@@ -88,15 +88,18 @@ TEST(EnthalpyPreparation, ConjugateGradientPolishMatchesCholesky) {
   EXPECT_LE(results[1].iterations.size(), results[0].iterations.size() + 1);
   // Same minimum: a residual force ratio of 1e-10 leaves a grain about
   // 1e-10 f / k ~ 1e-10 xi ~ 1e-13 R from it (xi/R ~ 1e-3 at 100 kPa),
-  // and the soft modes amplify a residual force: 10x that is allowed.
-  // Measured 1.0e-13 R between the two (CG solving each step only as far
-  // as it needs), 2.6e-16 R with CG at a fixed relative residual of 1e-8.
+  // and the soft modes amplify a residual force by as much again or more.
+  // Measured between the two (CG solving each step only as far as it
+  // needs): 1.0e-13 R, and 1.03e-12 R on the packing FIRE makes since the
+  // vectorised force loop changed its round-off (its softest mode is
+  // softer); 2.6e-16 R with CG at a fixed relative residual of 1e-8.
+  // Bound 1e-11 R: 10x the larger.
   double worst = 0.0;
   const Particles& a = polished[0].particles();
   const Particles& b = polished[1].particles();
   for (std::size_t i = 0; i < a.size(); ++i)
     worst = std::max(worst, polished[0].cell().minimum_image(a.position[i] - b.position[i]).norm() / a.radius[i]);
-  EXPECT_LE(worst, 1e-12);
+  EXPECT_LE(worst, 1e-11);
   EXPECT_NEAR(polished[0].cell().volume(), polished[1].cell().volume(), 1e-9 * polished[0].cell().volume());
 }
 

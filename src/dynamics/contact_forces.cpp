@@ -34,7 +34,7 @@ struct PairPass {
   std::array<Vec3, 27> shift;
   const Vec3 *x, *u, *w;
   const double *R, *inv_m, *inv_R, *pair_R;
-  const std::uint32_t *row, *partner;
+  const std::uint32_t *row, *owner, *partner;
   const std::uint8_t* image;
   Vec3* hist;
   MicroslipState* slip;  // nullptr unless the law is microslip
@@ -102,6 +102,85 @@ void evaluate_pairs(const PairPass& in, std::vector<BlockTotals>& totals, int th
   }
 }
 
+// Pass 1 for the frictionless Hertz law (PairKernel::HertzFrictionless):
+// the arithmetic of contact_force for that law, in its order, written
+// without branches over all the pairs of a block's rows (PairList::owner
+// names each pair's row), so that the compiler evaluates several at a time
+// (with AVX-512, eight; gathers for both grains). A pair apart gets xi = 0,
+// so no force, and its stored force, arm and history are zero, as in the
+// reference. The block's totals are summed lane by lane and then added: a
+// fixed order for any thread count, though not the reference's, so the
+// stress agrees with it to round-off.
+void evaluate_frictionless_pairs(const PairPass& in, std::vector<BlockTotals>& totals, int threads) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
+  const std::size_t n = in.n;
+  const std::size_t blocks = totals.size();
+  const double* X = reinterpret_cast<const double*>(in.x);
+  const double* S = reinterpret_cast<const double*>(in.shift.data());  // 27 packed Vec3
+  const double* R = in.R;
+  const double* inv_m = in.inv_m;
+  const double* inv_R = in.inv_R;
+  const double* pair_R = in.pair_R;
+  const std::uint32_t* owner = in.owner;
+  const std::uint32_t* partner = in.partner;
+  const std::uint8_t* image = in.image;
+  double* PF = reinterpret_cast<double*>(in.pf);
+  double* PT = reinterpret_cast<double*>(in.pt);
+  double* H = reinterpret_cast<double*>(in.hist);
+  const double two_thirds_kn = (2.0 / 3.0) * in.law.k_n;
+  const double k_n = in.law.k_n;
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (std::size_t blk = 0; blk < blocks; ++blk) {
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0, s5 = 0.0, overlap_ratio = 0.0, frequency2 = 0.0;
+    std::size_t contacts = 0;
+    // 32-bit indices and no errno from sqrt (-fno-math-errno): GCC 12
+    // vectorises the loop only with both (pair counts stay below 2^31).
+    const int first = static_cast<int>(in.row[blk * kForceBlock]);
+    const int last = static_cast<int>(in.row[std::min(n, (blk + 1) * kForceBlock)]);
+#pragma omp simd reduction(+ : s0, s1, s2, s3, s4, s5, contacts) reduction(max : overlap_ratio, frequency2)
+    for (int p = first; p < last; ++p) {
+      const int i = static_cast<int>(owner[p]), j = static_cast<int>(partner[p]);
+      const int k = 3 * image[p];
+      const double d0 = X[3 * j] - X[3 * i] + S[k], d1 = X[3 * j + 1] - X[3 * i + 1] + S[k + 1],
+                   d2 = X[3 * j + 2] - X[3 * i + 2] + S[k + 2];
+      const double r2 = d0 * d0 + d1 * d1 + d2 * d2;
+      const double contact = R[i] + R[j];
+      const bool touching = r2 < contact * contact;
+      const double r = std::sqrt(r2);
+      const double inv_r = 1.0 / r;
+      const double xi = touching ? 0.5 * (contact - r) : 0.0;
+      const double sqrt_R_xi = std::sqrt(pair_R[p] * xi);
+      const double fn = two_thirds_kn * sqrt_R_xi * xi;
+      const double f0 = -fn * (d0 * inv_r), f1 = -fn * (d1 * inv_r), f2 = -fn * (d2 * inv_r);
+      PF[3 * p] = f0;
+      PF[3 * p + 1] = f1;
+      PF[3 * p + 2] = f2;
+      PT[3 * p] = PT[3 * p + 1] = PT[3 * p + 2] = 0.0;
+      H[3 * p] = H[3 * p + 1] = H[3 * p + 2] = 0.0;
+      // Love–Weber (Eq. (27)): d (x) f_j with f_j = -f_i, compressive positive.
+      s0 += d0 * -f0;
+      s1 += d1 * -f1;
+      s2 += d2 * -f2;
+      s3 += 0.5 * (d0 * -f1 + d1 * -f0);
+      s4 += 0.5 * (d0 * -f2 + d2 * -f0);
+      s5 += 0.5 * (d1 * -f2 + d2 * -f1);
+      contacts += touching ? 1 : 0;
+      overlap_ratio = std::max(overlap_ratio, xi * std::max(inv_R[i], inv_R[j]));
+      frequency2 = std::max(frequency2, 0.5 * (k_n * sqrt_R_xi) * (inv_m[i] + inv_m[j]));
+    }
+    BlockTotals& acc = totals[blk];
+    acc.s[0] = s0;
+    acc.s[1] = s1;
+    acc.s[2] = s2;
+    acc.s[3] = s3;
+    acc.s[4] = s4;
+    acc.s[5] = s5;
+    acc.contacts = contacts;
+    acc.max_overlap_ratio = overlap_ratio;
+    acc.max_frequency2 = frequency2;
+  }
+}
+
 }  // namespace
 
 PairKernel pair_kernel_for(const ContactLaw& law) {
@@ -133,6 +212,7 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   in.inv_R = inverse_radius_.data();
   in.pair_R = pair_reduced_radius_.data();
   in.row = pl.row_begin.data();
+  in.owner = pl.owner.data();
   in.partner = pl.partner.data();
   in.image = pl.image.data();
   in.hist = history_.data();
@@ -152,7 +232,7 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   const int threads = parallel_threads(n);  // both passes
   switch (kernel_override_ ? *kernel_override_ : pair_kernel_for(law_)) {
     case PairKernel::HertzFrictionless:
-      evaluate_pairs<LawParts<Part::Off, Part::Off, Part::Off, Part::On>>(in, totals, threads);
+      evaluate_frictionless_pairs(in, totals, threads);
       break;
     case PairKernel::HertzMindlin:
       evaluate_pairs<LawParts<Part::On, Part::Off, Part::Off, Part::On>>(in, totals, threads);

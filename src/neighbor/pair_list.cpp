@@ -10,6 +10,9 @@ void PairList::build_transpose() {
   partner_pairs.resize(partner.size());
   std::vector<std::uint32_t> fill(partner_begin.begin(), partner_begin.end() - 1);
   for (std::uint32_t p = 0; p < partner.size(); ++p) partner_pairs[fill[partner[p]]++] = p;
+  owner.resize(partner.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t p = row_begin[i]; p < row_begin[i + 1]; ++p) owner[p] = static_cast<std::uint32_t>(i);
 }
 
 }  // namespace granpack

@@ -3,7 +3,9 @@
 // are [row_begin[i], row_begin[i+1]). The transposed index lists, for every
 // grain j, the pairs in which j is the partner, in increasing pair order;
 // with it forces are gathered per grain in a fixed order, so results do not
-// depend on the number of threads.
+// depend on the number of threads. owner[p] is the row i of pair p, so that
+// a loop may run over the pairs of several rows at once (the vectorised
+// frictionless pass, dynamics/contact_forces.cpp).
 #pragma once
 
 #include <array>
@@ -27,9 +29,11 @@ struct PairList {
   std::vector<std::uint8_t> image;       // periodic image of j
   std::vector<std::uint32_t> partner_begin;  // size N + 1
   std::vector<std::uint32_t> partner_pairs;  // pair indices, grouped by partner
+  std::vector<std::uint32_t> owner;          // i of each pair
 
   std::size_t size() const { return partner.size(); }
   std::size_t grains() const { return row_begin.empty() ? 0 : row_begin.size() - 1; }
+  // partner_begin, partner_pairs and owner from row_begin and partner.
   void build_transpose();
 };
 
