@@ -6,7 +6,9 @@
 // Resumable: each finished stage leaves DIR/stages/<id>.json (written
 // atomically, "completed": true) and is skipped by a rerun into the same
 // DIR (--out DIR or --resume DIR); inside an unfinished stage, jobs whose
-// output summary exists are skipped too. DIR/summary.json: the scale, every
+// output summary exists are skipped too, and a sweep, prepare or moduli
+// job that was interrupted continues with its own --resume
+// (reproduce_plan.h continuing_arguments). DIR/summary.json: the scale, every
 // stage's status, jobs and wall time. Exit 1 when a stage failed.
 #include <fmt/format.h>
 #include <unistd.h>
@@ -137,7 +139,7 @@ StageReport run_stage(const Stage& stage, const fs::path& dir, const std::string
   for (const StageJob& j : todo) {
     fs::create_directories(j.log.parent_path());
     if (!j.done.empty()) fs::create_directories(j.done.parent_path());
-    jobs.push_back({j.arguments, j.log});
+    jobs.push_back({continuing_arguments(j), j.log});
     if (executor.kind != Executor::Kind::Local && !stage.python && j.arguments.at(0) == "sweep")
       jobs.back().arguments.insert(jobs.back().arguments.end(), {"--executor", executor.url});
   }

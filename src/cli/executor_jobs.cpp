@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <regex>
 #include <sstream>
 
@@ -51,7 +50,7 @@ bool write_all(int fd, const std::string& text) {
 struct Server {
   pid_t pid = -1;
   int jobs_fd = -1, outcomes_fd = -1;
-  std::string stderr_path;
+  int stderr_fd = -1;  // the server's stderr, read back; its file is unlinked at once, so a killed sweep leaves none
 };
 
 Server start_server(const std::string& url) {
@@ -80,15 +79,15 @@ Server start_server(const std::string& url) {
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, name, O_WRONLY | O_TRUNC, 0600);
   for (int fd : {to_child[0], to_child[1], from_child[0], from_child[1]}) posix_spawn_file_actions_addclose(&actions, fd);
   Server s;
-  s.stderr_path = name;
   const int status = posix_spawn(&s.pid, argv[0], &actions, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   close(to_child[0]);
   close(from_child[1]);
+  if (status == 0) s.stderr_fd = open(name, O_RDONLY);  // the child has opened it for writing (spawn waits for that)
+  std::remove(name);
   if (status != 0) {
     close(to_child[1]);
     close(from_child[0]);
-    std::remove(name);
     throw InputError(fmt::format("--executor {}: cannot start {} ({})", url, args[0], std::strerror(status)));
   }
   s.jobs_fd = to_child[1];
@@ -101,11 +100,19 @@ Server start_server(const std::string& url) {
 #endif
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+// All of an open file, from its start; closes it.
+std::string read_all(int fd) {
+  std::string text;
+  if (fd < 0) return text;
+  char chunk[4096];
+  ssize_t n = 0;
+  off_t at = 0;
+  while ((n = ::pread(fd, chunk, sizeof chunk, at)) > 0) {
+    text.append(chunk, static_cast<std::size_t>(n));
+    at += n;
+  }
+  close(fd);
+  return text;
 }
 
 // The server's own message: its last "granpack: error: " line, else its last line.
@@ -162,8 +169,7 @@ std::vector<JobOutcome> run_remotely(const Executor& executor, const std::vector
   if (stopped) kill(server.pid, SIGTERM);
   int status = 0;
   waitpid(server.pid, &status, 0);
-  const std::string text = read_text(server.stderr_path);
-  std::remove(server.stderr_path.c_str());
+  const std::string text = read_all(server.stderr_fd);
   if (received < jobs.size() && !stopped) {
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     if (code == 2 && received == 0) throw InputError(server_message(text));

@@ -67,6 +67,20 @@ StageJob granpack_job(std::vector<std::string> args, const fs::path& out_dir, co
   return {std::move(args), log, out_dir / "summary.json", false};
 }
 
+}  // namespace
+
+std::vector<std::string> continuing_arguments(const StageJob& job) {
+  if (job.stdout_is_result || job.done.empty() || job.arguments.empty()) return job.arguments;
+  const fs::path dir = job.done.parent_path();  // granpack_job: DIR/summary.json
+  const std::string& command = job.arguments.front();
+  if (command == "sweep" && fs::exists(dir / "sweep_options.json")) return {"sweep", "--resume", dir.string()};
+  if ((command == "prepare" || command == "moduli") && fs::exists(dir / "checkpoint" / "state.h5"))
+    return {command, "--resume", dir.string()};
+  return job.arguments;
+}
+
+namespace {
+
 // `granpack theory ...` printing its JSON into `result`.
 StageJob theory_job(std::vector<std::string> args, const fs::path& result) {
   args.insert(args.begin(), "theory");

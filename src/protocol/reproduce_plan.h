@@ -55,6 +55,13 @@ struct StageJob {
   bool stdout_is_result = false;
 };
 
+// The arguments that continue `job` where an interrupted reproduction left
+// it: a sweep that started into its directory (sweep_options.json there)
+// goes on with `sweep --resume DIR`, keeping its finished runs; a prepare or
+// moduli run that left a checkpoint (DIR/checkpoint/) with `<command>
+// --resume DIR`; any other job starts afresh (its own arguments).
+std::vector<std::string> continuing_arguments(const StageJob& job);
+
 struct Stage {
   std::string id, title;
   bool python = false;   // run by the figures interpreter instead of granpack

@@ -18,6 +18,7 @@
 #include <sstream>
 #include <thread>
 
+#include "protocol/reproduce_plan.h"
 #include "test_support.h"
 
 namespace granpack {
@@ -218,6 +219,26 @@ TEST_F(ReproduceTiny, SameSeedsGiveTheSameNumbers) {
     for (const char* field : {"name", "converged", "p", "phi", "Z", "Z_nonrattler", "rattler_fraction", "unbalanced_force_ratio",
                               "steps"})
       EXPECT_EQ(a["runs"][k][field], b["runs"][k][field]) << field;
+}
+
+// A stage stopped inside a job: the job continues with its command's own
+// --resume, so a sweep keeps the runs it finished (a rerun with --out would
+// start them all again, and remove their summaries first).
+TEST(Reproduce, AnInterruptedJobContinuesWithItsResume) {
+  const fs::path scratch = testing::scratch_dir("reproduce_continue");
+  const fs::path sweep = scratch / "sweep3d", prepare = scratch / "uniaxial";
+  const StageJob sweep_job{{"sweep", "--pressures", "1e5", "--out", sweep.string()}, scratch / "sweep.log", sweep / "summary.json"};
+  const StageJob prepare_job{{"prepare", "--N", "150", "--out", prepare.string()}, scratch / "prepare.log", prepare / "summary.json"};
+  const StageJob theory_job{{"theory", "emt"}, scratch / "emt.out", prepare / "emt.json", true};
+  EXPECT_EQ(continuing_arguments(sweep_job), sweep_job.arguments);
+  EXPECT_EQ(continuing_arguments(prepare_job), prepare_job.arguments);
+  fs::create_directories(sweep);
+  std::ofstream(sweep / "sweep_options.json") << "{}";
+  fs::create_directories(prepare / "checkpoint");
+  std::ofstream(prepare / "checkpoint" / "state.h5") << "";
+  EXPECT_EQ(continuing_arguments(sweep_job), (std::vector<std::string>{"sweep", "--resume", sweep.string()}));
+  EXPECT_EQ(continuing_arguments(prepare_job), (std::vector<std::string>{"prepare", "--resume", prepare.string()}));
+  EXPECT_EQ(continuing_arguments(theory_job), theory_job.arguments);
 }
 
 TEST(Reproduce, BadInputExits2AndNamesTheKey) {
