@@ -133,16 +133,15 @@ TEST(TimeStep, FlagsAStepTooLargeForTheStiffestContact) {
   EXPECT_NE(bad.message().find("use dt <="), std::string::npos);
 }
 
-// The pair loop's instantiations (dynamics/system.h PairKernel) against the
+// The vectorised pair passes (dynamics/system.h PairKernel) against the
 // reference kernel, on the same state: a shaken, sheared dense gas with
 // tangential history built over 50 steps, then one more step with each.
-// The instantiations evaluate the same expressions with the law's tests
-// folded away. A compiler may contract them into fused multiply-adds
-// differently, so the promise is round-off, not bits: bound 1e-12 of the
-// largest force. Measured with GCC 12 -O3 -march=native, 3D and 2D:
-// Mindlin 0 (bitwise equal); the vectorised frictionless pass 4.5e-16 and
-// 3e-16 of the largest force, the stress 6.8e-17 and 1.6e-16 (the vector
-// code fuses multiply-adds where the scalar code does not).
+// The passes evaluate the same expressions, branches made selections. The
+// vector code fuses multiply-adds where the scalar code does not and sums
+// the stress lane by lane, so the promise is round-off, not bits: bound
+// 1e-12 of the largest force. Measured with GCC 12 -O3 -march=native, 3D
+// and 2D: frictionless 4.5e-16 and 3e-16 of the largest force (stress
+// 1.2e-15, 3.5e-16), Mindlin 4.2e-16 and 2.6e-16 (6.8e-16, 1.7e-16).
 TEST(PairKernel, EachInstantiationGivesTheReferenceForces) {
   const Material glass;
   ContactLaw frictionless = ContactLaw::frictionless(glass);

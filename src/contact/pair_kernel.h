@@ -75,28 +75,6 @@ inline bool coulomb_cap(Vec3& ft, double limit) {
   return true;
 }
 
-// The parts of the law an instantiation of the kernel evaluates. The pair
-// loop (dynamics/contact_forces.cpp) picks one per force evaluation, so
-// that no pair tests what the law is; Any decides from the law at each
-// call, and the default, LawParts<>, is the reference kernel.
-enum class Part : std::uint8_t { Off, On, Any };
-template <Part Tangential = Part::Any, Part Microslip = Part::Any, Part Damping = Part::Any, Part Hertz = Part::Any>
-struct LawParts {
-  static bool tangential(const ContactLaw& law) { return pick<Tangential>(law.has_tangential()); }
-  static bool microslip(const ContactLaw& law) { return pick<Microslip>(law.tangential == TangentialLaw::Microslip); }
-  static bool damping(const ContactLaw& law) { return pick<Damping>(law.has_contact_damping()); }
-  static bool hertz(const ContactLaw& law) { return pick<Hertz>(law.normal.kind == NormalLaw::Kind::Hertz); }
-
- private:
-  template <Part P>
-  static bool pick(bool from_law) {
-    if constexpr (P == Part::Any)
-      return from_law;
-    else
-      return P == Part::On;
-  }
-};
-
 // 1. geometry of a touching pair: half overlap xi > 0 and reduced radius R.
 struct PairGeometry {
   double xi;
@@ -107,16 +85,17 @@ struct PairGeometry {
 // branch vector. ft is the pair's history (updated); slip is the pair's
 // microslip state, used when the law is TangentialLaw::Microslip (without
 // one, that law falls back to the no-slip spring: a static evaluation).
-// Parts must agree with the law (LawParts<> always does). Inlined into the
-// pair loop: as a call it cost 8 % of the bench (docs/performance.md).
-template <class Parts = LawParts<>>
+// This is the reference kernel: it decides each part from the law, and it
+// serves every law that has no vectorised pass of its own
+// (dynamics/contact_forces.cpp). Inlined into the pair loop: as a call it
+// cost 8 % of the bench (docs/performance.md).
 [[gnu::always_inline]] inline PairForce contact_force(const ContactLaw& law, const PairGeometry& g, const Vec3& n,
                                                       const PairMotion& motion, Vec3& ft, MicroslipState* slip = nullptr) {
   PairForce out;
   const double xi = g.xi;
   const double sqrt_R_xi = std::sqrt(g.reduced_radius * xi);
   // 3. normal elastic
-  const NormalForce elastic = normal_elastic(law, xi, sqrt_R_xi, Parts::hertz(law));
+  const NormalForce elastic = normal_elastic(law, xi, sqrt_R_xi);
   out.normal_elastic = elastic.force;
   out.normal_stiffness = elastic.stiffness;
   double fn = elastic.force;
@@ -125,7 +104,7 @@ template <class Parts = LawParts<>>
   const double rel_n = rel.dot(n);
   const Vec3 rel_t = rel - rel_n * n;
   // 4. normal damping: dxi/dt = -(1/2) dr/dt; no attraction
-  const bool damped = Parts::damping(law) && motion.dt > 0.0;
+  const bool damped = law.has_contact_damping() && motion.dt > 0.0;
   if (damped && (law.damping.beta_n > 0.0 || law.damping.brilliantov_A > 0.0)) {
     const double xi_rate = -0.5 * rel_n / motion.dt;
     const double beta = law.damping.beta_n + (2.0 / 3.0) * law.damping.brilliantov_A * law.k_n * sqrt_R_xi;
@@ -133,7 +112,7 @@ template <class Parts = LawParts<>>
   }
   out.normal = fn;
   out.on_i = -fn * n;
-  if (!Parts::tangential(law)) {
+  if (!law.has_tangential()) {
     ft.setZero();
     return out;
   }
@@ -143,7 +122,7 @@ template <class Parts = LawParts<>>
   // The spring is worked on in a local and stored once: through the
   // reference every update went to memory (the history may alias the inputs).
   Vec3 spring = rotate_into_tangent_plane(ft, n);
-  if (Parts::microslip(law) && slip) {  // Appendix A
+  if (law.tangential == TangentialLaw::Microslip && slip) {  // Appendix A
     slip->direction = rotate_into_tangent_plane(slip->direction, n);
     microslip_increment(k_s, 0.5 * rel_t, elastic.force, law.friction, spring, *slip);
   } else {

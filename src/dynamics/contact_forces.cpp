@@ -45,8 +45,7 @@ struct PairPass {
   Mat3 de;
 };
 
-// Pass 1 with the law's parts fixed at compile time (pair_kernel.h LawParts).
-template <class Parts>
+// Pass 1 with the reference kernel (pair_kernel.h contact_force), for every law.
 void evaluate_pairs(const PairPass& in, std::vector<BlockTotals>& totals, int threads) {
   const std::size_t n = in.n;
   const std::size_t blocks = totals.size();
@@ -80,7 +79,7 @@ void evaluate_pairs(const PairPass& in, std::vector<BlockTotals>& totals, int th
         if (in.strained) motion.translation += in.de * d;
         motion.rotation = (Rwi + Rj * in.w[j]) * in.dt;
         const double overlap = 0.5 * (contact - r);
-        const PairForce f = contact_force<Parts>(in.law, PairGeometry{overlap, in.pair_R[p]}, nrm, motion, in.hist[p],
+        const PairForce f = contact_force(in.law, PairGeometry{overlap, in.pair_R[p]}, nrm, motion, in.hist[p],
                                                  in.slip ? in.slip + p : nullptr);
         in.pf[p] = f.on_i;
         in.pt[p] = f.n_cross_ft;
@@ -361,7 +360,7 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
         evaluate_mindlin_pairs<false>(in, totals, threads);
       break;
     case PairKernel::Reference:
-      evaluate_pairs<LawParts<>>(in, totals, threads);
+      evaluate_pairs(in, totals, threads);
       break;
   }
 

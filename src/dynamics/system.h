@@ -33,9 +33,9 @@ struct ForceSummary {
   double pressure(int dim) const { return stress.trace() / dim; }
 };
 
-// The instantiations of the pair loop (contact/pair_kernel.h LawParts): one
-// per common law, with nothing to test per pair; the reference kernel
-// decides each part from the law and serves every other law.
+// The pair passes (dynamics/contact_forces.cpp): a vectorised one per common
+// law, with nothing to test per pair; the reference kernel
+// (contact/pair_kernel.h) decides each part from the law and serves every other law.
 enum class PairKernel { Reference, HertzFrictionless, HertzMindlin };
 PairKernel pair_kernel_for(const ContactLaw& law);
 
