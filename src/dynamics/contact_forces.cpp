@@ -101,100 +101,31 @@ void evaluate_pairs(const PairPass& in, std::vector<BlockTotals>& totals, int th
   }
 }
 
-// Pass 1 for the frictionless Hertz law (PairKernel::HertzFrictionless):
-// the arithmetic of contact_force for that law, in its order, written
-// without branches over all the pairs of a block's rows (PairList::owner
-// names each pair's row), so that the compiler evaluates several at a time
-// (with AVX-512, eight; gathers for both grains). A pair apart gets xi = 0,
-// so no force, and its stored force, arm and history are zero, as in the
-// reference. The block's totals are summed lane by lane and then added: a
-// fixed order for any thread count, though not the reference's, so the
-// stress agrees with it to round-off.
-void evaluate_frictionless_pairs(const PairPass& in, std::vector<BlockTotals>& totals, int threads) {
-  static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
-  const std::size_t n = in.n;
-  const std::size_t blocks = totals.size();
-  const double* X = reinterpret_cast<const double*>(in.x);
-  const double* S = reinterpret_cast<const double*>(in.shift.data());  // 27 packed Vec3
-  const double* R = in.R;
-  const double* inv_m = in.inv_m;
-  const double* inv_R = in.inv_R;
-  const double* pair_R = in.pair_R;
-  const std::uint32_t* owner = in.owner;
-  const std::uint32_t* partner = in.partner;
-  const std::uint8_t* image = in.image;
-  double* PF = reinterpret_cast<double*>(in.pf);
-  double* PT = reinterpret_cast<double*>(in.pt);
-  double* H = reinterpret_cast<double*>(in.hist);
-  const double two_thirds_kn = (2.0 / 3.0) * in.law.k_n;
-  const double k_n = in.law.k_n;
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
-  for (std::size_t blk = 0; blk < blocks; ++blk) {
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0, s5 = 0.0, overlap_ratio = 0.0, frequency2 = 0.0;
-    std::size_t contacts = 0;
-    // 32-bit indices and no errno from sqrt (-fno-math-errno): GCC 12
-    // vectorises the loop only with both (pair counts stay below 2^31).
-    const int first = static_cast<int>(in.row[blk * kForceBlock]);
-    const int last = static_cast<int>(in.row[std::min(n, (blk + 1) * kForceBlock)]);
-#pragma omp simd reduction(+ : s0, s1, s2, s3, s4, s5, contacts) reduction(max : overlap_ratio, frequency2)
-    for (int p = first; p < last; ++p) {
-      const int i = static_cast<int>(owner[p]), j = static_cast<int>(partner[p]);
-      const int k = 3 * image[p];
-      const double d0 = X[3 * j] - X[3 * i] + S[k], d1 = X[3 * j + 1] - X[3 * i + 1] + S[k + 1],
-                   d2 = X[3 * j + 2] - X[3 * i + 2] + S[k + 2];
-      const double r2 = d0 * d0 + d1 * d1 + d2 * d2;
-      const double contact = R[i] + R[j];
-      const bool touching = r2 < contact * contact;
-      const double r = std::sqrt(r2);
-      const double inv_r = 1.0 / r;
-      const double xi = touching ? 0.5 * (contact - r) : 0.0;
-      const double sqrt_R_xi = std::sqrt(pair_R[p] * xi);
-      const double fn = two_thirds_kn * sqrt_R_xi * xi;
-      const double f0 = -fn * (d0 * inv_r), f1 = -fn * (d1 * inv_r), f2 = -fn * (d2 * inv_r);
-      PF[3 * p] = f0;
-      PF[3 * p + 1] = f1;
-      PF[3 * p + 2] = f2;
-      PT[3 * p] = PT[3 * p + 1] = PT[3 * p + 2] = 0.0;
-      H[3 * p] = H[3 * p + 1] = H[3 * p + 2] = 0.0;
-      // Love–Weber (Eq. (27)): d (x) f_j with f_j = -f_i, compressive positive.
-      s0 += d0 * -f0;
-      s1 += d1 * -f1;
-      s2 += d2 * -f2;
-      s3 += 0.5 * (d0 * -f1 + d1 * -f0);
-      s4 += 0.5 * (d0 * -f2 + d2 * -f0);
-      s5 += 0.5 * (d1 * -f2 + d2 * -f1);
-      contacts += touching ? 1 : 0;
-      overlap_ratio = std::max(overlap_ratio, xi * std::max(inv_R[i], inv_R[j]));
-      frequency2 = std::max(frequency2, 0.5 * (k_n * sqrt_R_xi) * (inv_m[i] + inv_m[j]));
-    }
-    BlockTotals& acc = totals[blk];
-    acc.s[0] = s0;
-    acc.s[1] = s1;
-    acc.s[2] = s2;
-    acc.s[3] = s3;
-    acc.s[4] = s4;
-    acc.s[5] = s5;
-    acc.contacts = contacts;
-    acc.max_overlap_ratio = overlap_ratio;
-    acc.max_frequency2 = frequency2;
-  }
-}
-
-// Pass 1 for Hertz with the no-slip Mindlin spring (PairKernel::HertzMindlin),
-// vectorised like the frictionless pass: the arithmetic of contact_force for
-// that law, with its two branches as selections. The spring carried into the
-// tangent plane keeps its magnitude (scale sqrt(|F_t|^2 / |t|^2), which is
+// Pass 1 for the Hertz law, frictionless (PairKernel::HertzFrictionless) or
+// with the no-slip Mindlin spring (PairKernel::HertzMindlin): the arithmetic
+// of contact_force for that law, in its order, written without branches over
+// all the pairs of a block's rows (PairList::owner names each pair's row),
+// so that the compiler evaluates several at a time (with AVX-512, eight;
+// gathers for both grains). 32-bit indices and no errno from sqrt
+// (-fno-math-errno): GCC 12 vectorises the loop only with both (pair counts
+// stay below 2^31). The spring's two branches are selections: carried into
+// the tangent plane it keeps its magnitude (scale sqrt(|F_t|^2 / |t|^2),
 // exactly 1 where F_t already lies in the plane, as the reference's early
-// return), and the Coulomb cap scales by limit / |F_t| or by exactly 1. A pair
-// apart has its spring, force and arm zeroed, as in the reference.
-template <bool Strained>
-void evaluate_mindlin_pairs(const PairPass& in, std::vector<BlockTotals>& totals, int threads) {
+// return), and the Coulomb cap scales by limit / |F_t| or by exactly 1. A
+// pair apart gets xi = 0, so no normal force, and its spring, force and arm
+// are zeroed, as in the reference. The block's totals are summed lane by
+// lane and then added: a fixed order for any thread count, though not the
+// reference's, so the stress agrees with it to round-off.
+template <bool Tangential, bool Strained>
+void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, int threads) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
+  static_assert(Tangential || !Strained, "the strain of a step only enters the spring");
   const std::size_t n = in.n;
   const std::size_t blocks = totals.size();
   const double* X = reinterpret_cast<const double*>(in.x);
   const double* U = reinterpret_cast<const double*>(in.u);
   const double* Om = reinterpret_cast<const double*>(in.w);
-  const double* S = reinterpret_cast<const double*>(in.shift.data());
+  const double* S = reinterpret_cast<const double*>(in.shift.data());  // 27 packed Vec3
   const double* R = in.R;
   const double* inv_m = in.inv_m;
   const double* inv_R = in.inv_R;
@@ -232,48 +163,55 @@ void evaluate_mindlin_pairs(const PairPass& in, std::vector<BlockTotals>& totals
       const double r = std::sqrt(r2);
       const double inv_r = 1.0 / r;
       const double n0 = d0 * inv_r, n1 = d1 * inv_r, n2 = d2 * inv_r;
-      // The motion of the pair over the step (PairMotion).
-      double t0 = (U[3 * j] - U[3 * i]) * dt, t1 = (U[3 * j + 1] - U[3 * i + 1]) * dt, t2 = (U[3 * j + 2] - U[3 * i + 2]) * dt;
-      if constexpr (Strained) {
-        t0 += e00 * d0 + e01 * d1 + e02 * d2;
-        t1 += e10 * d0 + e11 * d1 + e12 * d2;
-        t2 += e20 * d0 + e21 * d1 + e22 * d2;
-      }
-      const double o0 = (Ri * Om[3 * i] + Rj * Om[3 * j]) * dt, o1 = (Ri * Om[3 * i + 1] + Rj * Om[3 * j + 1]) * dt,
-                   o2 = (Ri * Om[3 * i + 2] + Rj * Om[3 * j + 2]) * dt;
-      // contact_force: the normal part.
+      // The normal part (Eq. (3)).
       const double xi = touching ? 0.5 * (contact - r) : 0.0;
       const double sqrt_R_xi = std::sqrt(pair_R[p] * xi);
       const double fn = two_thirds_kn * sqrt_R_xi * xi;
-      // rel = translation - rotation x n, and its tangential part.
-      const double rel0 = t0 - (o1 * n2 - o2 * n1), rel1 = t1 - (o2 * n0 - o0 * n2), rel2 = t2 - (o0 * n1 - o1 * n0);
-      const double rel_n = rel0 * n0 + rel1 * n1 + rel2 * n2;
-      const double rt0 = rel0 - rel_n * n0, rt1 = rel1 - rel_n * n1, rt2 = rel2 - rel_n * n2;
-      // The stored spring carried into the tangent plane (rotate_into_tangent_plane).
-      const double h0 = H[3 * p], h1 = H[3 * p + 1], h2 = H[3 * p + 2];
-      const double along = h0 * n0 + h1 * n1 + h2 * n2;
-      const double p0 = h0 - along * n0, p1 = h1 - along * n1, p2 = h2 - along * n2;
-      const double plane2 = p0 * p0 + p1 * p1 + p2 * p2;
-      const double keep = plane2 > 0.0 ? std::sqrt((h0 * h0 + h1 * h1 + h2 * h2) / plane2) : 0.0;
-      // The Mindlin increment, Eq. (38), then the Coulomb cap.
-      const double half_ks = 0.5 * (alpha_kt * sqrt_R_xi);
-      double f0 = p0 * keep + half_ks * rt0, f1 = p1 * keep + half_ks * rt1, f2 = p2 * keep + half_ks * rt2;
-      const double limit = friction * fn;
-      const double spring2 = f0 * f0 + f1 * f1 + f2 * f2;
-      const double cap = spring2 > limit * limit ? limit / std::sqrt(spring2) : 1.0;
-      const double stored = touching ? cap : 0.0;
-      f0 *= stored;
-      f1 *= stored;
-      f2 *= stored;
+      double g0 = -fn * n0, g1 = -fn * n1, g2 = -fn * n2;  // the force on i
+      double f0 = 0.0, f1 = 0.0, f2 = 0.0;                 // the spring F_t
+      if constexpr (Tangential) {
+        // The motion of the pair over the step (PairMotion), then rel =
+        // translation - rotation x n and its tangential part.
+        double t0 = (U[3 * j] - U[3 * i]) * dt, t1 = (U[3 * j + 1] - U[3 * i + 1]) * dt, t2 = (U[3 * j + 2] - U[3 * i + 2]) * dt;
+        if constexpr (Strained) {
+          t0 += e00 * d0 + e01 * d1 + e02 * d2;
+          t1 += e10 * d0 + e11 * d1 + e12 * d2;
+          t2 += e20 * d0 + e21 * d1 + e22 * d2;
+        }
+        const double o0 = (Ri * Om[3 * i] + Rj * Om[3 * j]) * dt, o1 = (Ri * Om[3 * i + 1] + Rj * Om[3 * j + 1]) * dt,
+                     o2 = (Ri * Om[3 * i + 2] + Rj * Om[3 * j + 2]) * dt;
+        const double rel0 = t0 - (o1 * n2 - o2 * n1), rel1 = t1 - (o2 * n0 - o0 * n2), rel2 = t2 - (o0 * n1 - o1 * n0);
+        const double rel_n = rel0 * n0 + rel1 * n1 + rel2 * n2;
+        const double rt0 = rel0 - rel_n * n0, rt1 = rel1 - rel_n * n1, rt2 = rel2 - rel_n * n2;
+        // The stored spring carried into the tangent plane (rotate_into_tangent_plane).
+        const double h0 = H[3 * p], h1 = H[3 * p + 1], h2 = H[3 * p + 2];
+        const double along = h0 * n0 + h1 * n1 + h2 * n2;
+        const double p0 = h0 - along * n0, p1 = h1 - along * n1, p2 = h2 - along * n2;
+        const double plane2 = p0 * p0 + p1 * p1 + p2 * p2;
+        const double keep = plane2 > 0.0 ? std::sqrt((h0 * h0 + h1 * h1 + h2 * h2) / plane2) : 0.0;
+        // The Mindlin increment, Eq. (38), then the Coulomb cap.
+        const double half_ks = 0.5 * (alpha_kt * sqrt_R_xi);
+        f0 = p0 * keep + half_ks * rt0;
+        f1 = p1 * keep + half_ks * rt1;
+        f2 = p2 * keep + half_ks * rt2;
+        const double limit = friction * fn;
+        const double spring2 = f0 * f0 + f1 * f1 + f2 * f2;
+        const double cap = spring2 > limit * limit ? limit / std::sqrt(spring2) : 1.0;
+        const double stored = touching ? cap : 0.0;
+        f0 *= stored;
+        f1 *= stored;
+        f2 *= stored;
+        g0 += f0;
+        g1 += f1;
+        g2 += f2;
+      }
       H[3 * p] = f0;
       H[3 * p + 1] = f1;
       H[3 * p + 2] = f2;
-      // The force on i and the torque arm n x F_t.
-      const double g0 = -fn * n0 + f0, g1 = -fn * n1 + f1, g2 = -fn * n2 + f2;
       PF[3 * p] = g0;
       PF[3 * p + 1] = g1;
       PF[3 * p + 2] = g2;
-      PT[3 * p] = n1 * f2 - n2 * f1;
+      PT[3 * p] = n1 * f2 - n2 * f1;  // the torque arm n x F_t
       PT[3 * p + 1] = n2 * f0 - n0 * f2;
       PT[3 * p + 2] = n0 * f1 - n1 * f0;
       // Love–Weber (Eq. (27)): d (x) f_j with f_j = -f_i, compressive positive.
@@ -351,13 +289,13 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   const int threads = parallel_threads(n);  // both passes
   switch (kernel_override_ ? *kernel_override_ : pair_kernel_for(law_)) {
     case PairKernel::HertzFrictionless:
-      evaluate_frictionless_pairs(in, totals, threads);
+      evaluate_hertz_pairs<false, false>(in, totals, threads);
       break;
     case PairKernel::HertzMindlin:
       if (in.strained)
-        evaluate_mindlin_pairs<true>(in, totals, threads);
+        evaluate_hertz_pairs<true, true>(in, totals, threads);
       else
-        evaluate_mindlin_pairs<false>(in, totals, threads);
+        evaluate_hertz_pairs<true, false>(in, totals, threads);
       break;
     case PairKernel::Reference:
       evaluate_pairs(in, totals, threads);
