@@ -45,6 +45,11 @@ endif()
 # to the library call beside every sqrt and cannot vectorise the contact
 # loop (dynamics/contact_forces.cpp). Results are the same: sqrt is exact.
 add_compile_options(-fno-math-errno)
+# The contact loops ask for vectorisation (omp simd); a sanitised clang
+# build (the fuzzers) cannot honour it and would fail on the warning.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-Wno-pass-failed)
+endif()
 if(GRANPACK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
