@@ -6,9 +6,12 @@
 // a fixed order (its own row, then the pairs where it is the partner).
 // Neither pass depends on the thread count, so results are bitwise
 // reproducible with any number of threads: same seed, same bits.
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "contact/pair_kernel.h"
 #include "core/parallel.h"
@@ -20,6 +23,32 @@ namespace granpack {
 namespace {
 
 constexpr std::size_t kForceBlock = 256;  // rows per work unit (fixed: determinism)
+
+// The blocks [first, last) that thread `part` of `parts` runs in pass 1:
+// contiguous runs holding about equal numbers of pairs, since the pass costs
+// per pair and rows own unequal shares of the pairs. (The grains are sorted
+// by bin, so a row owns its pairs towards later bins, and the rows of the
+// first slab of bins also own those across the periodic boundary: with
+// equal runs of rows the first thread had 59 % of the pairs' time.) Which
+// thread runs a block does not change its results.
+std::pair<std::size_t, std::size_t> pair_balanced_blocks(const std::uint32_t* row, std::size_t n, std::size_t blocks,
+                                                         int part, int parts) {
+  const double pairs = row[n];
+  const auto boundary = [&](int k) -> std::size_t {
+    if (k >= parts) return blocks;
+    const double target = pairs * k / parts;
+    std::size_t lo = 0, hi = blocks;  // the first block whose first pair is at or past the target
+    while (lo < hi) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (row[mid * kForceBlock] < target)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    return lo;
+  };
+  return {boundary(part), boundary(part + 1)};
+}
 
 struct BlockTotals {
   double s[6] = {0, 0, 0, 0, 0, 0};  // xx yy zz xy xz yz of sum d (x) f_j
@@ -49,55 +78,59 @@ struct PairPass {
 void evaluate_pairs(const PairPass& in, std::vector<BlockTotals>& totals, int threads) {
   const std::size_t n = in.n;
   const std::size_t blocks = totals.size();
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
-  for (std::size_t blk = 0; blk < blocks; ++blk) {
-    BlockTotals acc;
-    const std::size_t end = std::min(n, (blk + 1) * kForceBlock);
-    for (std::size_t i = blk * kForceBlock; i < end; ++i) {
-      const Vec3 xi = in.x[i];
-      const Vec3 ui = in.u[i];
-      const Vec3 Rwi = in.R[i] * in.w[i];
-      const double Ri = in.R[i];
-      for (std::uint32_t p = in.row[i]; p < in.row[i + 1]; ++p) {
-        const std::uint32_t j = in.partner[p];
-        const Vec3 d = in.x[j] - xi + in.shift[in.image[p]];
-        const double r2 = d.squaredNorm();
-        const double Rj = in.R[j];
-        const double contact = Ri + Rj;
-        if (r2 >= contact * contact) {
-          in.hist[p].setZero();
-          if (in.slip) in.slip[p] = MicroslipState{};
-          in.pf[p].setZero();
-          in.pt[p].setZero();
-          continue;
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const auto [first_block, last_block] =
+        pair_balanced_blocks(in.row, n, blocks, omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t blk = first_block; blk < last_block; ++blk) {
+      BlockTotals acc;
+      const std::size_t end = std::min(n, (blk + 1) * kForceBlock);
+      for (std::size_t i = blk * kForceBlock; i < end; ++i) {
+        const Vec3 xi = in.x[i];
+        const Vec3 ui = in.u[i];
+        const Vec3 Rwi = in.R[i] * in.w[i];
+        const double Ri = in.R[i];
+        for (std::uint32_t p = in.row[i]; p < in.row[i + 1]; ++p) {
+          const std::uint32_t j = in.partner[p];
+          const Vec3 d = in.x[j] - xi + in.shift[in.image[p]];
+          const double r2 = d.squaredNorm();
+          const double Rj = in.R[j];
+          const double contact = Ri + Rj;
+          if (r2 >= contact * contact) {
+            in.hist[p].setZero();
+            if (in.slip) in.slip[p] = MicroslipState{};
+            in.pf[p].setZero();
+            in.pt[p].setZero();
+            continue;
+          }
+          const double r = std::sqrt(r2);
+          const Vec3 nrm = d * (1.0 / r);
+          PairMotion motion;
+          motion.dt = in.dt;
+          motion.translation = (in.u[j] - ui) * in.dt;
+          if (in.strained) motion.translation += in.de * d;
+          motion.rotation = (Rwi + Rj * in.w[j]) * in.dt;
+          const double overlap = 0.5 * (contact - r);
+          const PairForce f = contact_force(in.law, PairGeometry{overlap, in.pair_R[p]}, nrm, motion, in.hist[p],
+                                                   in.slip ? in.slip + p : nullptr);
+          in.pf[p] = f.on_i;
+          in.pt[p] = f.n_cross_ft;
+          // Love–Weber (Eq. (27)): d (x) f_j with f_j = -f_i, compressive positive.
+          const Vec3 fj = -f.on_i;
+          acc.s[0] += d.x() * fj.x();
+          acc.s[1] += d.y() * fj.y();
+          acc.s[2] += d.z() * fj.z();
+          acc.s[3] += 0.5 * (d.x() * fj.y() + d.y() * fj.x());
+          acc.s[4] += 0.5 * (d.x() * fj.z() + d.z() * fj.x());
+          acc.s[5] += 0.5 * (d.y() * fj.z() + d.z() * fj.y());
+          ++acc.contacts;
+          acc.max_overlap_ratio = std::max(acc.max_overlap_ratio, overlap * std::max(in.inv_R[i], in.inv_R[j]));
+          // Normal stiffness along r is (1/2) dF_n/dxi; the pair's reduced mass sets its frequency.
+          acc.max_frequency2 = std::max(acc.max_frequency2, 0.5 * f.normal_stiffness * (in.inv_m[i] + in.inv_m[j]));
         }
-        const double r = std::sqrt(r2);
-        const Vec3 nrm = d * (1.0 / r);
-        PairMotion motion;
-        motion.dt = in.dt;
-        motion.translation = (in.u[j] - ui) * in.dt;
-        if (in.strained) motion.translation += in.de * d;
-        motion.rotation = (Rwi + Rj * in.w[j]) * in.dt;
-        const double overlap = 0.5 * (contact - r);
-        const PairForce f = contact_force(in.law, PairGeometry{overlap, in.pair_R[p]}, nrm, motion, in.hist[p],
-                                                 in.slip ? in.slip + p : nullptr);
-        in.pf[p] = f.on_i;
-        in.pt[p] = f.n_cross_ft;
-        // Love–Weber (Eq. (27)): d (x) f_j with f_j = -f_i, compressive positive.
-        const Vec3 fj = -f.on_i;
-        acc.s[0] += d.x() * fj.x();
-        acc.s[1] += d.y() * fj.y();
-        acc.s[2] += d.z() * fj.z();
-        acc.s[3] += 0.5 * (d.x() * fj.y() + d.y() * fj.x());
-        acc.s[4] += 0.5 * (d.x() * fj.z() + d.z() * fj.x());
-        acc.s[5] += 0.5 * (d.y() * fj.z() + d.z() * fj.y());
-        ++acc.contacts;
-        acc.max_overlap_ratio = std::max(acc.max_overlap_ratio, overlap * std::max(in.inv_R[i], in.inv_R[j]));
-        // Normal stiffness along r is (1/2) dF_n/dxi; the pair's reduced mass sets its frequency.
-        acc.max_frequency2 = std::max(acc.max_frequency2, 0.5 * f.normal_stiffness * (in.inv_m[i] + in.inv_m[j]));
       }
+      totals[blk] = acc;
     }
-    totals[blk] = acc;
   }
 }
 
@@ -144,97 +177,101 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
   const Mat3 de = in.de;
   const double e00 = de(0, 0), e01 = de(0, 1), e02 = de(0, 2), e10 = de(1, 0), e11 = de(1, 1), e12 = de(1, 2), e20 = de(2, 0),
                e21 = de(2, 1), e22 = de(2, 2);
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
-  for (std::size_t blk = 0; blk < blocks; ++blk) {
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0, s5 = 0.0, overlap_ratio = 0.0, frequency2 = 0.0;
-    std::size_t contacts = 0;
-    const int first = static_cast<int>(in.row[blk * kForceBlock]);
-    const int last = static_cast<int>(in.row[std::min(n, (blk + 1) * kForceBlock)]);
-#pragma omp simd reduction(+ : s0, s1, s2, s3, s4, s5, contacts) reduction(max : overlap_ratio, frequency2)
-    for (int p = first; p < last; ++p) {
-      const int i = static_cast<int>(owner[p]), j = static_cast<int>(partner[p]);
-      const int k = 3 * image[p];
-      const double d0 = X[3 * j] - X[3 * i] + S[k], d1 = X[3 * j + 1] - X[3 * i + 1] + S[k + 1],
-                   d2 = X[3 * j + 2] - X[3 * i + 2] + S[k + 2];
-      const double r2 = d0 * d0 + d1 * d1 + d2 * d2;
-      const double Ri = R[i], Rj = R[j];
-      const double contact = Ri + Rj;
-      const bool touching = r2 < contact * contact;
-      const double r = std::sqrt(r2);
-      const double inv_r = 1.0 / r;
-      const double n0 = d0 * inv_r, n1 = d1 * inv_r, n2 = d2 * inv_r;
-      // The normal part (Eq. (3)).
-      const double xi = touching ? 0.5 * (contact - r) : 0.0;
-      const double sqrt_R_xi = std::sqrt(pair_R[p] * xi);
-      const double fn = two_thirds_kn * sqrt_R_xi * xi;
-      double g0 = -fn * n0, g1 = -fn * n1, g2 = -fn * n2;  // the force on i
-      double f0 = 0.0, f1 = 0.0, f2 = 0.0;                 // the spring F_t
-      if constexpr (Tangential) {
-        // The motion of the pair over the step (PairMotion), then rel =
-        // translation - rotation x n and its tangential part.
-        double t0 = (U[3 * j] - U[3 * i]) * dt, t1 = (U[3 * j + 1] - U[3 * i + 1]) * dt, t2 = (U[3 * j + 2] - U[3 * i + 2]) * dt;
-        if constexpr (Strained) {
-          t0 += e00 * d0 + e01 * d1 + e02 * d2;
-          t1 += e10 * d0 + e11 * d1 + e12 * d2;
-          t2 += e20 * d0 + e21 * d1 + e22 * d2;
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const auto [first_block, last_block] =
+        pair_balanced_blocks(in.row, n, blocks, omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t blk = first_block; blk < last_block; ++blk) {
+      double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0, s5 = 0.0, overlap_ratio = 0.0, frequency2 = 0.0;
+      std::size_t contacts = 0;
+      const int first = static_cast<int>(in.row[blk * kForceBlock]);
+      const int last = static_cast<int>(in.row[std::min(n, (blk + 1) * kForceBlock)]);
+  #pragma omp simd reduction(+ : s0, s1, s2, s3, s4, s5, contacts) reduction(max : overlap_ratio, frequency2)
+      for (int p = first; p < last; ++p) {
+        const int i = static_cast<int>(owner[p]), j = static_cast<int>(partner[p]);
+        const int k = 3 * image[p];
+        const double d0 = X[3 * j] - X[3 * i] + S[k], d1 = X[3 * j + 1] - X[3 * i + 1] + S[k + 1],
+                     d2 = X[3 * j + 2] - X[3 * i + 2] + S[k + 2];
+        const double r2 = d0 * d0 + d1 * d1 + d2 * d2;
+        const double Ri = R[i], Rj = R[j];
+        const double contact = Ri + Rj;
+        const bool touching = r2 < contact * contact;
+        const double r = std::sqrt(r2);
+        const double inv_r = 1.0 / r;
+        const double n0 = d0 * inv_r, n1 = d1 * inv_r, n2 = d2 * inv_r;
+        // The normal part (Eq. (3)).
+        const double xi = touching ? 0.5 * (contact - r) : 0.0;
+        const double sqrt_R_xi = std::sqrt(pair_R[p] * xi);
+        const double fn = two_thirds_kn * sqrt_R_xi * xi;
+        double g0 = -fn * n0, g1 = -fn * n1, g2 = -fn * n2;  // the force on i
+        double f0 = 0.0, f1 = 0.0, f2 = 0.0;                 // the spring F_t
+        if constexpr (Tangential) {
+          // The motion of the pair over the step (PairMotion), then rel =
+          // translation - rotation x n and its tangential part.
+          double t0 = (U[3 * j] - U[3 * i]) * dt, t1 = (U[3 * j + 1] - U[3 * i + 1]) * dt, t2 = (U[3 * j + 2] - U[3 * i + 2]) * dt;
+          if constexpr (Strained) {
+            t0 += e00 * d0 + e01 * d1 + e02 * d2;
+            t1 += e10 * d0 + e11 * d1 + e12 * d2;
+            t2 += e20 * d0 + e21 * d1 + e22 * d2;
+          }
+          const double o0 = (Ri * Om[3 * i] + Rj * Om[3 * j]) * dt, o1 = (Ri * Om[3 * i + 1] + Rj * Om[3 * j + 1]) * dt,
+                       o2 = (Ri * Om[3 * i + 2] + Rj * Om[3 * j + 2]) * dt;
+          const double rel0 = t0 - (o1 * n2 - o2 * n1), rel1 = t1 - (o2 * n0 - o0 * n2), rel2 = t2 - (o0 * n1 - o1 * n0);
+          const double rel_n = rel0 * n0 + rel1 * n1 + rel2 * n2;
+          const double rt0 = rel0 - rel_n * n0, rt1 = rel1 - rel_n * n1, rt2 = rel2 - rel_n * n2;
+          // The stored spring carried into the tangent plane (rotate_into_tangent_plane).
+          const double h0 = H[3 * p], h1 = H[3 * p + 1], h2 = H[3 * p + 2];
+          const double along = h0 * n0 + h1 * n1 + h2 * n2;
+          const double p0 = h0 - along * n0, p1 = h1 - along * n1, p2 = h2 - along * n2;
+          const double plane2 = p0 * p0 + p1 * p1 + p2 * p2;
+          const double keep = plane2 > 0.0 ? std::sqrt((h0 * h0 + h1 * h1 + h2 * h2) / plane2) : 0.0;
+          // The Mindlin increment, Eq. (38), then the Coulomb cap.
+          const double half_ks = 0.5 * (alpha_kt * sqrt_R_xi);
+          f0 = p0 * keep + half_ks * rt0;
+          f1 = p1 * keep + half_ks * rt1;
+          f2 = p2 * keep + half_ks * rt2;
+          const double limit = friction * fn;
+          const double spring2 = f0 * f0 + f1 * f1 + f2 * f2;
+          const double cap = spring2 > limit * limit ? limit / std::sqrt(spring2) : 1.0;
+          const double stored = touching ? cap : 0.0;
+          f0 *= stored;
+          f1 *= stored;
+          f2 *= stored;
+          g0 += f0;
+          g1 += f1;
+          g2 += f2;
         }
-        const double o0 = (Ri * Om[3 * i] + Rj * Om[3 * j]) * dt, o1 = (Ri * Om[3 * i + 1] + Rj * Om[3 * j + 1]) * dt,
-                     o2 = (Ri * Om[3 * i + 2] + Rj * Om[3 * j + 2]) * dt;
-        const double rel0 = t0 - (o1 * n2 - o2 * n1), rel1 = t1 - (o2 * n0 - o0 * n2), rel2 = t2 - (o0 * n1 - o1 * n0);
-        const double rel_n = rel0 * n0 + rel1 * n1 + rel2 * n2;
-        const double rt0 = rel0 - rel_n * n0, rt1 = rel1 - rel_n * n1, rt2 = rel2 - rel_n * n2;
-        // The stored spring carried into the tangent plane (rotate_into_tangent_plane).
-        const double h0 = H[3 * p], h1 = H[3 * p + 1], h2 = H[3 * p + 2];
-        const double along = h0 * n0 + h1 * n1 + h2 * n2;
-        const double p0 = h0 - along * n0, p1 = h1 - along * n1, p2 = h2 - along * n2;
-        const double plane2 = p0 * p0 + p1 * p1 + p2 * p2;
-        const double keep = plane2 > 0.0 ? std::sqrt((h0 * h0 + h1 * h1 + h2 * h2) / plane2) : 0.0;
-        // The Mindlin increment, Eq. (38), then the Coulomb cap.
-        const double half_ks = 0.5 * (alpha_kt * sqrt_R_xi);
-        f0 = p0 * keep + half_ks * rt0;
-        f1 = p1 * keep + half_ks * rt1;
-        f2 = p2 * keep + half_ks * rt2;
-        const double limit = friction * fn;
-        const double spring2 = f0 * f0 + f1 * f1 + f2 * f2;
-        const double cap = spring2 > limit * limit ? limit / std::sqrt(spring2) : 1.0;
-        const double stored = touching ? cap : 0.0;
-        f0 *= stored;
-        f1 *= stored;
-        f2 *= stored;
-        g0 += f0;
-        g1 += f1;
-        g2 += f2;
+        H[3 * p] = f0;
+        H[3 * p + 1] = f1;
+        H[3 * p + 2] = f2;
+        PF[3 * p] = g0;
+        PF[3 * p + 1] = g1;
+        PF[3 * p + 2] = g2;
+        PT[3 * p] = n1 * f2 - n2 * f1;  // the torque arm n x F_t
+        PT[3 * p + 1] = n2 * f0 - n0 * f2;
+        PT[3 * p + 2] = n0 * f1 - n1 * f0;
+        // Love–Weber (Eq. (27)): d (x) f_j with f_j = -f_i, compressive positive.
+        s0 += d0 * -g0;
+        s1 += d1 * -g1;
+        s2 += d2 * -g2;
+        s3 += 0.5 * (d0 * -g1 + d1 * -g0);
+        s4 += 0.5 * (d0 * -g2 + d2 * -g0);
+        s5 += 0.5 * (d1 * -g2 + d2 * -g1);
+        contacts += touching ? 1 : 0;
+        overlap_ratio = std::max(overlap_ratio, xi * std::max(inv_R[i], inv_R[j]));
+        frequency2 = std::max(frequency2, 0.5 * (k_n * sqrt_R_xi) * (inv_m[i] + inv_m[j]));
       }
-      H[3 * p] = f0;
-      H[3 * p + 1] = f1;
-      H[3 * p + 2] = f2;
-      PF[3 * p] = g0;
-      PF[3 * p + 1] = g1;
-      PF[3 * p + 2] = g2;
-      PT[3 * p] = n1 * f2 - n2 * f1;  // the torque arm n x F_t
-      PT[3 * p + 1] = n2 * f0 - n0 * f2;
-      PT[3 * p + 2] = n0 * f1 - n1 * f0;
-      // Love–Weber (Eq. (27)): d (x) f_j with f_j = -f_i, compressive positive.
-      s0 += d0 * -g0;
-      s1 += d1 * -g1;
-      s2 += d2 * -g2;
-      s3 += 0.5 * (d0 * -g1 + d1 * -g0);
-      s4 += 0.5 * (d0 * -g2 + d2 * -g0);
-      s5 += 0.5 * (d1 * -g2 + d2 * -g1);
-      contacts += touching ? 1 : 0;
-      overlap_ratio = std::max(overlap_ratio, xi * std::max(inv_R[i], inv_R[j]));
-      frequency2 = std::max(frequency2, 0.5 * (k_n * sqrt_R_xi) * (inv_m[i] + inv_m[j]));
+      BlockTotals& acc = totals[blk];
+      acc.s[0] = s0;
+      acc.s[1] = s1;
+      acc.s[2] = s2;
+      acc.s[3] = s3;
+      acc.s[4] = s4;
+      acc.s[5] = s5;
+      acc.contacts = contacts;
+      acc.max_overlap_ratio = overlap_ratio;
+      acc.max_frequency2 = frequency2;
     }
-    BlockTotals& acc = totals[blk];
-    acc.s[0] = s0;
-    acc.s[1] = s1;
-    acc.s[2] = s2;
-    acc.s[3] = s3;
-    acc.s[4] = s4;
-    acc.s[5] = s5;
-    acc.contacts = contacts;
-    acc.max_overlap_ratio = overlap_ratio;
-    acc.max_frequency2 = frequency2;
   }
 }
 
