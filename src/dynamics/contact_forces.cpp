@@ -186,7 +186,7 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
       std::size_t contacts = 0;
       const int first = static_cast<int>(in.row[blk * kForceBlock]);
       const int last = static_cast<int>(in.row[std::min(n, (blk + 1) * kForceBlock)]);
-  #pragma omp simd reduction(+ : s0, s1, s2, s3, s4, s5, contacts) reduction(max : overlap_ratio, frequency2)
+#pragma omp simd reduction(+ : s0, s1, s2, s3, s4, s5, contacts) reduction(max : overlap_ratio, frequency2)
       for (int p = first; p < last; ++p) {
         const int i = static_cast<int>(owner[p]), j = static_cast<int>(partner[p]);
         const int k = 3 * image[p];
@@ -241,15 +241,17 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
           g1 += f1;
           g2 += f2;
         }
-        H[3 * p] = f0;
-        H[3 * p + 1] = f1;
-        H[3 * p + 2] = f2;
         PF[3 * p] = g0;
         PF[3 * p + 1] = g1;
         PF[3 * p + 2] = g2;
-        PT[3 * p] = n1 * f2 - n2 * f1;  // the torque arm n x F_t
-        PT[3 * p + 1] = n2 * f0 - n0 * f2;
-        PT[3 * p + 2] = n0 * f1 - n1 * f0;
+        if constexpr (Tangential) {  // frictionless: no spring and no torque to store (System::set_law)
+          H[3 * p] = f0;
+          H[3 * p + 1] = f1;
+          H[3 * p + 2] = f2;
+          PT[3 * p] = n1 * f2 - n2 * f1;  // the torque arm n x F_t
+          PT[3 * p + 1] = n2 * f0 - n0 * f2;
+          PT[3 * p + 2] = n0 * f1 - n1 * f0;
+        }
         // Love–Weber (Eq. (27)): d (x) f_j with f_j = -f_i, compressive positive.
         s0 += d0 * -g0;
         s1 += d1 * -g1;
@@ -347,18 +349,19 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   Vec3* T = particles_.torque.data();
   const std::uint32_t* pbegin = pl.partner_begin.data();
   const std::uint32_t* ppairs = pl.partner_pairs.data();
+  const bool torques = law_.has_tangential();  // else no pass stores a torque arm
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f = Vec3::Zero();
     Vec3 t = Vec3::Zero();
     for (std::uint32_t p = row[i]; p < row[i + 1]; ++p) {
       f += pf[p];
-      t += pt[p];
+      if (torques) t += pt[p];
     }
     for (std::uint32_t k = pbegin[i]; k < pbegin[i + 1]; ++k) {
       const std::uint32_t p = ppairs[k];
       f -= pf[p];
-      t += pt[p];
+      if (torques) t += pt[p];
     }
     F[i] = f;
     T[i] = R[i] * t;

@@ -36,6 +36,9 @@ void System::set_law(const ContactLaw& law) {
   law.validate();
   law_ = law;
   if (!uses_microslip()) slip_.clear();
+  // A law without a tangential part keeps no springs: the frictionless pass
+  // neither reads nor writes them, so they are zeroed here once.
+  if (!law_.has_tangential()) clear_history();
 }
 
 void System::clear_history() {
@@ -123,6 +126,7 @@ std::size_t System::restore_history(const std::vector<StoredContact>& contacts) 
   std::vector<const StoredContact*> by_row(contacts.size());
   std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
   for (const auto& c : contacts) by_row[fill[c.i]++] = &c;
+  if (!law_.has_tangential()) return 0;  // no springs to carry (set_law)
   std::size_t matched = 0;
   for (std::uint32_t i = 0; i < n; ++i)
     for (std::uint32_t p = pl.row_begin[i]; p < pl.row_begin[i + 1]; ++p)
