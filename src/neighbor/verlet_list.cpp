@@ -1,6 +1,7 @@
 #include "neighbor/verlet_list.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -74,6 +75,15 @@ void VerletList::build(const Cell& reference_cell, const std::vector<Vec3>& redu
   const Bins bins = make_bins(reference_cell, reduced, cutoff);
   const int dim = reference_cell.dim();
 
+  // The distances in Cartesian form: the reference positions and the 27
+  // image shifts mapped once, not every candidate pair.
+  std::vector<Vec3> x0(n);
+  for (std::size_t i = 0; i < n; ++i) x0[i] = H0_ * reduced[i];
+  std::array<Vec3, 27> shift;
+  for (int a = -1; a <= 1; ++a)
+    for (int b = -1; b <= 1; ++b)
+      for (int c = -1; c <= 1; ++c) shift[pack_image(a, b, c)] = H0_ * Vec3(a, b, c);
+
   const std::size_t blocks = (n + kRowBlock - 1) / kRowBlock;
   std::vector<std::vector<std::uint32_t>> block_partner(blocks);
   std::vector<std::vector<std::uint8_t>> block_image(blocks);
@@ -100,15 +110,16 @@ void VerletList::build(const Cell& reference_cell, const std::vector<Vec3>& redu
               c[k] -= img[k] * bins.count[k];
             }
             const int cell_index = bins.flat(c[0], c[1], c[2]);
-            const Vec3 offset(img[0], img[1], img[2]);
+            const std::uint8_t code = pack_image(img[0], img[1], img[2]);
+            const Vec3 xi = x0[i] - shift[code];
             for (std::uint32_t m = bins.begin[cell_index]; m < bins.begin[cell_index + 1]; ++m) {
               const std::uint32_t j = bins.members[m];
               if (j <= i) continue;
-              const Vec3 d = H0_ * (reduced[j] + offset - reduced[i]);
+              const Vec3 d = x0[j] - xi;
               const double reach = radius[i] + radius[j] + skin_;
               if (d.squaredNorm() < reach * reach) {
                 partner.push_back(j);
-                image.push_back(pack_image(img[0], img[1], img[2]));
+                image.push_back(code);
                 ++row_count[i];
               }
             }
