@@ -8,6 +8,8 @@
 
 #include "dynamics/time_step.h"
 #include "measure/packing_measures.h"
+#include "io/model_config.h"
+#include "protocol/packing_preparation.h"
 #include "protocol/preparation.h"
 #include "test_support.h"
 
@@ -89,6 +91,38 @@ TEST(Prepare, TrajectoryShowsTheUnjammedCompressionThenTheJammedState) {
     if (t.stage == "relaxed" && t.phi < 0.6 && t.pressure < 1e-2 * 1e5) ++unjammed;
   EXPECT_GT(unjammed, 3u);
   EXPECT_EQ(r.result.trajectory.back().stage, "final");
+}
+
+TEST(Prepare, RelaxProtocolCompressesOnWhereTheFinalRelaxationUnloads) {
+  // `granpack prepare --N 300 --p 1e5 --protocol relax --seed S`: for these
+  // two seeds the state that first carried p_t was held up by its own
+  // unbalanced forces, and relaxed to the force tolerance it lost its load
+  // (seed 17 then crawled at p ~ 1e-9 Pa and a force ratio of 1e-1 for
+  // millions of steps; seed 28 relaxed to p = 0 and ended unjammed). Stage 1
+  // now goes on from the relaxed state: the run converges with p within the
+  // protocol's factor 2 of p_t, after a "relaxed" point below p_t / 2 that
+  // follows one at or above p_t.
+  io::Model model = io::read_model("", io::ModelOverrides{});
+  model.config.finish();
+  for (const std::uint64_t seed : {17u, 28u}) {
+    PrepareRequest request;
+    request.n = 300;
+    request.pressure = 1e5;
+    request.protocol = "relax";
+    request.seed = seed;
+    PreparationPlan plan = plan_preparation(request, model);
+    const PreparationResult r = run_preparation(plan.system, plan.request, plan.settings, {});
+    ASSERT_TRUE(r.converged) << "seed " << seed << ": " << r.diagnosis;
+    EXPECT_GE(r.pressure, 0.5 * request.pressure) << "seed " << seed;
+    EXPECT_LE(r.pressure, 2.0 * request.pressure) << "seed " << seed;
+    bool loaded = false, unloaded = false;
+    for (const TrajectoryPoint& t : r.trajectory) {
+      if (t.stage != "relaxed") continue;
+      if (t.pressure >= request.pressure) loaded = true;
+      if (loaded && t.pressure < 0.5 * request.pressure) unloaded = true;
+    }
+    EXPECT_TRUE(unloaded) << "seed " << seed << ": the final relaxation kept its load (the case this test is for)";
+  }
 }
 
 double mean(const std::vector<double>& v) {

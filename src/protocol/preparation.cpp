@@ -228,12 +228,36 @@ class Preparation {
     return 1.5 * p1 / (dim_ * std::max(e1 - unjammed_strain, kMinIncrement));
   }
 
+  // Protocol relax, stage 2: the packing stage 1 left at p >= p_t, relaxed
+  // there only as far as the increment's outcome needed, relaxed at fixed
+  // cell to the force tolerance. Near jamming that can take the load away:
+  // the compressed state was held up by its own unbalanced forces (N = 300,
+  // 100 kPa: 4 of 34 seeds relaxed to p ~ 0, three of them crawling at a
+  // force ratio of 1e-1 for millions of steps). Where the relaxed p falls
+  // below p_t / overshoot_factor (the relaxation ends early below
+  // kUnjammedPressure p_t), stage 1 goes on from the relaxed state, so that
+  // p ends within a factor overshoot_factor of p_t on either side.
   bool relax_at_fixed_cell() {
-    const RelaxResult rr = relax_here(system_, s_.force_tolerance, 0.0, "relax");
-    if (!rr.converged)
-      return fail(fmt::format("relaxation at fixed cell did not reach the force tolerance {:.3g} (ratio {:.3g}) within the budget",
-                              s_.force_tolerance, rr.unbalanced_force_ratio));
-    return true;
+    while (true) {
+      const RelaxResult rr = relax_here(system_, s_.force_tolerance, kUnjammedPressure, "relax");
+      if (!rr.converged)
+        return fail(fmt::format("relaxation at fixed cell did not reach the force tolerance {:.3g} (ratio {:.3g}) within the budget",
+                                s_.force_tolerance, rr.unbalanced_force_ratio));
+      const double p = rr.unjammed ? 0.0 : rr.pressure;
+      if (p >= s_.target_pressure / s_.overshoot_factor) return true;
+      record(system_, "relaxed");
+      // The points of stage 1 were relaxed less: the extrapolation starts afresh from this one.
+      st_.jammed.clear();
+      if (p > 0.0) {
+        st_.jammed.push_back({st_.strain, p});
+        st_.increment = next_increment(st_.unjammed_strain, st_.increment);
+      } else {
+        st_.unjammed_strain = st_.strain;
+      }
+      st_.stage = "compress";
+      if (!compress()) return false;
+      st_.stage = "relax";
+    }
   }
 
   // Servo with the damped dynamics: de per step = c (p - p_t) / (D K), i.e.
