@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/error.h"
 #include "dynamics/enthalpy_fire.h"
@@ -18,8 +19,8 @@ using namespace granpack;
 namespace {
 
 // A random gas squeezed to phi = 0.68 (overlaps allowed): it carries load at once.
-System squeezed_gas() {
-  System s = granpack::testing::gas_system(150, 3, 0.68, 5, ContactLaw::frictionless(Material{}));
+System squeezed_gas(std::uint64_t seed = 5) {
+  System s = granpack::testing::gas_system(150, 3, 0.68, seed, ContactLaw::frictionless(Material{}));
   prime_forces(s);
   return s;
 }
@@ -50,24 +51,39 @@ TEST(Relaxation, SettleWindowIsFourDampingTimesInWholeChecks) {
 }
 
 TEST(Relaxation, AStageEndsOnceItsPressureHasSettled) {
-  System s = squeezed_gas();
-  RelaxSettings rs = damped_settings(s);
-  settle_over_four_damping_times(rs, 1e-2);
-  rs.max_steps = 200000;
-  const RelaxResult r = relax(s, rs);
-  ASSERT_TRUE(r.settled) << "steps " << r.steps;
-  EXPECT_FALSE(r.converged);
-  EXPECT_EQ(r.steps % rs.settle_window, 0u);
-  EXPECT_GE(r.steps, 2 * rs.settle_window) << "a window needs a reference from the one before";
-  EXPECT_LT(r.steps, rs.max_steps);
-  // Settled: one more window moves p by about the tolerance or less (the
-  // damped approach slows; 2x allows for a window that ends on a residual
-  // oscillation).
-  const double p = r.pressure;
-  RelaxSettings more = damped_settings(s);
-  more.max_steps = rs.settle_window;
-  const RelaxResult next = relax(s, more);
-  EXPECT_LT(std::abs(next.pressure - p), 2.0 * rs.settle_tolerance * p);
+  // Over 12 squeezed gases: each stage ends on the settle rule, on the
+  // window grid, after at least two windows. Settled means that one more
+  // window moves p by about the tolerance or less, but a squeezed gas may
+  // still rearrange after its pressure has settled, and whether one does
+  // depends on the trajectory's round-off: measured over seeds 1-12, the
+  // move in units of the tolerance had a median of 0.05-0.09 and one seed
+  // (of 12) moved 4.6 tolerances, in two builds that differ only in the
+  // rounding of the kicks. So the median is held to 0.5 tolerances and at
+  // most two seeds of 12 may move more than 2 (a premature end would move
+  // most of them by more).
+  std::vector<double> moves;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    System s = squeezed_gas(seed);
+    RelaxSettings rs = damped_settings(s);
+    settle_over_four_damping_times(rs, 1e-2);
+    rs.max_steps = 200000;
+    const RelaxResult r = relax(s, rs);
+    ASSERT_TRUE(r.settled) << "seed " << seed << ", steps " << r.steps;
+    EXPECT_FALSE(r.converged);
+    EXPECT_EQ(r.steps % rs.settle_window, 0u);
+    EXPECT_GE(r.steps, 2 * rs.settle_window) << "a window needs a reference from the one before";
+    EXPECT_LT(r.steps, rs.max_steps);
+    const double p = r.pressure;
+    RelaxSettings more = damped_settings(s);
+    more.max_steps = rs.settle_window;
+    const RelaxResult next = relax(s, more);
+    moves.push_back(std::abs(next.pressure - p) / (rs.settle_tolerance * p));
+  }
+  std::vector<double> sorted = moves;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = 0.5 * (sorted[5] + sorted[6]);
+  EXPECT_LT(median, 0.5);
+  EXPECT_LE(std::count_if(moves.begin(), moves.end(), [](double m) { return m > 2.0; }), 2);
 }
 
 TEST(Relaxation, WithoutAWindowOnlyTheBudgetEndsAnUnbalancedStage) {

@@ -168,10 +168,12 @@ ForceSummary enthalpy_fire_step(System& system, const EnthalpyFireSettings& s, E
   const int threads = parallel_threads(n);
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t i = 0; i < n; ++i) {
-    p.velocity[i] = grains.keep * (p.velocity[i] + dt * p.force[i] / p.mass[i]) + grains.force * p.force[i];
+    // One division per grain and quantity, not one per component (Eigen divides componentwise).
+    const double dt_over_m = dt / p.mass[i];
+    p.velocity[i] = grains.keep * (p.velocity[i] + dt_over_m * p.force[i]) + grains.force * p.force[i];
     if (spins) {
-      const double R2 = p.radius[i] * p.radius[i];
-      p.omega[i] = grains.keep * (p.omega[i] + dt * p.torque[i] / p.inertia[i]) + grains.force * p.torque[i] / R2;
+      const double dt_over_I = dt / p.inertia[i], inv_R2 = 1.0 / (p.radius[i] * p.radius[i]);
+      p.omega[i] = grains.keep * (p.omega[i] + dt_over_I * p.torque[i]) + (grains.force * inv_R2) * p.torque[i];
     }
   }
   if (dim == 2) enforce_plane(p);

@@ -13,8 +13,10 @@ void half_kick(Particles& p, double dt, const GlobalDamping& damping) {
   const int threads = parallel_threads(n);
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t i = 0; i < n; ++i) {
-    p.velocity[i] += h * (p.force[i] / p.mass[i] - damping.translational * p.velocity[i]);
-    p.omega[i] += h * (p.torque[i] / p.inertia[i] - damping.rotational * p.omega[i]);
+    // One division per grain and quantity, not one per component (Eigen divides componentwise).
+    const double inv_m = 1.0 / p.mass[i], inv_I = 1.0 / p.inertia[i];
+    p.velocity[i] += h * (inv_m * p.force[i] - damping.translational * p.velocity[i]);
+    p.omega[i] += h * (inv_I * p.torque[i] - damping.rotational * p.omega[i]);
   }
 }
 
