@@ -277,6 +277,36 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
   }
 }
 
+// Pass 2: each grain's force, and where tangential forces act its torque,
+// summed in a fixed order: its own row, then the pairs where it is the
+// partner (PairList's transpose).
+template <bool Torques>
+void gather_pair_forces(const PairList& pl, const PairPass& in, Vec3* F, Vec3* T, int threads) {
+  const std::size_t n = in.n;
+  const Vec3* pf = in.pf;
+  const Vec3* pt = in.pt;
+  const std::uint32_t* row = in.row;
+  const std::uint32_t* pbegin = pl.partner_begin.data();
+  const std::uint32_t* ppairs = pl.partner_pairs.data();
+  const double* R = in.R;
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 f = Vec3::Zero();
+    Vec3 t = Vec3::Zero();
+    for (std::uint32_t p = row[i]; p < row[i + 1]; ++p) {
+      f += pf[p];
+      if constexpr (Torques) t += pt[p];
+    }
+    for (std::uint32_t k = pbegin[i]; k < pbegin[i + 1]; ++k) {
+      const std::uint32_t p = ppairs[k];
+      f -= pf[p];
+      if constexpr (Torques) t += pt[p];
+    }
+    F[i] = f;
+    T[i] = R[i] * t;
+  }
+}
+
 }  // namespace
 
 PairKernel pair_kernel_for(const ContactLaw& law) {
@@ -341,31 +371,10 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
       break;
   }
 
-  const Vec3* pf = in.pf;
-  const Vec3* pt = in.pt;
-  const double* R = in.R;
-  const std::uint32_t* row = in.row;
-  Vec3* F = particles_.force.data();
-  Vec3* T = particles_.torque.data();
-  const std::uint32_t* pbegin = pl.partner_begin.data();
-  const std::uint32_t* ppairs = pl.partner_pairs.data();
-  const bool torques = law_.has_tangential();  // else no pass stores a torque arm
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
-  for (std::size_t i = 0; i < n; ++i) {
-    Vec3 f = Vec3::Zero();
-    Vec3 t = Vec3::Zero();
-    for (std::uint32_t p = row[i]; p < row[i + 1]; ++p) {
-      f += pf[p];
-      if (torques) t += pt[p];
-    }
-    for (std::uint32_t k = pbegin[i]; k < pbegin[i + 1]; ++k) {
-      const std::uint32_t p = ppairs[k];
-      f -= pf[p];
-      if (torques) t += pt[p];
-    }
-    F[i] = f;
-    T[i] = R[i] * t;
-  }
+  if (law_.has_tangential())
+    gather_pair_forces<true>(pl, in, particles_.force.data(), particles_.torque.data(), threads);
+  else  // no pass stored a torque arm
+    gather_pair_forces<false>(pl, in, particles_.force.data(), particles_.torque.data(), threads);
 
   ForceSummary s;
   double sum[6] = {0, 0, 0, 0, 0, 0};
