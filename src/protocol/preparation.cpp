@@ -232,7 +232,7 @@ class Preparation {
   // there only as far as the increment's outcome needed, relaxed at fixed
   // cell to the force tolerance. Near jamming that can take the load away:
   // the compressed state was held up by its own unbalanced forces (N = 300,
-  // 100 kPa: 4 of 34 seeds relaxed to p ~ 0, three of them crawling at a
+  // 100 kPa: 4 of 40 seeds relaxed to p ~ 0, three of them crawling at a
   // force ratio of 1e-1 for millions of steps). Where the relaxed p falls
   // below p_t / overshoot_factor (the relaxation ends early below
   // kUnjammedPressure p_t), stage 1 goes on from the relaxed state, so that
