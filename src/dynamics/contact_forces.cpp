@@ -62,7 +62,7 @@ struct PairPass {
   std::size_t n;
   std::array<Vec3, 27> shift;
   const Vec3 *x, *u, *w;
-  const double *R, *inv_m, *inv_R, *pair_R;
+  const double *R, *pair_R, *pair_inv_m, *pair_inv_R;
   const std::uint32_t *row, *owner, *partner;
   const std::uint8_t* image;
   Vec3* hist;
@@ -124,9 +124,9 @@ void evaluate_pairs(const PairPass& in, std::vector<BlockTotals>& totals, int th
           acc.s[4] += 0.5 * (d.x() * fj.z() + d.z() * fj.x());
           acc.s[5] += 0.5 * (d.y() * fj.z() + d.z() * fj.y());
           ++acc.contacts;
-          acc.max_overlap_ratio = std::max(acc.max_overlap_ratio, overlap * std::max(in.inv_R[i], in.inv_R[j]));
+          acc.max_overlap_ratio = std::max(acc.max_overlap_ratio, overlap * in.pair_inv_R[p]);
           // Normal stiffness along r is (1/2) dF_n/dxi; the pair's reduced mass sets its frequency.
-          acc.max_frequency2 = std::max(acc.max_frequency2, 0.5 * f.normal_stiffness * (in.inv_m[i] + in.inv_m[j]));
+          acc.max_frequency2 = std::max(acc.max_frequency2, 0.5 * f.normal_stiffness * in.pair_inv_m[p]);
         }
       }
       totals[blk] = acc;
@@ -160,8 +160,8 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
   const double* Om = reinterpret_cast<const double*>(in.w);
   const double* S = reinterpret_cast<const double*>(in.shift.data());  // 27 packed Vec3
   const double* R = in.R;
-  const double* inv_m = in.inv_m;
-  const double* inv_R = in.inv_R;
+  const double* pair_inv_m = in.pair_inv_m;
+  const double* pair_inv_R = in.pair_inv_R;
   const double* pair_R = in.pair_R;
   const std::uint32_t* owner = in.owner;
   const std::uint32_t* partner = in.partner;
@@ -260,8 +260,8 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
         s4 += 0.5 * (d0 * -g2 + d2 * -g0);
         s5 += 0.5 * (d1 * -g2 + d2 * -g1);
         contacts += touching ? 1 : 0;
-        overlap_ratio = std::max(overlap_ratio, xi * std::max(inv_R[i], inv_R[j]));
-        frequency2 = std::max(frequency2, 0.5 * (k_n * sqrt_R_xi) * (inv_m[i] + inv_m[j]));
+        overlap_ratio = std::max(overlap_ratio, xi * pair_inv_R[p]);
+        frequency2 = std::max(frequency2, 0.5 * (k_n * sqrt_R_xi) * pair_inv_m[p]);
       }
       BlockTotals& acc = totals[blk];
       acc.s[0] = s0;
@@ -334,8 +334,8 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   in.u = particles_.velocity.data();
   in.w = particles_.omega.data();
   in.R = particles_.radius.data();
-  in.inv_m = inverse_mass_.data();
-  in.inv_R = inverse_radius_.data();
+  in.pair_inv_m = pair_inverse_mass_sum_.data();
+  in.pair_inv_R = pair_largest_inverse_radius_.data();
   in.pair_R = pair_reduced_radius_.data();
   in.row = pl.row_begin.data();
   in.owner = pl.owner.data();

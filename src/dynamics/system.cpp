@@ -1,5 +1,6 @@
 #include "dynamics/system.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -143,16 +144,21 @@ std::size_t System::restore_history(const std::vector<StoredContact>& contacts) 
 void System::refresh_pair_constants() {
   const PairList& pl = list_.pairs();
   const auto& R = particles_.radius;
-  pair_reduced_radius_.resize(pl.size());
-  for (std::uint32_t i = 0; i + 1 < pl.row_begin.size(); ++i)
-    for (std::uint32_t p = pl.row_begin[i]; p < pl.row_begin[i + 1]; ++p)
-      pair_reduced_radius_[p] = reduced_radius(R[i], R[pl.partner[p]]);
-  inverse_mass_.resize(size());
-  inverse_radius_.resize(size());
+  std::vector<double> inverse_mass(size()), inverse_radius(size());
   for (std::size_t i = 0; i < size(); ++i) {
-    inverse_mass_[i] = 1.0 / particles_.mass[i];
-    inverse_radius_[i] = 1.0 / R[i];
+    inverse_mass[i] = 1.0 / particles_.mass[i];
+    inverse_radius[i] = 1.0 / R[i];
   }
+  pair_reduced_radius_.resize(pl.size());
+  pair_inverse_mass_sum_.resize(pl.size());
+  pair_largest_inverse_radius_.resize(pl.size());
+  for (std::uint32_t i = 0; i + 1 < pl.row_begin.size(); ++i)
+    for (std::uint32_t p = pl.row_begin[i]; p < pl.row_begin[i + 1]; ++p) {
+      const std::uint32_t j = pl.partner[p];
+      pair_reduced_radius_[p] = reduced_radius(R[i], R[j]);
+      pair_inverse_mass_sum_[p] = inverse_mass[i] + inverse_mass[j];
+      pair_largest_inverse_radius_[p] = std::max(inverse_radius[i], inverse_radius[j]);
+    }
 }
 
 double System::sum_contact_force() const {
