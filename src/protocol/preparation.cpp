@@ -190,16 +190,24 @@ class Preparation {
       system_ = std::move(trial);
       ++r_.compression_increments;
       st_.strain += st_.increment;
-      if (p <= 0.0) {
-        st_.unjammed_strain = st_.strain;
-        continue;
-      }
-      st_.jammed.push_back({st_.strain, p});
-      if (p >= s_.target_pressure) break;
-      st_.increment = next_increment(st_.unjammed_strain, st_.increment);
+      if (take_relaxed_pressure(p)) break;
     }
     st_.bulk_stiffness = estimate_stiffness(st_.unjammed_strain);
     return true;
+  }
+
+  // Stage 1's record of the relaxed pressure p at the current strain: below
+  // jamming (p = 0) the last unjammed strain, above it a jammed point and
+  // the next increment. True once p has reached p_t.
+  bool take_relaxed_pressure(double p) {
+    if (p <= 0.0) {
+      st_.unjammed_strain = st_.strain;
+      return false;
+    }
+    st_.jammed.push_back({st_.strain, p});
+    if (p >= s_.target_pressure) return true;
+    st_.increment = next_increment(st_.unjammed_strain, st_.increment);
+    return false;
   }
 
   // Hertz: p^(2/3) grows linearly with the compression beyond jamming;
@@ -248,15 +256,8 @@ class Preparation {
       record(system_, "relaxed");
       // The points of stage 1 were relaxed less: the extrapolation starts afresh from this one.
       st_.jammed.clear();
-      if (p > 0.0) {
-        st_.jammed.push_back({st_.strain, p});
-        st_.increment = next_increment(st_.unjammed_strain, st_.increment);
-      } else {
-        st_.unjammed_strain = st_.strain;
-      }
-      st_.stage = "compress";
+      take_relaxed_pressure(p);
       if (!compress()) return false;
-      st_.stage = "relax";
     }
   }
 
