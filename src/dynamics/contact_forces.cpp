@@ -62,7 +62,8 @@ struct PairPass {
   std::size_t n;
   std::array<Vec3, 27> shift;
   const Vec3 *x, *u, *w;
-  const double *R, *pair_R, *pair_inv_m, *pair_inv_R;
+  Mat3 H;  // the cell matrix: image c of pair p is shifted by H n (pair_list.h's code)
+  const double *R, *pair_R, *pair_contact, *pair_inv_m, *pair_inv_R;
   const std::uint32_t *row, *owner, *partner;
   const std::uint8_t* image;
   Vec3* hist;
@@ -138,8 +139,12 @@ void evaluate_pairs(const PairPass& in, std::vector<BlockTotals>& totals, int th
 // with the no-slip Mindlin spring (PairKernel::HertzMindlin): the arithmetic
 // of contact_force for that law, in its order, written without branches over
 // all the pairs of a block's rows (PairList::owner names each pair's row),
-// so that the compiler evaluates several at a time (with AVX-512, eight;
-// gathers for both grains). 32-bit indices and no errno from sqrt
+// so that the compiler evaluates several at a time (with AVX-512, eight).
+// Per grain it gathers only positions (and, with the spring, velocities,
+// spins and radii): the contact distance is a per-pair constant, and the
+// image shift is decoded from its code in arithmetic (a gather of its
+// three components from the 27-entry table cost the frictionless pass
+// 13 %, docs/performance.md). 32-bit indices and no errno from sqrt
 // (-fno-math-errno): GCC 12 vectorises the loop only with both (pair counts
 // stay below 2^31). The spring's two branches are selections: carried into
 // the tangent plane it keeps its magnitude (scale sqrt(|F_t|^2 / |t|^2),
@@ -158,11 +163,13 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
   const double* X = reinterpret_cast<const double*>(in.x);
   const double* U = reinterpret_cast<const double*>(in.u);
   const double* Om = reinterpret_cast<const double*>(in.w);
-  const double* S = reinterpret_cast<const double*>(in.shift.data());  // 27 packed Vec3
   const double* R = in.R;
   const double* pair_inv_m = in.pair_inv_m;
   const double* pair_inv_R = in.pair_inv_R;
   const double* pair_R = in.pair_R;
+  const double* pair_contact = in.pair_contact;
+  const double h00 = in.H(0, 0), h01 = in.H(0, 1), h02 = in.H(0, 2), h10 = in.H(1, 0), h11 = in.H(1, 1), h12 = in.H(1, 2),
+               h20 = in.H(2, 0), h21 = in.H(2, 1), h22 = in.H(2, 2);
   const std::uint32_t* owner = in.owner;
   const std::uint32_t* partner = in.partner;
   const std::uint8_t* image = in.image;
@@ -189,12 +196,18 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
 #pragma omp simd reduction(+ : s0, s1, s2, s3, s4, s5, contacts) reduction(max : overlap_ratio, frequency2)
       for (int p = first; p < last; ++p) {
         const int i = static_cast<int>(owner[p]), j = static_cast<int>(partner[p]);
-        const int k = 3 * image[p];
-        const double d0 = X[3 * j] - X[3 * i] + S[k], d1 = X[3 * j + 1] - X[3 * i + 1] + S[k + 1],
-                     d2 = X[3 * j + 2] - X[3 * i + 2] + S[k + 2];
+        // The image shift H n, decoded in arithmetic rather than gathered
+        // from a table: n in {-1, 0, 1}, so each product is exact and the
+        // sums, in Cell::image_shift's order, give its bits.
+        // (code / 9 and rest / 3 as multiply-shifts, exact for codes 0..26.)
+        const int code = image[p];
+        const int q0 = (code * 57) >> 9, rest = code - 9 * q0, q1 = (rest * 11) >> 5;
+        const double m0 = q0 - 1, m1 = q1 - 1, m2 = rest - 3 * q1 - 1;
+        const double d0 = X[3 * j] - X[3 * i] + (h00 * m0 + h01 * m1 + h02 * m2),
+                     d1 = X[3 * j + 1] - X[3 * i + 1] + (h10 * m0 + h11 * m1 + h12 * m2),
+                     d2 = X[3 * j + 2] - X[3 * i + 2] + (h20 * m0 + h21 * m1 + h22 * m2);
         const double r2 = d0 * d0 + d1 * d1 + d2 * d2;
-        const double Ri = R[i], Rj = R[j];
-        const double contact = Ri + Rj;
+        const double contact = pair_contact[p];
         const bool touching = r2 < contact * contact;
         const double r = std::sqrt(r2);
         const double inv_r = 1.0 / r;
@@ -208,6 +221,7 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
         if constexpr (Tangential) {
           // The motion of the pair over the step (PairMotion), then rel =
           // translation - rotation x n and its tangential part.
+          const double Ri = R[i], Rj = R[j];
           double t0 = (U[3 * j] - U[3 * i]) * dt, t1 = (U[3 * j + 1] - U[3 * i + 1]) * dt, t2 = (U[3 * j + 2] - U[3 * i + 2]) * dt;
           if constexpr (Strained) {
             t0 += e00 * d0 + e01 * d1 + e02 * d2;
@@ -337,6 +351,8 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
   in.pair_inv_m = pair_inverse_mass_sum_.data();
   in.pair_inv_R = pair_largest_inverse_radius_.data();
   in.pair_R = pair_reduced_radius_.data();
+  in.pair_contact = pair_contact_distance_.data();
+  in.H = cell_.matrix();
   in.row = pl.row_begin.data();
   in.owner = pl.owner.data();
   in.partner = pl.partner.data();

@@ -150,12 +150,14 @@ void System::refresh_pair_constants() {
     inverse_radius[i] = 1.0 / R[i];
   }
   pair_reduced_radius_.resize(pl.size());
+  pair_contact_distance_.resize(pl.size());
   pair_inverse_mass_sum_.resize(pl.size());
   pair_largest_inverse_radius_.resize(pl.size());
   for (std::uint32_t i = 0; i + 1 < pl.row_begin.size(); ++i)
     for (std::uint32_t p = pl.row_begin[i]; p < pl.row_begin[i + 1]; ++p) {
       const std::uint32_t j = pl.partner[p];
       pair_reduced_radius_[p] = reduced_radius(R[i], R[j]);
+      pair_contact_distance_[p] = R[i] + R[j];
       pair_inverse_mass_sum_[p] = inverse_mass[i] + inverse_mass[j];
       pair_largest_inverse_radius_[p] = std::max(inverse_radius[i], inverse_radius[j]);
     }

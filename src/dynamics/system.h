@@ -110,11 +110,11 @@ class System {
   bool uses_microslip() const { return law_.tangential == TangentialLaw::Microslip; }
   std::vector<Vec3> pair_force_, pair_torque_;
   // Per-pair constants of the hot loop, refreshed at every list build
-  // (grains are reordered then): the reduced radius, 1/m_i + 1/m_j (the
-  // pair's frequency) and max(1/R_i, 1/R_j) (its overlap ratio), read in
-  // order instead of gathered from both grains.
+  // (grains are reordered then): the reduced radius, the contact distance
+  // R_i + R_j, 1/m_i + 1/m_j (the pair's frequency) and max(1/R_i, 1/R_j)
+  // (its overlap ratio), read in order instead of gathered from both grains.
   void refresh_pair_constants();
-  std::vector<double> pair_reduced_radius_, pair_inverse_mass_sum_, pair_largest_inverse_radius_;
+  std::vector<double> pair_reduced_radius_, pair_contact_distance_, pair_inverse_mass_sum_, pair_largest_inverse_radius_;
   ForceSummary summary_;
   std::optional<PairKernel> kernel_override_;
   std::uint64_t builds_ = 0;
