@@ -138,10 +138,12 @@ TEST(TimeStep, FlagsAStepTooLargeForTheStiffestContact) {
 // tangential history built over 50 steps, then one more step with each.
 // The passes evaluate the same expressions, branches made selections. The
 // vector code fuses multiply-adds where the scalar code does not and sums
-// the stress lane by lane, so the promise is round-off, not bits: bound
-// 1e-12 of the largest force. Measured with GCC 12 -O3 -march=native, 3D
-// and 2D: frictionless 4.5e-16 and 3e-16 of the largest force (stress
-// 1.2e-15, 3.5e-16), Mindlin 4.2e-16 and 2.6e-16 (6.8e-16, 1.7e-16).
+// the stress lane by lane, so the promise is round-off, not bits. Measured
+// with GCC 12 -O3 -march=native (AVX-512), 3D and 2D: frictionless 4.5e-16
+// and 2.7e-16 of the largest force (stress 1.3e-15, 3.1e-16), Mindlin
+// 4.2e-16 and 5.2e-16 (6.4e-16, 1.5e-16): a few ulps of sums over about
+// ten contacts. Bound 1e-14, about 8x the largest measured, for other
+// vector widths' orders of summation.
 TEST(PairKernel, EachInstantiationGivesTheReferenceForces) {
   const Material glass;
   ContactLaw frictionless = ContactLaw::frictionless(glass);
@@ -179,8 +181,8 @@ TEST(PairKernel, EachInstantiationGivesTheReferenceForces) {
       for (std::size_t p = 0; p < s.history().size(); ++p) worst = std::max(worst, (s.history()[p] - fast.history()[p]).norm());
       std::printf("dim %d, %s: largest difference / largest force %.2g, stress %.2g\n", dim, law.describe().c_str(),
                   worst / largest, (ref.stress - got.stress).norm() / ref.stress.norm());
-      EXPECT_LT(worst, 1e-12 * largest) << "dim " << dim << ", " << law.describe() << ": " << worst / largest;
-      EXPECT_LT((ref.stress - got.stress).norm(), 1e-12 * ref.stress.norm());
+      EXPECT_LT(worst, 1e-14 * largest) << "dim " << dim << ", " << law.describe() << ": " << worst / largest;
+      EXPECT_LT((ref.stress - got.stress).norm(), 1e-14 * ref.stress.norm());
     }
 }
 
