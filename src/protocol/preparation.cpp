@@ -317,7 +317,10 @@ class Preparation {
     }
     ms.at_check = [&](const EnthalpyFireState& fire, const ForceSummary& f) {
       r_.steps = spent_before + fire.iteration;
-      if (!checkpointed) return;
+      if (!checkpointed) {
+        if (sink_ != nullptr) sink_->stop_if_requested(system_);  // SIGINT/SIGTERM and --max-time hold here too
+        return;
+      }
       checkpoint_if_due(sink_, system_, [&] {
         st_.fire = fire;
         st_.fire_forces = f;
@@ -350,6 +353,7 @@ class Preparation {
           return fire_to(p, tolerance, std::max(s_.fire_stress_tolerance, s_.pressure_tolerance), false);
         },
         [&](const NewtonIteration& it) {
+          if (sink_ != nullptr) sink_->stop_if_requested(system_);
           ++r_.newton_iterations;
           r_.newton_solver = linear_solver_name(it.solver);
           record(system_, "newton");
