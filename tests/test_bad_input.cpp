@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "dynamics/integrator.h"
 #include "io/lammps_dump.h"
@@ -45,6 +46,27 @@ TEST_F(BadInput, GoodInputsAreAccepted) {
   const auto h = testing::run_granpack("forces --in '" + good_h5.string() + "' --out '" + (dir / "b").string() + "'", dir);
   EXPECT_EQ(h.exit_code, 0) << h.output;
   EXPECT_TRUE(fs::exists(dir / "a" / "summary.json"));
+}
+
+// A state file carries its own law; --tangential, --alpha and
+// --friction-coefficient, where given, change it (they used to be ignored
+// for state files, and bench made its packing Hertz-Mindlin whatever
+// --tangential said).
+TEST_F(BadInput, ModelFlagsChangeTheLawOfAStateFile) {
+  const auto law_of = [&](const std::string& flags, const std::string& name) {
+    const fs::path out = dir / name;
+    const auto r = testing::run_granpack("forces --in '" + good_h5.string() + "' " + flags + " --out '" + out.string() + "'", dir);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(read(out / "summary.json")).at("contact_law").get<std::string>();
+  };
+  EXPECT_NE(law_of("--tangential off", "off").find("tangential: none"), std::string::npos);
+  const std::string on = law_of("--tangential on --friction-coefficient 0.45 --alpha 0.5", "on");
+  EXPECT_NE(on.find("Mindlin"), std::string::npos) << on;
+  EXPECT_NE(on.find("mu_f = 0.45"), std::string::npos) << on;
+  EXPECT_NE(on.find("alpha = 0.5"), std::string::npos) << on;
+  const auto bench = testing::run_granpack("bench --N 300 --steps 5 --threads 1 --json --tangential off", dir);
+  ASSERT_EQ(bench.exit_code, 0) << bench.output;
+  EXPECT_NE(bench.output.find("tangential: none"), std::string::npos) << bench.output;
 }
 
 TEST_F(BadInput, NegativeRadiusInDump) {

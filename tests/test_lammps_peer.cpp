@@ -127,7 +127,7 @@ TEST_F(LammpsPeer, FrictionalRunAgreesWithinTheTorqueArmDifference) {
 
   ContactLaw law = ContactLaw::from_material(Material{});
   law.friction = kFriction;
-  io::LoadedState state = io::load_packing(dir / "packing.dump", {Material{}, law, 0.1, 3});
+  io::LoadedState state = io::load_packing(dir / "packing.dump", {Material{}, law, 0.1, 3, {}});
   System& s = state.system;
   // the dump carries velocities; omega is in the dump too
   constexpr int kSteps = 100;

@@ -86,8 +86,8 @@ System compressed_bench_packing(const BenchOptions& o, const Model& model, std::
   const CompressionResult r = compress_to_pressure(system, c);
   if (r.pressure < 0.5 * o.pressure)
     throw PhysicsError(fmt::format("bench packing reached only p = {:.4g} of {} in {} steps", r.pressure, o.pressure, r.steps));
-  ContactLaw frictional = model.law;
-  if (!frictional.has_tangential()) frictional.tangential = TangentialLaw::Mindlin;
+  ContactLaw frictional = model.law;  // Hertz-Mindlin, unless --tangential off asks for none
+  if (!frictional.has_tangential() && !o.model.tangential) frictional.tangential = TangentialLaw::Mindlin;
   system.set_law(frictional);
   system.clear_history();
   for (auto& w : system.particles().velocity) w.setZero();
@@ -208,7 +208,7 @@ BenchStart write_start(const BenchOptions& o, bool from_file, const Model& model
   double dt = 0.0;
   std::optional<io::LoadedState> loaded;
   if (from_file) {
-    loaded.emplace(io::load_packing(o.in, {model.material, model.law, model.dynamics.skin_fraction, o.dim}));
+    loaded.emplace(io::load_packing(o.in, {model.material, model.law, model.dynamics.skin_fraction, o.dim, o.model.overrides()}));
     dt = loaded->record.time_step > 0.0 ? loaded->record.time_step : model_time_step(model, loaded->system);
   }
   std::optional<PackingMeasures> tile_measures;
@@ -268,7 +268,7 @@ void run_bench(BenchOptions o, const CLI::App& cmd) {
   std::optional<CompetingLoad> load;
   if (o.competing_load) load.emplace();
   for (const std::string& t : o.threads) {
-    System run = io::load_packing(start_file, {model.material, model.law, model.dynamics.skin_fraction, o.dim}).system;
+    System run = io::load_packing(start_file, {model.material, model.law, model.dynamics.skin_fraction, o.dim, {}}).system;  // its law is the run's
     timings.push_back(time_run(run, dt, o.steps, t));
     const std::uint64_t digest = state_digest(run);
     if (!first_digest) first_digest = digest;

@@ -25,7 +25,7 @@ void run_convert(const ConvertOptions& o) {
   const Model model = build_model(o.model);
   model.config.finish();
   const bool from_state = io::is_hdf5_file(o.in);
-  io::LoadedState state = io::load_packing(o.in, {model.material, model.law, model.dynamics.skin_fraction, o.dim});
+  io::LoadedState state = io::load_packing(o.in, {model.material, model.law, model.dynamics.skin_fraction, o.dim, o.model.overrides()});
   System& system = state.system;
   if (!from_state) prime_forces(system);
   io::write_packing(o.out, system, state.record, "--out");

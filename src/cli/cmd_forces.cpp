@@ -45,7 +45,7 @@ std::string contacts_csv(const Particles& p, const std::vector<ContactRecord>& c
 void run_forces(const ForcesOptions& o) {
   const Model model = build_model(o.model);
   model.config.finish();
-  io::LoadedState state = io::load_packing(o.in, {model.material, model.law, model.dynamics.skin_fraction, o.dim});
+  io::LoadedState state = io::load_packing(o.in, {model.material, model.law, model.dynamics.skin_fraction, o.dim, o.model.overrides()});
   System& system = state.system;
   prime_forces(system);  // static forces of this configuration with its stored history
   const auto contacts = contact_records(system);

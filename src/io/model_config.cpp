@@ -75,17 +75,26 @@ Model read_model(ConfigReader config) {
   return m;
 }
 
+ContactLaw with_overrides(ContactLaw law, const ModelOverrides& overrides) {
+  if (overrides.alpha) law.alpha = *overrides.alpha;
+  if (overrides.friction) law.friction = *overrides.friction;
+  if (overrides.tangential) law.tangential = *overrides.tangential ? TangentialLaw::Mindlin : TangentialLaw::None;
+  law.validate();
+  return law;
+}
+
+bool overrides_law(const ModelOverrides& overrides) {
+  return overrides.alpha || overrides.friction || overrides.tangential;
+}
+
 Model read_model(const std::string& config_path, const ModelOverrides& overrides) {
   Model m = read_model(config_path.empty() ? ConfigReader() : ConfigReader::from_file(config_path));
-  if (overrides.alpha) m.law.alpha = *overrides.alpha;
-  if (overrides.friction) m.law.friction = *overrides.friction;
-  if (overrides.tangential) m.law.tangential = *overrides.tangential ? TangentialLaw::Mindlin : TangentialLaw::None;
+  m.law = with_overrides(m.law, overrides);
   if (overrides.time_step_factor) {
     if (!(*overrides.time_step_factor > 0.0 && *overrides.time_step_factor < 1.0))
       throw InputError(fmt::format("{}: must lie in (0, 1)", option_value("time-step-factor", *overrides.time_step_factor)));
     m.dynamics.time_step_factor = *overrides.time_step_factor;
   }
-  m.law.validate();
   return m;
 }
 

@@ -56,6 +56,11 @@ struct ModelOverrides {
   std::optional<double> time_step_factor;
 };
 
+// `law` with the overrides of the command line applied (alpha, mu_f, the
+// tangential part) and validated (InputError naming the option).
+ContactLaw with_overrides(ContactLaw law, const ModelOverrides& overrides);
+bool overrides_law(const ModelOverrides& overrides);  // any of those three given
+
 // The model of the TOML file at `config_path` (empty: the defaults) with
 // the overrides applied and the law validated (InputError naming the option).
 Model read_model(const std::string& config_path, const ModelOverrides& overrides);

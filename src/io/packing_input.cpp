@@ -12,7 +12,11 @@ namespace granpack::io {
 
 LoadedState load_packing(const std::filesystem::path& path, const PackingModel& model) {
   if (!std::filesystem::exists(path)) throw InputError(fmt::format("--in {}: no such file", path.string()));
-  if (is_hdf5_file(path)) return read_state_file(path);
+  if (is_hdf5_file(path)) {
+    LoadedState state = read_state_file(path);
+    if (overrides_law(model.law_overrides)) state.system.set_law(with_overrides(state.system.law(), model.law_overrides));
+    return state;
+  }
   const bool data = is_lammps_data_path(path);
   Material material = model.material;
   DumpFrame frame;

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 
+#include "io/model_config.h"
 #include "io/state_file.h"
 
 namespace granpack::io {
@@ -19,6 +20,9 @@ struct PackingModel {
   ContactLaw law;
   double skin_fraction = 0.1;
   int dump_dim = 3;  // a dump or data file does not say whether it is a 2D packing
+  // The command line's --alpha, --friction-coefficient, --tangential: a
+  // state file carries its own law, and these, where given, change it.
+  ModelOverrides law_overrides;
 };
 
 LoadedState load_packing(const std::filesystem::path& path, const PackingModel& model);

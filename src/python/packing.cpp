@@ -48,7 +48,7 @@ Packing read(const std::filesystem::path& path, int dim, const std::optional<std
   io::Model model = io::read_model(config.value_or(""), {});
   model.config.finish();
   const bool from_state = io::is_hdf5_file(path);
-  Packing p{io::load_packing(path, {model.material, model.law, model.dynamics.skin_fraction, dim}), path.string()};
+  Packing p{io::load_packing(path, {model.material, model.law, model.dynamics.skin_fraction, dim, {}}), path.string()};
   if (!from_state) prime_forces(p.state.system);  // a dump or data file carries no forces
   return p;
 }
