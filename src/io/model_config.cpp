@@ -83,10 +83,6 @@ ContactLaw with_overrides(ContactLaw law, const ModelOverrides& overrides) {
   return law;
 }
 
-bool overrides_law(const ModelOverrides& overrides) {
-  return overrides.alpha || overrides.friction || overrides.tangential;
-}
-
 Model read_model(const std::string& config_path, const ModelOverrides& overrides) {
   Model m = read_model(config_path.empty() ? ConfigReader() : ConfigReader::from_file(config_path));
   m.law = with_overrides(m.law, overrides);

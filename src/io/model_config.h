@@ -59,7 +59,6 @@ struct ModelOverrides {
 // `law` with the overrides of the command line applied (alpha, mu_f, the
 // tangential part) and validated (InputError naming the option).
 ContactLaw with_overrides(ContactLaw law, const ModelOverrides& overrides);
-bool overrides_law(const ModelOverrides& overrides);  // any of those three given
 
 // The model of the TOML file at `config_path` (empty: the defaults) with
 // the overrides applied and the law validated (InputError naming the option).

@@ -14,7 +14,7 @@ LoadedState load_packing(const std::filesystem::path& path, const PackingModel& 
   if (!std::filesystem::exists(path)) throw InputError(fmt::format("--in {}: no such file", path.string()));
   if (is_hdf5_file(path)) {
     LoadedState state = read_state_file(path);
-    if (overrides_law(model.law_overrides)) state.system.set_law(with_overrides(state.system.law(), model.law_overrides));
+    state.system.set_law(with_overrides(state.system.law(), model.law_overrides));  // no overrides: the same law
     return state;
   }
   const bool data = is_lammps_data_path(path);
