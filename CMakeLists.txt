@@ -63,7 +63,7 @@ if(GRANPACK_FUZZ)
 else()
   file(GLOB_RECURSE GRANPACK_LIB_SOURCES CONFIGURE_DEPENDS
     src/core/*.cpp src/contact/*.cpp src/neighbor/*.cpp src/dynamics/*.cpp
-    src/measure/*.cpp src/response/*.cpp src/protocol/*.cpp src/theory/*.cpp src/io/*.cpp)
+    src/measure/*.cpp src/response/*.cpp src/protocol/*.cpp src/workflow/*.cpp src/theory/*.cpp src/io/*.cpp)
 endif()
 add_library(granpack_lib STATIC ${GRANPACK_LIB_SOURCES})
 # Unity batches: the library's heavy headers (Eigen, fmt, json) are parsed

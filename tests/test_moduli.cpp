@@ -1,4 +1,4 @@
-// The paper's strain-step moduli (protocol/elastic_moduli.h) on a small
+// The paper's strain-step moduli (protocol/strain_step_moduli.h) on a small
 // jammed packing, against the exact linear response:
 // dynamic and linear agree, the affine parts are the same numbers, the
 // frictionless shear modulus is the stress–strain B (Wallace) and not the
@@ -20,7 +20,7 @@
 #include <optional>
 
 #include "dynamics/time_step.h"
-#include "protocol/elastic_moduli.h"
+#include "protocol/strain_step_moduli.h"
 #include "protocol/preparation.h"
 #include "protocol/relaxation_schedule.h"
 #include "response/linear_response.h"

@@ -91,7 +91,7 @@ TEST(VerletList, ContactSetMatchesBruteForce) {
         Config c = random_config(dim, tilt, dim == 3 ? 1000 : 700, seed);
         const double skin = 0.2e-4;
         VerletList list(skin);
-        list.build(c.cell, reduced_of(c.cell, c.x), c.R);
+        list.build(c.cell, reduced_of(c.cell, c.x), c.R, 1);
         const std::vector<PairSet> brute = brute_pairs(c.cell, c.x, c.R, {0.0, skin});
         EXPECT_EQ(listed_pairs(c.cell, list, c.x, c.R, 0.0), brute[0]) << "contacts, dim " << dim << " tilt " << tilt;
         EXPECT_EQ(listed_pairs(c.cell, list, c.x, c.R, skin), brute[1]) << "skin shell, dim " << dim << " tilt " << tilt;
@@ -108,7 +108,7 @@ TEST(VerletList, StaysCompleteUntilItAsksForARebuild) {
     Config c = random_config(dim, 0.3, dim == 3 ? 500 : 400, 11);
     const double skin = 0.2e-4;
     VerletList list(skin);
-    list.build(c.cell, reduced_of(c.cell, c.x), c.R);
+    list.build(c.cell, reduced_of(c.cell, c.x), c.R, 1);
     Random rng(5);
     Mat3 de = Mat3::Zero();
     de(0, 1) = de(1, 0) = 2e-3;  // simple shear increments
@@ -121,7 +121,7 @@ TEST(VerletList, StaysCompleteUntilItAsksForARebuild) {
         p = (Mat3::Identity() + de) * p;
       }
       c.cell.deform(de);
-      if (list.needs_rebuild(c.cell, c.x)) break;
+      if (list.needs_rebuild(c.cell, c.x, 1)) break;
       ++valid_steps;
       last_valid = c;
       if (step % kCheckEvery == 0) {
@@ -140,5 +140,5 @@ TEST(VerletList, RejectsCellsNarrowerThanTwoCutoffs) {
   Cell cell = Cell::cube(3, 3e-4);
   std::vector<Vec3> s{Vec3(0.1, 0.1, 0.1), Vec3(0.6, 0.6, 0.6)};
   VerletList list(1e-5);
-  EXPECT_THROW(list.build(cell, s, {1e-4, 1e-4}), InputError);
+  EXPECT_THROW(list.build(cell, s, {1e-4, 1e-4}, 1), InputError);
 }

@@ -8,8 +8,8 @@
 
 #include "dynamics/time_step.h"
 #include "measure/packing_measures.h"
-#include "io/model_config.h"
-#include "protocol/packing_preparation.h"
+#include "workflow/model_system.h"
+#include "workflow/prepare_job.h"
 #include "protocol/preparation.h"
 #include "test_support.h"
 
@@ -102,7 +102,7 @@ TEST(Prepare, RelaxProtocolCompressesOnWhereTheFinalRelaxationUnloads) {
   // now goes on from the relaxed state: the run converges with p within the
   // protocol's factor 2 of p_t, after a "relaxed" point below p_t / 2 that
   // follows one at or above p_t.
-  io::Model model = io::read_model("", io::ModelOverrides{});
+  io::Model model = read_model("", io::ModelOverrides{});
   model.config.finish();
   for (const std::uint64_t seed : {17u, 28u}) {
     PrepareRequest request;

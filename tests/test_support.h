@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/parallel.h"
+#include "dynamics/parallel.h"
 #include "core/random_gas.h"
 #include "dynamics/system.h"
 

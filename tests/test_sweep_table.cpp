@@ -1,4 +1,4 @@
-// protocol/sweep_table.h: mean and standard error by hand, grouping of runs,
+// workflow/sweep_table.h: mean and standard error by hand, grouping of runs,
 // and the fits Z_c + (p/p0)^a recovering known parameters from synthetic
 // data within the uncertainties they report.
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "protocol/sweep_table.h"
+#include "workflow/sweep_table.h"
 
 namespace granpack {
 namespace {

@@ -1,4 +1,4 @@
-// The thread governor (core/thread_governor.h) on a simulated clock: each
+// The thread governor (dynamics/thread_governor.h) on a simulated clock: each
 // step costs what a model of the machine says for the count it ran with.
 // It must keep the faster count, judge by the mean step time (not the
 // typical step), follow a change of load, and spend little on its checks.
@@ -7,7 +7,8 @@
 #include <functional>
 
 #include "core/error.h"
-#include "core/thread_governor.h"
+#include "dynamics/thread_governor.h"
+#include "workflow/thread_options.h"
 
 namespace granpack {
 namespace {

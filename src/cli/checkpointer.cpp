@@ -46,12 +46,7 @@ void RobustnessOptions::from_json(const nlohmann::json& j) {
   max_overlap = j.at("max_overlap");
 }
 
-BlowUpLimits RobustnessOptions::limits() const {
-  BlowUpLimits l;
-  l.max_overlap_ratio = max_overlap;
-  if (const char* kill = std::getenv("GRANPACK_TEST_KILL_AT_STEP")) l.kill_at_step = std::strtoull(kill, nullptr, 10);
-  return l;
-}
+BlowUpLimits RobustnessOptions::limits() const { return blow_up_limits(max_overlap); }
 
 void RobustnessOptions::refuse_other_options(const CLI::App& cmd) {
   for (const CLI::Option* o : cmd.get_options())

@@ -15,9 +15,9 @@
 #include <filesystem>
 #include <string>
 
-#include "dynamics/step_monitor.h"
 #include "io/checkpoint_store.h"
-#include "protocol/checkpointing.h"
+#include "workflow/blow_up_limits.h"
+#include "io/checkpoint_sink.h"
 
 namespace granpack::cli {
 

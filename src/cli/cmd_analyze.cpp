@@ -11,7 +11,7 @@
 //             (python/render_chains.py).
 // summary.json (with the equilibrium verdict of the packing as read,
 // measure/equilibrium.h), contacts_per_grain.csv, force_distribution.csv.
-// The work: protocol/packing_analysis.h. Exit 2 for bad input (missing
+// The work: workflow/analyze_job.h. Exit 2 for bad input (missing
 // file, bad axis; for --zeta a packing without a rigid backbone or out of
 // balance with fresh springs, unless --force), 1 when the linear response
 // of the network fails.
@@ -29,7 +29,7 @@
 #include "io/force_network_files.h"
 #include "io/lammps_dump.h"
 #include "io/state_file.h"
-#include "protocol/packing_analysis.h"
+#include "workflow/analyze_job.h"
 
 namespace granpack::cli {
 

@@ -24,16 +24,16 @@
 #include "cli/run_output.h"
 #include "core/error.h"
 #include "core/memory_estimate.h"
-#include "core/parallel.h"
+#include "dynamics/parallel.h"
 #include "core/tiling.h"
-#include "core/thread_governor.h"
+#include "workflow/thread_options.h"
 #include "dynamics/step_monitor.h"
 #include "dynamics/time_step.h"
 #include "io/lammps_data.h"
 #include "io/packing_input.h"
 #include "measure/packing_measures.h"
 #include "protocol/compression.h"
-#include "protocol/model_system.h"
+#include "workflow/model_system.h"
 
 namespace granpack::cli {
 
@@ -135,7 +135,7 @@ class CompetingLoad {
 };
 
 struct Timing {
-  std::string threads;  // "1", "2", ... or "auto" (the governor's choice, core/thread_governor.h)
+  std::string threads;  // "1", "2", ... or "auto" (the governor's choice, dynamics/thread_governor.h)
   double wall_s, particle_steps_per_s;
   std::uint64_t neighbor_builds;
   int threads_at_end;  // the count the step loops ran with at the end (1 below parallel_min_grains)

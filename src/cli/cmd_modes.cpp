@@ -13,7 +13,7 @@
 #include "core/error.h"
 #include "io/atomic_write.h"
 #include "io/state_file.h"
-#include "protocol/modes_report.h"
+#include "workflow/modes_job.h"
 
 namespace granpack::cli {
 

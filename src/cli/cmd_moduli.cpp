@@ -1,6 +1,6 @@
 // granpack moduli: elastic moduli of an equilibrium packing.h5 (docs/physics.md
 // "Elastic moduli by strain steps", docs/linear_response.md).
-//   --method dynamic  the paper's strain steps (protocol/elastic_moduli.h):
+//   --method dynamic  the paper's strain steps (protocol/strain_step_moduli.h):
 //                     affine ("MD AM") and relaxed moduli of every test,
 //                     +d and -d, each amplitude of --strain;
 //   --method linear   the exact static response (response/linear_response.h);
@@ -12,7 +12,7 @@
 // traces (tension-positive stress change since the step, and G(t) =
 // dsigma_ab(t) / (2d) for the simple shears). summary.json carries the
 // equilibrium verdict of the packing as read (measure/equilibrium.h) and the
-// response gate (measure/response_gate.h). Exit 2 for a packing without a rigid
+// response gate (workflow/packing_gates.h). Exit 2 for a packing without a rigid
 // backbone or out of balance with fresh springs (unless --force), 1 if a
 // relaxation did not converge.
 #include <fmt/format.h>
@@ -31,7 +31,7 @@
 #include "dynamics/integrator.h"
 #include "io/atomic_write.h"
 #include "io/state_file.h"
-#include "protocol/moduli_run.h"
+#include "workflow/moduli_job.h"
 
 namespace granpack::cli {
 

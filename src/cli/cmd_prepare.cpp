@@ -1,5 +1,5 @@
 // granpack prepare: a random gas -> a jammed packing at the target pressure
-// (docs/preparation.md; the work: protocol/packing_preparation.h). Writes
+// (docs/preparation.md; the work: workflow/prepare_job.h). Writes
 // packing.h5 (also when it fails: the last state, for inspection or a longer
 // run), summary.json, trajectory.csv (p, phi, Z vs step: the compression
 // path of Fig. 3a) and log.jsonl. Exits 1 with a diagnosis when equilibrium
@@ -17,8 +17,8 @@
 #include "core/error.h"
 #include "io/atomic_write.h"
 #include "io/state_file.h"
-#include "protocol/packing_preparation.h"
-#include "protocol/preparation_progress.h"
+#include "workflow/prepare_job.h"
+#include "protocol/preparation_checkpoint.h"
 
 namespace granpack::cli {
 
@@ -53,7 +53,7 @@ void run_prepare(PrepareOptions o) {
   PreparationPlan plan = plan_preparation(o.request, model);
   o.request = plan.request;
   parse_cadence(o.robustness.checkpoint_every);
-  StepMonitor(o.robustness.limits());  // validates --max-overlap before anything is written
+  o.robustness.limits();  // validates --max-overlap before anything is written
   finish_prepare(o, plan.settings, std::move(plan.record), plan.system, nullptr, 0);
 }
 

@@ -1,5 +1,5 @@
 // granpack reproduce: the paper's figures and numbers end to end
-// (docs/reproduce.md). Runs the stages of protocol/reproduce_plan.h (sweeps, moduli,
+// (docs/reproduce.md). Runs the stages of workflow/reproduce_plan.h (sweeps, moduli,
 // theories, analysis) as child processes of this binary, then
 // python/figures.py, which writes DIR/figures/*.png and *.csv,
 // DIR/report.md and DIR/report.html from the stages' JSON and CSV.
@@ -22,7 +22,7 @@
 
 #include "cli/commands.h"
 #include "cli/executor_jobs.h"
-#include "protocol/reproduce_plan.h"
+#include "workflow/reproduce_plan.h"
 #include "cli/run_output.h"
 #include "core/error.h"
 #include "io/atomic_write.h"

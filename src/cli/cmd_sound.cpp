@@ -13,7 +13,7 @@
 #include "core/error.h"
 #include "io/atomic_write.h"
 #include "io/state_file.h"
-#include "protocol/sound_report.h"
+#include "workflow/sound_job.h"
 
 namespace granpack::cli {
 
@@ -23,12 +23,8 @@ using json = nlohmann::json;
 
 struct SoundOptions {
   std::string in, out;
-  std::string polarisation = "both";
-  std::vector<double> strains{1e-7};
-  double wavelength = 10.0, slab = 1.0;
-  int planes = 24;
-  std::string friction = "1e6";
-  std::optional<double> alpha;
+  SoundRequest request;
+  std::string friction = "1e6";  // a number, or "packing"
   bool force = false, plots = true;
   EquilibriumOptions equilibrium;
 };
@@ -47,29 +43,19 @@ std::string waveforms_csv(const PulseRecord& r) {
   return csv;
 }
 
-void run_sound(const SoundOptions& o) {
-  SoundSettings s;
-  if (o.polarisation == "longitudinal") s.polarisations = {Polarisation::longitudinal};
-  else if (o.polarisation == "transverse") s.polarisations = {Polarisation::transverse};
-  s.strains = o.strains;
-  s.wavelength_diameters = o.wavelength;
-  s.slab_diameters = o.slab;
-  s.planes = o.planes;
-  s.check_planes = std::min(4, o.planes);
-  s.alpha = o.alpha;
+void run_sound(SoundOptions o) {
   if (o.friction == "packing") {
-    s.friction = std::nullopt;
+    o.request.pulse_friction = std::nullopt;
   } else {
     try {
-      s.friction = std::stod(o.friction);
+      o.request.pulse_friction = std::stod(o.friction);
     } catch (const std::exception&) {
       throw InputError(fmt::format("--pulse-friction {}: must be a number > 0 or 'packing'", o.friction));
     }
   }
   io::LoadedState loaded = io::read_state_file(o.in);
   System& packing = loaded.system;
-  s.grain_density = loaded.record.material.density;
-  s.validate();
+  const SoundSettings s = sound_settings(o.request, loaded.record.material.density);
   const JudgedPacking judged =
       judge_packing(packing, loaded.record, o.in, o.equilibrium.tolerances, o.force, "a pulse needs a packing at rest");
   fmt::print("{}\n", verdict_line("sound", judged.verdict));
@@ -126,19 +112,19 @@ void add_sound_command(CLI::App& app) {
       ->required();
   cmd->add_option("--out", o->out, "output directory (summary.json, waveforms_*.csv, arrivals.csv, dispersion.csv, *.png)")
       ->required();
-  cmd->add_option("--polarisation", o->polarisation, "longitudinal, transverse or both")
+  cmd->add_option("--polarisation", o->request.polarisation, "longitudinal, transverse or both")
       ->check(CLI::IsMember({"longitudinal", "transverse", "both"}))
       ->capture_default_str();
-  cmd->add_option("--strain", o->strains,
+  cmd->add_option("--strain", o->request.strains,
                   "peak strain of the pulse; a list repeats the pulse (the smallest must lie inside the linear window)")
       ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--wavelength", o->wavelength, "dominant wavelength of the pulse [mean grain diameters]")
+  cmd->add_option("--wavelength", o->request.wavelength, "dominant wavelength of the pulse [mean grain diameters]")
       ->capture_default_str();
-  cmd->add_option("--slab", o->slab, "thickness of the source and recording slabs [mean grain diameters]")
+  cmd->add_option("--slab", o->request.slab, "thickness of the source and recording slabs [mean grain diameters]")
       ->capture_default_str();
-  cmd->add_option("--planes", o->planes, "recording planes")->check(CLI::Range(4, 1000))->capture_default_str();
-  cmd->add_option("--alpha", o->alpha,
+  cmd->add_option("--planes", o->request.planes, "recording planes")->check(CLI::Range(4, 1000))->capture_default_str();
+  cmd->add_option("--alpha", o->request.alpha,
                   "run with the strain steps' law: fresh springs of stiffness alpha k_t in [0, 1] and no sliding (default: "
                   "the packing's own law)");
   cmd->add_option("--pulse-friction", o->friction,

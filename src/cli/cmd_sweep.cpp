@@ -1,9 +1,9 @@
 // granpack sweep: `granpack prepare` over pressures x seeds (x dims, x
-// friction) (the plan: protocol/sweep_plan.h), the runs in parallel as
+// friction) (the plan: workflow/sweep_plan.h), the runs in parallel as
 // separate processes of this binary (K at a time, OMP_NUM_THREADS=1 each)
 // or on a Dask or MPI executor (cli/executor_jobs.h), then the table of
 // means and standard errors over seeds and the fits Z(p), phi(p) of the
-// paper's Eqs. (29), (30) (protocol/sweep_table.h). Writes
+// paper's Eqs. (29), (30) (workflow/sweep_table.h). Writes
 // DIR/runs/<name>/ (each prepare's own output, with output.log),
 // DIR/runs.csv, DIR/sweep.csv, DIR/sweep.json, DIR/summary.json and
 // DIR/log.jsonl. A run that exits 1 (no equilibrium) is recorded as not
@@ -21,8 +21,8 @@
 #include "cli/run_output.h"
 #include "core/error.h"
 #include "io/atomic_write.h"
-#include "protocol/sweep_files.h"
-#include "protocol/sweep_plan.h"
+#include "workflow/sweep_files.h"
+#include "workflow/sweep_plan.h"
 
 namespace granpack::cli {
 

@@ -1,6 +1,6 @@
 // granpack theory emt|gap|scema|single-particle|acoustics: the theories of
 // the paper from plain numbers, as JSON on stdout (docs/theory.md; the
-// reports: protocol/theory_reports.h). Bad values exit 2, naming the
+// reports: workflow/theory_job.h). Bad values exit 2, naming the
 // parameter. `--in packing.h5` (emt, scema, single-particle) takes the
 // material, the dimension, p, the contact density phi_nr Z_nr and the
 // contacts from a packing instead.
@@ -17,7 +17,7 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
-#include "protocol/theory_reports.h"
+#include "workflow/theory_job.h"
 
 namespace granpack::cli {
 

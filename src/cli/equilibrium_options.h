@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "measure/recorded_verdict.h"
+#include "workflow/packing_gates.h"
 
 namespace granpack::cli {
 

@@ -8,7 +8,7 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
-#include "core/thread_governor.h"
+#include "workflow/thread_options.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"granpack: jammed packings of Hertz-Mindlin spheres, their elastic moduli and the theories of "

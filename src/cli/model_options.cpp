@@ -20,6 +20,6 @@ io::ModelOverrides ModelOptions::overrides() const {
   return o;
 }
 
-Model build_model(const ModelOptions& options) { return io::read_model(options.config_path, options.overrides()); }
+Model build_model(const ModelOptions& options) { return read_model(options.config_path, options.overrides()); }
 
 }  // namespace granpack::cli

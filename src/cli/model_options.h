@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "io/model_config.h"
+#include "workflow/model_system.h"
 
 namespace granpack::cli {
 

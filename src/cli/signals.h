@@ -1,6 +1,6 @@
 // SIGINT and SIGTERM for long commands (docs/robustness.md): while a
 // StopSignals is alive the handler only records the signal; the run loop
-// sees it at its next safe point (protocol/checkpointing.h), writes a
+// sees it at its next safe point (io/checkpoint_sink.h), writes a
 // checkpoint, prints how to resume and exits 0.
 #pragma once
 

@@ -14,8 +14,8 @@
 #include <utility>
 
 #include "contact/pair_kernel.h"
-#include "core/parallel.h"
-#include "core/thread_governor.h"
+#include "dynamics/parallel.h"
+#include "dynamics/thread_governor.h"
 #include "dynamics/system.h"
 
 namespace granpack {

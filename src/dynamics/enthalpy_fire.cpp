@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "core/error.h"
-#include "core/parallel.h"
+#include "dynamics/parallel.h"
 #include "dynamics/integrator.h"
 #include "dynamics/time_step.h"
 

@@ -1,6 +1,6 @@
 #include "dynamics/integrator.h"
 
-#include "core/parallel.h"
+#include "dynamics/parallel.h"
 #include "dynamics/step_monitor.h"
 
 namespace granpack {

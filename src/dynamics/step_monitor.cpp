@@ -6,7 +6,6 @@
 #include <cmath>
 
 #include "contact/pair_kernel.h"
-#include "core/option_names.h"
 #include "dynamics/time_step.h"
 
 namespace granpack {
@@ -63,8 +62,7 @@ WorstContact worst_contact(const System& s) {
 
 StepMonitor::StepMonitor(const BlowUpLimits& limits) : limits_(limits) {
   if (!(limits.max_overlap_ratio > 0.0))
-    throw InputError(fmt::format("{}: must be > 0 (a fraction of the smaller radius)",
-                                 option_value("max-overlap", limits.max_overlap_ratio)));
+    throw InputError(fmt::format("largest overlap {}: must be > 0 (a fraction of the smaller radius)", limits.max_overlap_ratio));
   if (limits.check_interval == 0) throw InputError("blow-up check interval must be >= 1 step");
   if (!(limits.energy_growth > 1.0)) throw InputError(fmt::format("energy growth factor {}: must be > 1", limits.energy_growth));
 }
@@ -74,7 +72,7 @@ void StepMonitor::after_step(const System& system, const ForceSummary& forces, d
   if (++steps_seen_ == limits_.kill_at_step) ::raise(SIGKILL);
   if (!std::isfinite(forces.stress.trace())) fail(system, "a contact force is not finite (NaN or inf in the stress)");
   if (!(forces.max_overlap_ratio <= limits_.max_overlap_ratio))
-    fail(system, fmt::format("a half overlap reached {:.3g} of the smaller radius (limit {:.3g}, --max-overlap)",
+    fail(system, fmt::format("a half overlap reached {:.3g} of the smaller radius (limit {:.3g})",
                              forces.max_overlap_ratio, limits_.max_overlap_ratio));
   if (std::isfinite(forces.max_contact_frequency2))
     max_good_frequency2_ = std::max(max_good_frequency2_, forces.max_contact_frequency2);

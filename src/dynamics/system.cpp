@@ -7,6 +7,7 @@
 #include "contact/contact_energy.h"
 #include "contact/pair_kernel.h"
 #include "core/error.h"
+#include "dynamics/parallel.h"
 
 namespace granpack {
 
@@ -48,7 +49,7 @@ void System::clear_history() {
 }
 
 bool System::update_neighbors() {
-  if (!list_.needs_rebuild(cell_, particles_.position)) return false;
+  if (!list_.needs_rebuild(cell_, particles_.position, parallel_threads(size()))) return false;
   rebuild_neighbors();
   return true;
 }
@@ -94,7 +95,7 @@ void System::rebuild_neighbors() {
       }
     }
   }
-  list_.build(cell_, reduced, particles_.radius);
+  list_.build(cell_, reduced, particles_.radius, parallel_threads(size()));
   refresh_pair_constants();
   restore_history(carried);  // pairs that moved out of reach have opened: their history is gone
   ++builds_;
@@ -103,7 +104,7 @@ void System::rebuild_neighbors() {
 void System::restore_neighbors(const Mat3& reference_matrix, const std::vector<Vec3>& reference_reduced,
                                std::uint64_t builds) {
   if (reference_reduced.size() != size()) throw InputError("neighbour reference has the wrong number of grains");
-  list_.build(Cell(dim(), reference_matrix), reference_reduced, particles_.radius);
+  list_.build(Cell(dim(), reference_matrix), reference_reduced, particles_.radius, parallel_threads(size()));
   refresh_pair_constants();
   history_.assign(list_.pairs().size(), Vec3::Zero());
   slip_.clear();

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "core/option_names.h"
 
 namespace granpack::io {
 
@@ -81,17 +80,6 @@ ContactLaw with_overrides(ContactLaw law, const ModelOverrides& overrides) {
   if (overrides.tangential) law.tangential = *overrides.tangential ? TangentialLaw::Mindlin : TangentialLaw::None;
   law.validate();
   return law;
-}
-
-Model read_model(const std::string& config_path, const ModelOverrides& overrides) {
-  Model m = read_model(config_path.empty() ? ConfigReader() : ConfigReader::from_file(config_path));
-  m.law = with_overrides(m.law, overrides);
-  if (overrides.time_step_factor) {
-    if (!(*overrides.time_step_factor > 0.0 && *overrides.time_step_factor < 1.0))
-      throw InputError(fmt::format("{}: must lie in (0, 1)", option_value("time-step-factor", *overrides.time_step_factor)));
-    m.dynamics.time_step_factor = *overrides.time_step_factor;
-  }
-  return m;
 }
 
 }  // namespace granpack::io

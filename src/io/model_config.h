@@ -60,8 +60,4 @@ struct ModelOverrides {
 // tangential part) and validated (InputError naming the option).
 ContactLaw with_overrides(ContactLaw law, const ModelOverrides& overrides);
 
-// The model of the TOML file at `config_path` (empty: the defaults) with
-// the overrides applied and the law validated (InputError naming the option).
-Model read_model(const std::string& config_path, const ModelOverrides& overrides);
-
 }  // namespace granpack::io

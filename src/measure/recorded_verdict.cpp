@@ -6,8 +6,6 @@
 #include <cmath>
 #include <optional>
 
-#include "dynamics/integrator.h"
-#include "measure/measures_json.h"
 
 namespace granpack {
 
@@ -41,26 +39,6 @@ EquilibriumVerdict recorded_verdict(const System& system, const PackingMeasures&
                                     const std::string& file, const EquilibriumTolerances& tolerances) {
   const std::optional<StressTarget> t = recorded_target(record, file, system.dim());
   return equilibrium_verdict(system, m, t ? std::optional<double>(t->value) : std::nullopt, tolerances, t ? t->axis : -1);
-}
-
-JudgedPacking judge_packing(System& packing, const io::RunRecord& record, const std::string& file,
-                            const EquilibriumTolerances& tolerances, bool force, const std::string& why) {
-  prime_forces(packing);
-  JudgedPacking j;
-  j.measures = measure_packing(packing);
-  j.verdict = recorded_verdict(packing, j.measures, record, file, tolerances);
-  j.forced = !j.verdict.at_equilibrium;
-  if (j.forced && !force)
-    throw NotAtEquilibrium(fmt::format("--in {}: not at equilibrium ({}); {} (--force, in Python force=True, runs it anyway)",
-                                       file, j.verdict.summary(), why));
-  return j;
-}
-
-nlohmann::json judged_packing_json(const std::string& file, const JudgedPacking& judged) {
-  return {{"input", file},
-          {"equilibrium", equilibrium_json(judged.verdict)},
-          {"forced", judged.forced},
-          {"pressure", judged.measures.pressure}};
 }
 
 }  // namespace granpack

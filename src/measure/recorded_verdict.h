@@ -3,11 +3,9 @@
 // stress target it was held at from packing.h5's record.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "io/state_file.h"
-#include "core/error.h"
 #include "measure/equilibrium.h"
 #include "measure/packing_measures.h"
 
@@ -24,21 +22,5 @@ namespace granpack {
 EquilibriumVerdict recorded_verdict(const System& system, const PackingMeasures& m, const io::RunRecord& record,
                                     const std::string& file, const EquilibriumTolerances& tolerances);
 
-
-struct JudgedPacking {
-  PackingMeasures measures;
-  EquilibriumVerdict verdict;
-  bool forced = false;  // not at equilibrium, and measured anyway
-};
-
-// What `modes` and `sound` do first: the static forces with the stored
-// history (prime_forces), the measures and the verdict. Unless `force`, a
-// packing not at equilibrium is refused (NotAtEquilibrium, naming `file`,
-// the failed criteria and `why` it matters).
-JudgedPacking judge_packing(System& packing, const io::RunRecord& record, const std::string& file,
-                            const EquilibriumTolerances& tolerances, bool force, const std::string& why);
-
-// {"input", "equilibrium", "forced", "pressure"}: the head of a report.
-nlohmann::json judged_packing_json(const std::string& file, const JudgedPacking& judged);
 
 }  // namespace granpack

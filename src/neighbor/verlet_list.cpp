@@ -7,7 +7,6 @@
 #include <limits>
 
 #include "core/error.h"
-#include "core/parallel.h"
 
 namespace granpack {
 
@@ -65,7 +64,8 @@ constexpr std::size_t kRowBlock = 512;  // rows per work unit; fixed, so output 
 
 }  // namespace
 
-void VerletList::build(const Cell& reference_cell, const std::vector<Vec3>& reduced, const std::vector<double>& radius) {
+void VerletList::build(const Cell& reference_cell, const std::vector<Vec3>& reduced, const std::vector<double>& radius,
+                       int threads) {
   const std::size_t n = reduced.size();
   if (n >= std::numeric_limits<std::uint32_t>::max()) throw InputError("too many grains for 32-bit neighbour indices");
   max_radius_ = radius.empty() ? 0.0 : *std::max_element(radius.begin(), radius.end());
@@ -89,7 +89,6 @@ void VerletList::build(const Cell& reference_cell, const std::vector<Vec3>& redu
   std::vector<std::vector<std::uint8_t>> block_image(blocks);
   std::vector<std::uint32_t> row_count(n, 0);
 
-  const int threads = parallel_threads(n);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1)
   for (std::size_t blk = 0; blk < blocks; ++blk) {
     auto& partner = block_partner[blk];
@@ -140,13 +139,12 @@ void VerletList::build(const Cell& reference_cell, const std::vector<Vec3>& redu
   pairs_.build_transpose();
 }
 
-bool VerletList::needs_rebuild(const Cell& cell, const std::vector<Vec3>& positions) const {
+bool VerletList::needs_rebuild(const Cell& cell, const std::vector<Vec3>& positions, int threads) const {
   if (positions.size() != s0_.size()) return true;
   const Mat3 F = cell.matrix() * H0_.inverse();
   const double e = (F - Mat3::Identity()).norm();
   const Mat3& H = cell.matrix();
   double delta2 = 0.0;
-  const int threads = parallel_threads(positions.size());
 #pragma omp parallel for reduction(max : delta2) schedule(static) num_threads(threads) if (threads > 1)
   for (std::size_t i = 0; i < positions.size(); ++i) delta2 = std::max(delta2, (positions[i] - H * s0_[i]).squaredNorm());
   return skin_ * (1.0 - e) - 2.0 * max_radius_ * e - 2.0 * std::sqrt(delta2) <= 0.0;

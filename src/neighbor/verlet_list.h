@@ -27,9 +27,11 @@ class VerletList {
   explicit VerletList(double skin = 0.0) : skin_(skin) {}
 
   double skin() const { return skin_; }
-  // Throws InputError when the cell is narrower than two cut-offs.
-  void build(const Cell& reference_cell, const std::vector<Vec3>& reduced, const std::vector<double>& radius);
-  bool needs_rebuild(const Cell& cell, const std::vector<Vec3>& positions) const;
+  // Throws InputError when the cell is narrower than two cut-offs. Both
+  // run their loops on `threads` OpenMP threads (the caller's choice:
+  // dynamics/parallel.h); the list does not depend on the count.
+  void build(const Cell& reference_cell, const std::vector<Vec3>& reduced, const std::vector<double>& radius, int threads);
+  bool needs_rebuild(const Cell& cell, const std::vector<Vec3>& positions, int threads) const;
 
   const PairList& pairs() const { return pairs_; }
   const Mat3& reference_matrix() const { return H0_; }

@@ -10,7 +10,7 @@
 #include "measure/packing_measures.h"
 #include "protocol/enthalpy_minimization.h"
 #include "protocol/newton_polish.h"
-#include "protocol/preparation_progress.h"
+#include "protocol/preparation_checkpoint.h"
 
 namespace granpack {
 

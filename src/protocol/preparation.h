@@ -38,7 +38,7 @@
 #include <nlohmann/json.hpp>
 
 #include "measure/equilibrium.h"
-#include "protocol/checkpointing.h"
+#include "io/checkpoint_sink.h"
 #include "protocol/relaxation.h"
 
 namespace granpack {
@@ -90,7 +90,7 @@ using PreparationObserver = std::function<void(const TrajectoryPoint&)>;
 
 // What a checkpoint of a preparation holds beside its live state.
 struct PreparationResume {
-  nlohmann::json progress;              // protocol/preparation_progress.h
+  nlohmann::json progress;              // protocol/preparation_checkpoint.h
   std::map<std::string, System> extras;  // e.g. "accepted" during a trial increment
 };
 

@@ -46,7 +46,7 @@ struct RelaxSettings {
   std::uint64_t settle_window = 0;
   double settle_tolerance = 1e-2;
   std::uint64_t max_steps = 1000000;
-  // Checkpoints (protocol/checkpointing.h): at_check sees the progress at
+  // Checkpoints (io/checkpoint_sink.h): at_check sees the progress at
   // the top of every check, before the check runs; a relaxation given
   // `resume` continues from such a point instead of starting afresh.
   std::function<void(const RelaxProgress&)> at_check;

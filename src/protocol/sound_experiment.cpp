@@ -15,30 +15,6 @@
 
 namespace granpack {
 
-void SoundSettings::validate() const {
-  if (polarisations.empty()) throw InputError("sound: no polarisation given");
-  if (strains.empty()) throw InputError("sound: no strain amplitude given");
-  for (double e : strains)
-    if (!(e > 0.0 && e < 1e-2)) throw InputError(fmt::format("sound --strain {}: must lie in (0, 1e-2)", e));
-  if (!(wavelength_diameters >= 2.0 && std::isfinite(wavelength_diameters)))
-    throw InputError(fmt::format("sound --wavelength {}: must be >= 2 grain diameters (a shorter pulse sees the grains, "
-                                 "not a medium)",
-                                 wavelength_diameters));
-  if (!(slab_diameters > 0.0 && slab_diameters <= wavelength_diameters / 4.0))
-    throw InputError(fmt::format("sound --slab {}: must lie in (0, wavelength / 4 = {}] grain diameters", slab_diameters,
-                                 wavelength_diameters / 4.0));
-  if (check_planes < 2 || check_planes > planes)
-    throw InputError(fmt::format("sound: check planes {} must lie in [2, planes = {}]", check_planes, planes));
-  if (!(window_tolerance > 0.0 && window_tolerance < 1.0))
-    throw InputError(fmt::format("sound: window tolerance {} must lie in (0, 1)", window_tolerance));
-  if (!(time_step >= 0.0)) throw InputError(fmt::format("sound: time step {} must be >= 0 (0: automatic)", time_step));
-  if (!(grain_density > 0.0)) throw InputError(fmt::format("sound: grain density {} must be > 0", grain_density));
-  if (!(settle_tolerance > 0.0 && settle_tolerance < 1e-3))
-    throw InputError(fmt::format("sound: settle tolerance {} must lie in (0, 1e-3)", settle_tolerance));
-  if (alpha && !(*alpha >= 0.0 && *alpha <= 1.0)) throw InputError(fmt::format("sound --alpha {}: must lie in [0, 1]", *alpha));
-  if (friction && !(*friction > 0.0)) throw InputError(fmt::format("sound: pulse friction {} must be > 0", *friction));
-}
-
 namespace {
 
 // Background above this fraction of a pulse's signal is subtracted.
@@ -67,7 +43,6 @@ SoundSpeeds speeds_of(const Moduli& m, int dim, double rho) {
 
 SoundExperiment sound_experiment(const System& given, const SoundSettings& s,
                                  const std::function<void(const std::string&, double)>& progress) {
-  s.validate();
   System packing = s.alpha ? moduli_state(given, ModuliLaw{.alpha = *s.alpha, .friction = s.friction.value_or(kModuliFriction)})
                            : given;
   if (!s.alpha && packing.law().has_tangential() && s.friction) {
@@ -160,7 +135,7 @@ SoundExperiment sound_experiment(const System& given, const SoundSettings& s,
       m.linear = m.linearity_error <= s.window_tolerance;
       if (!m.linear && strain == strains.front())
         throw InputError(fmt::format(
-            "sound --strain {:.3g} lies outside the linear window ({}): the pulses of +strain and -strain differ by "
+            "the pulse strain {:.3g} lies outside the linear window ({}): the pulses of +strain and -strain differ by "
             "{:.3g} of their peak on the first {} planes (limit {:.3g}){}; choose a smaller amplitude",
             strain, to_string(pol), m.linearity_error, s.check_planes, s.window_tolerance,
             m.background_subtracted ? fmt::format(", after subtracting the packing's own motion ({:.3g} of the signal)",

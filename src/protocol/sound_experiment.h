@@ -73,7 +73,6 @@ struct SoundSettings {
   double time_step = 0.0;             // [s]; 0: 0.2 / omega_bound (above)
   double grain_density = 0.0;         // rho_g [kg/m^3], for rho = phi rho_g
   int samples_per_period = 40;
-  void validate() const;
 };
 
 struct SoundSpeeds {

@@ -6,7 +6,6 @@
 #include <cmath>
 
 #include "core/error.h"
-#include "core/option_names.h"
 #include "protocol/relaxation.h"
 
 namespace granpack {
@@ -64,14 +63,12 @@ GlobalDamping default_moduli_damping(double alpha, double time_step) {
 
 System moduli_state(const System& packing, const ModuliLaw& moduli) {
   const double alpha = moduli.alpha;
-  if (!(alpha >= 0.0 && alpha <= 1.0)) throw InputError(fmt::format("{}: must lie in [0, 1]", option_value("alpha", alpha)));
-  if (!(moduli.friction > 0.0)) throw InputError(fmt::format("{}: must be > 0", option_value("friction-coefficient", moduli.friction)));
-  if (moduli.tangential == TangentialLaw::None) throw InputError("--tangential none: use --alpha 0 for frictionless moduli");
   System state = packing;
   ContactLaw law = packing.law();
   law.alpha = alpha;
   law.tangential = alpha > 0.0 ? moduli.tangential : TangentialLaw::None;
   law.friction = moduli.friction;
+  law.validate();  // the requests have checked alpha and mu_f with their own names (workflow/)
   state.set_law(law);
   state.clear_history();  // fresh springs: F_t = 0
   stop_grains(state);

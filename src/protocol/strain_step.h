@@ -100,7 +100,7 @@ struct StrainStepResult {
   double tolerance = 0.0;              // the ratio both had to reach
 };
 
-// Checkpoints inside a relaxation (protocol/checkpointing.h): `at_check`
+// Checkpoints inside a relaxation (io/checkpoint_sink.h): `at_check`
 // sees the system being relaxed at every check that did not end the
 // relaxation, with the result so far and where it stands; a relaxation
 // resumed from such a point goes on with the next step.

@@ -5,7 +5,7 @@
 
 #include <optional>
 
-#include "protocol/packing_analysis.h"
+#include "workflow/analyze_job.h"
 #include "python/json_to_python.h"
 #include "python/packing.h"
 

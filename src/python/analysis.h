@@ -1,5 +1,5 @@
 // granpack.analyze: the microstructure of a Packing by the library's
-// analysis (protocol/packing_analysis.h), as `granpack analyze` reports it.
+// analysis (workflow/analyze_job.h), as `granpack analyze` reports it.
 #pragma once
 
 #include <pybind11/pybind11.h>

@@ -8,10 +8,11 @@
 #include <optional>
 
 #include "core/error.h"
-#include "protocol/modes_report.h"
-#include "protocol/moduli_report.h"
-#include "protocol/moduli_run.h"
-#include "protocol/sound_report.h"
+#include "workflow/modes_job.h"
+#include "workflow/packing_gates.h"
+#include "workflow/moduli_report.h"
+#include "workflow/moduli_job.h"
+#include "workflow/sound_job.h"
 #include "python/convergence.h"
 #include "python/json_to_python.h"
 #include "python/packing.h"
@@ -164,28 +165,18 @@ py::dict modes(const Packing& p, const std::optional<double>& alpha, const std::
   return out;
 }
 
-std::vector<Polarisation> polarisations(const std::string& name) {
-  if (name == "both") return {Polarisation::longitudinal, Polarisation::transverse};
-  if (name == "longitudinal") return {Polarisation::longitudinal};
-  if (name == "transverse") return {Polarisation::transverse};
-  throw InputError(fmt::format("polarisation = '{}': must be 'longitudinal', 'transverse' or 'both'", name));
-}
-
 py::dict sound(const Packing& p, const std::string& polarisation, const std::vector<double>& strains, double wavelength,
                double slab, int planes, const std::optional<double>& alpha, const std::optional<double>& pulse_friction,
                bool force, const py::object& progress) {
-  SoundSettings s;
-  s.polarisations = polarisations(polarisation);
-  s.strains = strains;
-  s.wavelength_diameters = wavelength;
-  s.slab_diameters = slab;
-  if (planes < 4) throw InputError(fmt::format("planes = {}: must be >= 4", planes));
-  s.planes = planes;
-  s.check_planes = std::min(4, planes);
-  s.alpha = alpha;
-  s.friction = pulse_friction;
-  s.grain_density = p.state.record.material.density;
-  s.validate();
+  SoundRequest request;
+  request.polarisation = polarisation;
+  request.strains = strains;
+  request.wavelength = wavelength;
+  request.slab = slab;
+  request.planes = planes;
+  request.alpha = alpha;
+  request.pulse_friction = pulse_friction;
+  const SoundSettings s = sound_settings(request, p.state.record.material.density);
   System packing = p.state.system;
   nlohmann::json summary;
   SoundExperiment e;

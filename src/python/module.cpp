@@ -5,8 +5,8 @@
 #include <pybind11/pybind11.h>
 
 #include "core/error.h"
-#include "core/option_names.h"
-#include "core/thread_governor.h"
+#include "workflow/option_names.h"
+#include "workflow/thread_options.h"
 #include "python/analysis.h"
 #include "python/measurements.h"
 #include "python/packing.h"

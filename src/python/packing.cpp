@@ -9,7 +9,7 @@
 
 #include "core/error.h"
 #include "dynamics/integrator.h"
-#include "io/model_config.h"
+#include "workflow/model_system.h"
 #include "io/packing_input.h"
 #include "io/packing_output.h"
 #include "measure/contacts.h"
@@ -45,7 +45,7 @@ py::array_t<double> vectors(const std::vector<Vec3>& v, int dim, py::handle owne
 
 Packing read(const std::filesystem::path& path, int dim, const std::optional<std::string>& config) {
   if (dim != 2 && dim != 3) throw InputError(fmt::format("dim = {}: must be 2 or 3 (the dimension of a LAMMPS dump or data file)", dim));
-  io::Model model = io::read_model(config.value_or(""), {});
+  io::Model model = read_model(config.value_or(""), {});
   model.config.finish();
   const bool from_state = io::is_hdf5_file(path);
   Packing p{io::load_packing(path, {model.material, model.law, model.dynamics.skin_fraction, dim, {}}), path.string()};

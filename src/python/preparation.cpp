@@ -8,7 +8,8 @@
 #include <optional>
 
 #include "core/error.h"
-#include "protocol/packing_preparation.h"
+#include "workflow/model_system.h"
+#include "workflow/prepare_job.h"
 #include "python/convergence.h"
 #include "python/json_to_python.h"
 #include "python/packing.h"
@@ -69,7 +70,7 @@ py::dict prepare(std::size_t n, double p, int dim, bool friction, const std::str
   io::ModelOverrides overrides;
   overrides.alpha = alpha;
   overrides.friction = friction_coefficient;
-  io::Model model = io::read_model(config.value_or(""), overrides);
+  io::Model model = read_model(config.value_or(""), overrides);
   model.config.finish();
   PreparationPlan plan = plan_preparation(request, model);
   PreparationResult result;

@@ -1,5 +1,5 @@
 // granpack.prepare: a random gas -> a jammed packing, by the library's
-// preparation (protocol/packing_preparation.h), as `granpack prepare` runs it.
+// preparation (workflow/prepare_job.h), as `granpack prepare` runs it.
 #pragma once
 
 #include <pybind11/pybind11.h>

@@ -7,7 +7,7 @@
 #include <map>
 
 #include "core/error.h"
-#include "protocol/theory_reports.h"
+#include "workflow/theory_job.h"
 #include "python/json_to_python.h"
 #include "python/packing.h"
 

@@ -1,4 +1,4 @@
-// The theories on numbers or on a Packing (protocol/theory_reports.h), for
+// The theories on numbers or on a Packing (workflow/theory_job.h), for
 // granpack.theory (python/granpack/theory.py, which names the arguments).
 #pragma once
 

@@ -18,7 +18,7 @@
 #include <sstream>
 #include <thread>
 
-#include "protocol/reproduce_plan.h"
+#include "workflow/reproduce_plan.h"
 #include "test_support.h"
 
 namespace granpack {

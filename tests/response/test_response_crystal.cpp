@@ -12,7 +12,7 @@
 
 #include "core/random_gas.h"
 #include "dynamics/time_step.h"
-#include "protocol/elastic_moduli.h"
+#include "protocol/strain_step_moduli.h"
 #include "response/linear_response.h"
 #include "response_support.h"
 
@@ -219,7 +219,7 @@ TEST(Floppy, DiluteGasHasNoNetwork) {
 }
 
 TEST(FccCrystal, DynamicMethodRelaxesNothingAndMatchesTheClosedForm) {
-  // The paper's strain steps (protocol/elastic_moduli.h) on FCC: the affine
+  // The paper's strain steps (protocol/strain_step_moduli.h) on FCC: the affine
   // forces cancel on every grain, so the relaxation has nothing to do
   // (relaxed = affine), and the measured B is the closed form's
   // (B11 = C11, B12 = C12 + p, B44 = C44 - p/2). d = 1e-7 << xi/R = 1e-3:

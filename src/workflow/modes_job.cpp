@@ -1,0 +1,77 @@
+#include "workflow/modes_job.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "workflow/option_names.h"
+#include "response/linear_response.h"
+
+namespace granpack {
+
+ModesReport modes_report(const System& packing, const ModesOptions& options, int bins) {
+  if (bins < 1) throw InputError(fmt::format("{}: must be >= 1", option_value("bins", bins)));
+  ModesReport r;
+  r.bins = bins;
+  LinearResponseOptions lo;
+  lo.alpha = options.alpha;
+  const LinearResponse response = linear_response(packing, lo);
+  r.modes = vibrational_modes(packing, options);
+  r.rho = r.modes.network_mass / r.modes.volume;
+  if (response.ok() && response.B_moduli.shear > 0.0) {
+    const double M = response.B_moduli.bulk + (packing.dim() == 2 ? 1.0 : 4.0 / 3.0) * response.B_moduli.shear;
+    r.debye = DebyeLaw{packing.dim(), r.modes.volume, std::sqrt(M / r.rho), std::sqrt(response.B_moduli.shear / r.rho)};
+  }
+  r.dos = density_of_states(r.modes, bins);
+  r.plateau = plateau_onset(r.modes, bins);
+  return r;
+}
+
+std::optional<double> debye_density_per_dof(const ModesReport& report, const DosBin& bin) {
+  if (!report.debye) return std::nullopt;
+  return report.debye->density(0.5 * (bin.omega_low + bin.omega_high)) / static_cast<double>(report.modes.dofs);
+}
+
+nlohmann::json modes_json(const ModesReport& report) {
+  using json = nlohmann::json;
+  const VibrationalModes& modes = report.modes;
+  const int dim = modes.dim;
+  json j;
+  j["units"] = {{"pressure", dim == 2 ? "N/m" : "Pa"}, {"omega", "rad/s"}};
+  j["method"] = to_string(modes.method);
+  j["whole_spectrum"] = modes.whole_spectrum;
+  j["converged"] = modes.converged;
+  j["message"] = modes.message;
+  j["alpha"] = modes.alpha;
+  j["rotations"] = modes.rotations;
+  j["grains"] = modes.grains;
+  j["network_grains"] = modes.network_grains;
+  j["network_contacts"] = modes.network_contacts;
+  j["removed"] = modes.rattlers;
+  j["dofs"] = modes.dofs;
+  j["modes_computed"] = modes.eigenvalues.size();
+  j["zero_modes"] = modes.zero_modes;
+  j["expected_zero_modes"] = modes.expected_zero_modes;
+  j["unstable_modes"] = modes.unstable_modes;
+  j["zero_tolerance_1_s2"] = modes.zero_tolerance;
+  j["seconds"] = modes.seconds;
+  j["debye"] = report.debye ? json{{"v_p_m_s", report.debye->v_p},
+                                   {"v_s_m_s", report.debye->v_s},
+                                   {"rho", report.rho},
+                                   {"omega_D_rad_s", report.debye->debye_frequency(dim * static_cast<double>(modes.network_grains))}}
+                            : json(nullptr);
+  const PlateauOnset& plateau = report.plateau;
+  j["omega_star"] = {{"omega_rad_s", plateau.omega ? json(*plateau.omega) : json(nullptr)},
+                     {"upper_bound", plateau.upper_bound},
+                     {"note", plateau.note},
+                     {"criterion", fmt::format("peak of D(omega) / omega^{} over {} bins, resolved with 3 or more occupied bins "
+                                               "below it",
+                                               dim - 1, report.bins)}};
+  double mean_pr = 0.0;
+  for (Eigen::Index k = 0; k < modes.participation.size(); ++k) mean_pr += modes.participation(k);
+  j["mean_participation"] = modes.participation.size() ? mean_pr / static_cast<double>(modes.participation.size()) : 0.0;
+  return j;
+}
+
+}  // namespace granpack

@@ -1,0 +1,210 @@
+#include "workflow/moduli_job.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "core/error.h"
+#include "workflow/option_names.h"
+#include "protocol/relaxation_schedule.h"
+#include "protocol/strain_step.h"
+
+namespace granpack {
+
+using nlohmann::json;
+
+const char* const moduli_traces_header =
+    "alpha,strain,test,sign,step,time_s,dsigma_xx,dsigma_yy,dsigma_zz,dsigma_yz,dsigma_xz,dsigma_xy,G\n";
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string trace_rows(const std::string& test, double alpha, double d, int sign, const StrainStepResult& r) {
+  // G for simple shear in plane ab: the off-diagonal entry of the strain.
+  int a = -1, b = -1;
+  for (int i = 0; i < 3; ++i)
+    for (int k = i + 1; k < 3; ++k)
+      if (r.strain(i, k) != 0.0) a = i, b = k;
+  const bool simple = test.starts_with("simple") && a >= 0;
+  std::string out;
+  for (const auto& s : r.trace) {
+    const Mat3 t = -(s.stress - r.stress_before);  // tension positive
+    out += fmt::format("{},{},{},{},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{}\n", alpha, d, test, sign,
+                       s.step, s.time, t(0, 0), t(1, 1), t(2, 2), t(1, 2), t(0, 2), t(0, 1),
+                       simple ? fmt::format("{:.10g}", t(a, b) / (2.0 * r.strain(a, b))) : "");
+  }
+  return out;
+}
+
+// How a relaxation's time step and damping were chosen (relaxation_schedule.h).
+json schedule_json(const RelaxationSchedule& s) {
+  return {{"time_step_s", s.time_step},
+          {"damping_per_s", s.damping.translational},
+          {"damping_rule", s.damping_rule},
+          {"omega_max_rad_s", s.omega_max},
+          {"omega_max_source", s.omega_max_source},
+          {"omega_min_rad_s", s.omega_min ? json(*s.omega_min) : json(nullptr)},
+          {"force_ratio_floor", s.force_floor},
+          {"stress_floor_pa", s.stress_floor},
+          {"wall_s", s.seconds}};  // the spectrum's
+}
+
+json tally_json(const ModuliTally& t) {
+  return {{"alpha_index", t.alpha_index}, {"dynamic", t.dynamic}, {"linear", t.linear}, {"difference", t.difference},
+          {"traces", t.traces},           {"all_converged", t.all_converged}};
+}
+
+ModuliTally tally_from(const json& j) {
+  ModuliTally t;
+  t.alpha_index = j.at("alpha_index");
+  t.dynamic = j.at("dynamic");
+  t.linear = j.at("linear");
+  t.difference = j.at("difference");
+  t.traces = j.at("traces");
+  t.all_converged = j.at("all_converged");
+  return t;
+}
+
+double number_or_nan(const json& j, const char* key) { return j[key].is_number() ? j[key].get<double>() : NAN; }
+
+std::string result_line(double alpha, const char* method, const json& j) {
+  return fmt::format("moduli: alpha {} {}: K = {:.6g}, mu = {:.6g} (affine {:.6g}, {:.6g}){}", alpha, method,
+                     number_or_nan(j, "K"), number_or_nan(j, "mu"), number_or_nan(j, "K_affine"), number_or_nan(j, "mu_affine"),
+                     j["has_negative_modulus"].get<bool>() ? " NEGATIVE modulus" : "");
+}
+
+}  // namespace
+
+void ModuliRequest::validate() const {
+  if (method != "dynamic" && method != "linear" && method != "both")
+    throw InputError(fmt::format("{}: must be dynamic, linear or both", option_value("method", method)));
+  if (alphas.empty()) throw InputError(option("alpha") + ": give at least one tangential stiffness scale in [0, 1]");
+  for (double a : alphas)
+    if (!(a >= 0.0 && a <= 1.0)) throw InputError(fmt::format("{}: must lie in [0, 1]", option_value("alpha", a)));
+  if (!dynamic()) return;
+  if (strains.empty()) throw InputError(option("strain") + ": give at least one amplitude");
+  for (double d : strains)
+    if (!(d > 0.0 && d <= 1e-2)) throw InputError(fmt::format("{}: amplitudes must lie in (0, 1e-2]", option_value("strain", d)));
+  if (tangential_law_from_string(tangential, option("tangential")) == TangentialLaw::None)
+    throw InputError(fmt::format("{}: the strain steps' tangential law is mindlin or microslip (frictionless moduli: {})",
+                                 option_value("tangential", tangential), option_value("alpha", 0)));
+  if (!(friction > 0.0))
+    throw InputError(fmt::format("{}: must be > 0", option_value("friction-coefficient", friction)));
+  if (!(damping >= 0.0) || !std::isfinite(damping))
+    throw InputError(fmt::format("{}: must be >= 0 [1/s] (0: the default)", option_value("damping", damping)));
+  if (!(relative_tolerance > 0.0 && relative_tolerance < 1.0))
+    throw InputError(fmt::format("{}: must lie in (0, 1)", option_value("relative-tolerance", relative_tolerance)));
+  if (max_steps == 0) throw InputError(option_value("max-steps", 0) + ": the step budget must be at least one step");
+}
+
+json moduli_request_json(const ModuliRequest& r) {
+  return {{"method", r.method},   {"alphas", r.alphas},   {"strains", r.strains},
+          {"tangential", r.tangential}, {"friction", r.friction}, {"damping", r.damping},
+          {"relative_tolerance", r.relative_tolerance}, {"max_steps", r.max_steps}};
+}
+
+ModuliRequest moduli_request_from_json(const json& j) {
+  ModuliRequest r;
+  r.method = j.at("method");
+  r.alphas = j.at("alphas").get<std::vector<double>>();
+  r.strains = j.at("strains").get<std::vector<double>>();
+  r.tangential = j.at("tangential");
+  r.friction = j.at("friction");
+  r.damping = j.at("damping");
+  r.relative_tolerance = j.at("relative_tolerance");
+  r.max_steps = j.at("max_steps");
+  return r;
+}
+
+ModuliLoopResume moduli_loop_resume(const json& progress, System live, std::map<std::string, System> extras) {
+  const json& context = progress.at("context");
+  return {tally_from(context.at("tally")), {progress.at("protocol"), std::move(live), std::move(extras)}, context.at("caller")};
+}
+
+ModuliTally measure_moduli(const System& packing, const ModuliRequest& r, const ModuliStart& start, const ModuliReporter& report,
+                           CheckpointSink* sink, ModuliLoopResume* resume) {
+  r.validate();
+  ModuliTally tally = resume ? resume->tally : ModuliTally{};
+  if (!resume) tally.traces = moduli_traces_header;
+  json at_alpha_start = tally_json(tally), caller = resume ? resume->caller : json();
+  std::optional<ContextSink> with_context;
+  if (sink) with_context.emplace(*sink, [&] { return json{{"tally", at_alpha_start}, {"caller", caller}}; });
+  for (std::size_t index = tally.alpha_index; index < r.alphas.size(); ++index) {
+    const bool resuming = resume && index == resume->tally.alpha_index;
+    tally.alpha_index = index;
+    if (!resuming) {
+      at_alpha_start = tally_json(tally);
+      caller = report.context ? report.context() : json();
+    }
+    const double alpha = r.alphas[index];
+    const std::string key = fmt::format("{}", alpha);
+    if (r.dynamic()) {
+      const auto t0 = std::chrono::steady_clock::now();  // the spectrum of the schedule counts too
+      ModuliSettings s;
+      s.alpha = alpha;
+      s.tangential = tangential_law_from_string(r.tangential, option("tangential"));
+      s.friction = r.friction;
+      s.strains = r.strains;
+      const RelaxationSchedule schedule =
+          relaxation_schedule(moduli_state(packing, ModuliLaw{.alpha = alpha, .tangential = s.tangential}), alpha, r.damping);
+      apply_schedule(schedule, s.step);
+      s.step.relative_tolerance = r.relative_tolerance;
+      s.step.max_steps = r.max_steps;
+      const ElasticModuli e = elastic_moduli(
+          packing, s,
+          [&](const std::string& test, double d, int sign, const StrainStepResult& step) {
+            tally.traces += trace_rows(test, alpha, d, sign, step);
+            if (report.step)
+              report.step({{"alpha", alpha}, {"test", test}, {"strain", d}, {"sign", sign}, {"steps", step.steps},
+                           {"converged", step.converged}, {"unbalanced_after_step", step.unbalanced_after_step},
+                           {"unbalanced_final", step.unbalanced_final}, {"torque_after_step", step.torque_after_step},
+                           {"torque_final", step.torque_final}},
+                          fmt::format("moduli: alpha {} d {:.1e} {} {}: {} steps{}", alpha, d, test, sign > 0 ? "+" : "-",
+                                      step.steps, step.converged ? "" : " (NOT converged)"));
+          },
+          with_context ? &*with_context : nullptr, resuming ? &resume->steps : nullptr);
+      tally.dynamic[key] = dynamic_json(e, start.phi, start.grain_density, seconds_since(t0));
+      tally.dynamic[key]["relaxation"] = schedule_json(schedule);
+      tally.dynamic[key]["relaxation"]["stress_window_steps"] = s.step.stress_window;
+      tally.all_converged = tally.all_converged && e.converged;
+      if (report.note) {
+        report.note(result_line(alpha, "dynamic", tally.dynamic[key]));
+        const AmplitudeResult& headline = e.main();
+        if (headline.plus_minus_difference > s.window_tolerance)
+          report.note(fmt::format("moduli: alpha {}: +d and -d differ by {:.2g} % at d = {:g}: the steps leave the linear regime "
+                                  "at this pressure; smaller amplitudes ({}) show where the moduli stop depending on d",
+                                  alpha, 100.0 * headline.plus_minus_difference, headline.strain, option("strain")));
+      }
+    }
+    if (r.linear()) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const LinearResponse lr = linear_response(packing, {alpha});
+      tally.linear[key] = linear_json(lr, start.phi, start.grain_density, seconds_since(t0));
+      if (report.note) {
+        if (!lr.ok()) report.note(fmt::format("moduli: alpha {}: linear response {}: {}", alpha, to_string(lr.status), lr.message));
+        report.note(result_line(alpha, "linear", tally.linear[key]));
+      }
+    }
+    if (r.dynamic() && r.linear()) tally.difference[key] = difference_json(tally.dynamic[key], tally.linear[key]);
+  }
+  tally.alpha_index = r.alphas.size();
+  return tally;
+}
+
+json moduli_results_json(const ModuliRequest& r, const ModuliTally& tally) {
+  json j{{"strains", r.strains},
+         {"relative_tolerance", r.relative_tolerance},
+         {"tangential_law", r.tangential},
+         {"friction_coefficient", r.friction}};
+  if (r.dynamic()) j["dynamic"] = tally.dynamic;
+  if (r.linear()) j["linear"] = tally.linear;
+  if (r.dynamic() && r.linear()) j["relative_difference"] = tally.difference;
+  return j;
+}
+
+}  // namespace granpack
