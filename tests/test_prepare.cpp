@@ -106,20 +106,20 @@ TEST(Prepare, RelaxProtocolCompressesOnWhereTheFinalRelaxationUnloads) {
   model.config.finish();
   for (const std::uint64_t seed : {17u, 28u}) {
     PrepareRequest request;
-    request.n = 300;
-    request.pressure = 1e5;
+    request.N = 300;
+    request.p = 1e5;
     request.protocol = "relax";
     request.seed = seed;
     PreparationPlan plan = plan_preparation(request, model);
     const PreparationResult r = run_preparation(plan.system, plan.request, plan.settings, {});
     ASSERT_TRUE(r.converged) << "seed " << seed << ": " << r.diagnosis;
-    EXPECT_GE(r.pressure, 0.5 * request.pressure) << "seed " << seed;
-    EXPECT_LE(r.pressure, 2.0 * request.pressure) << "seed " << seed;
+    EXPECT_GE(r.pressure, 0.5 * request.p) << "seed " << seed;
+    EXPECT_LE(r.pressure, 2.0 * request.p) << "seed " << seed;
     bool loaded = false, unloaded = false;
     for (const TrajectoryPoint& t : r.trajectory) {
       if (t.stage != "relaxed") continue;
-      if (t.pressure >= request.pressure) loaded = true;
-      if (loaded && t.pressure < 0.5 * request.pressure) unloaded = true;
+      if (t.pressure >= request.p) loaded = true;
+      if (loaded && t.pressure < 0.5 * request.p) unloaded = true;
     }
     EXPECT_TRUE(unloaded) << "seed " << seed << ": the final relaxation kept its load (the case this test is for)";
   }

@@ -39,13 +39,6 @@ void RobustnessOptions::add_to(CLI::App& cmd, const std::string& command) {
                  "blow-up detection: stop when a half overlap exceeds this fraction of the smaller radius");
 }
 
-nlohmann::json RobustnessOptions::to_json() const { return {{"checkpoint_every", checkpoint_every}, {"max_overlap", max_overlap}}; }
-
-void RobustnessOptions::from_json(const nlohmann::json& j) {
-  checkpoint_every = j.at("checkpoint_every");
-  max_overlap = j.at("max_overlap");
-}
-
 BlowUpLimits RobustnessOptions::limits() const { return blow_up_limits(max_overlap); }
 
 void RobustnessOptions::refuse_other_options(const CLI::App& cmd) {

@@ -35,12 +35,13 @@ struct RobustnessOptions {
   double max_overlap = BlowUpLimits{}.max_overlap_ratio;
 
   void add_to(CLI::App& cmd, const std::string& command);
-  nlohmann::json to_json() const;
-  void from_json(const nlohmann::json& j);
   BlowUpLimits limits() const;
   // With --resume every other option comes from the checkpoint: refuse them.
   static void refuse_other_options(const CLI::App& cmd);
 };
+
+// As a checkpoint stores them (--resume itself is not stored).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RobustnessOptions, checkpoint_every, max_overlap)
 
 // The user's wall-time budget ran out at a safe point: the checkpoint is
 // written and kept (exit 1; the run can be continued with --resume).

@@ -49,23 +49,17 @@ struct ModuliOptions {
   RobustnessOptions robustness;
 };
 
-// What a checkpoint must hold to finish the run as it was started.
-json options_json(const ModuliOptions& o) {
-  return {{"in", std::filesystem::absolute(o.in).string()}, {"request", moduli_request_json(o.request)}, {"force", o.force},
-          {"no_polish", o.no_polish}, {"max_unbalanced", o.max_unbalanced}, {"equilibrium", o.equilibrium.to_json()},
-          {"robustness", o.robustness.to_json()}};
+// What a checkpoint must hold to finish the run as it was started (--out is the directory resumed).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ModuliOptions, in, request, force, no_polish, max_unbalanced, equilibrium, robustness)
+
+json options_json(ModuliOptions o) {
+  o.in = std::filesystem::absolute(o.in).string();
+  return o;
 }
 
 ModuliOptions options_from(const json& j, const std::string& dir) {
-  ModuliOptions o;
+  auto o = j.get<ModuliOptions>();
   o.out = dir;
-  o.in = j.at("in");
-  o.request = moduli_request_from_json(j.at("request"));
-  o.force = j.at("force");
-  o.no_polish = j.at("no_polish");
-  o.max_unbalanced = j.at("max_unbalanced");
-  o.equilibrium.from_json(j.at("equilibrium"));
-  o.robustness.from_json(j.at("robustness"));
   return o;
 }
 

@@ -18,7 +18,6 @@
 #include "io/atomic_write.h"
 #include "io/state_file.h"
 #include "workflow/prepare_job.h"
-#include "protocol/preparation_checkpoint.h"
 
 namespace granpack::cli {
 
@@ -33,7 +32,7 @@ struct PrepareOptions {
 
 // What a checkpoint must hold to finish the run as it was started.
 nlohmann::json options_json(const PrepareOptions& o, const PreparationSettings& s) {
-  return {{"out", o.out}, {"request", request_json(o.request)}, {"settings", settings_json(s)}, {"robustness", o.robustness.to_json()}};
+  return {{"out", o.out}, {"request", o.request}, {"settings", s}, {"robustness", o.robustness}};
 }
 
 std::string trajectory_csv(const std::vector<TrajectoryPoint>& points) {
@@ -61,9 +60,9 @@ void resume_prepare(const std::string& dir) {
   ResumedRun run = read_resumable(dir, "prepare");
   PrepareOptions o;
   o.out = dir;
-  o.request = request_from_json(run.options.at("request"));
-  o.robustness.from_json(run.options.at("robustness"));
-  const PreparationSettings s = preparation_settings_from(run.options.at("settings"));
+  run.options.at("request").get_to(o.request);
+  run.options.at("robustness").get_to(o.robustness);
+  const auto s = run.options.at("settings").get<PreparationSettings>();
   io::RunRecord record = run.checkpoint.state.record;
   PreparationResume resume{std::move(run.progress), std::move(run.checkpoint.extras)};
   finish_prepare(o, s, std::move(record), run.checkpoint.state.system, &resume, run.checkpoint.generation);
@@ -122,7 +121,7 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, io::R
   fmt::print("prepare: {} after {} steps ({:.1f} s): {} = {:.6g} (target {:.6g}), phi = {:.4f}, Z = {:.3f}, Z without rattlers = "
              "{:.3f}, unbalanced force ratio {:.2e} -> {}\n",
              r.converged ? "equilibrium" : "NOT converged", r.steps, wall, summary["stress_controlled"].get<std::string>(),
-             number("stress_controlled_value"), request.pressure, number("phi"), number("Z"), number("Z_nonrattler"),
+             number("stress_controlled_value"), request.p, number("phi"), number("Z"), number("Z_nonrattler"),
              number("unbalanced_force_ratio"),
              o.out);
   if (!r.converged)
@@ -136,9 +135,9 @@ void add_prepare_command(CLI::App& app) {
   auto o = std::make_shared<PrepareOptions>();
   auto* cmd = app.add_subcommand("prepare", "Random gas -> jammed packing at a target pressure (docs/preparation.md)");
   cmd->add_option("--out", o->out, "output directory (packing.h5, summary.json, trajectory.csv, log.jsonl)");
-  cmd->add_option("--N", o->request.n, "number of grains");
+  cmd->add_option("--N", o->request.N, "number of grains");
   cmd->add_option("--dim", o->request.dim, "2 or 3")->check(CLI::IsMember({2, 3}));
-  cmd->add_option("--p", o->request.pressure, "target pressure p_t [Pa] (2D: [N/m])");
+  cmd->add_option("--p", o->request.p, "target pressure p_t [Pa] (2D: [N/m])");
   cmd->add_option("--protocol", o->request.protocol,
                   "servo (hold p_t until equilibrium), relax (relax at fixed cell) or uniaxial (only the last axis strains, "
                   "until its stress sigma_zz is --p at equilibrium: force chains, Fig. 11a; fire: the enthalpy minimisation "

@@ -205,7 +205,7 @@ std::string reproduce_dir(const ReproduceOptions& o) {
 ReproduceScale scale_for(const std::string& asked, const json& earlier, const std::string& out_dir) {
   const std::string name = !asked.empty() ? asked : earlier.is_object() ? earlier["scale"].value("name", "quick") : "quick";
   const ReproduceScale scale = reproduce_scale(name);
-  if (!earlier.is_null() && earlier.value("scale", json()) != scale_json(scale))
+  if (!earlier.is_null() && earlier.value("scale", json()) != json(scale))
     throw InputError(fmt::format("--out {}: holds a reproduction at --scale {} with other settings; resume it with that "
                                  "--scale, or use another directory",
                                  out_dir, earlier.value("scale", json::object()).value("name", "?")));
@@ -220,7 +220,7 @@ void run_reproduce(const ReproduceOptions& o, bool has_analyze) {
   const fs::path dir = fs::absolute(out_dir);
   const json earlier = read_json_or_null(dir / "plan.json");
   const ReproduceScale scale = scale_for(o.scale, earlier, out_dir);
-  const json plan_scale = scale_json(scale);
+  const json plan_scale = scale;
   const std::string python = GRANPACK_PYTHON;
   const fs::path script = fs::path(GRANPACK_SOURCE_DIR) / "python" / "figures.py";
   const std::vector<Stage> stages = reproduce_stages(scale, has_analyze, python, script);

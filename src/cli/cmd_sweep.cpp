@@ -203,7 +203,7 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--dims", o->request.dims, "dimensions, comma-separated: 2 and/or 3");
   cmd->add_option("--friction", o->request.friction, "friction during preparation, comma-separated: off and/or on");
   cmd->add_option("--alpha", o->request.alpha, "tangential stiffness scales for the moduli (recorded only; moduli come later)");
-  cmd->add_option("--N", o->request.n, "grains per packing");
+  cmd->add_option("--N", o->request.N, "grains per packing");
   cmd->add_option("--relaxer", o->request.relaxer, "fire (default: enthalpy minimisation, docs/preparation.md) or damped")->check(CLI::IsMember({"damped", "fire"}));
   cmd->add_option("--protocol", o->request.protocol, "servo or relax (see granpack prepare)")->check(CLI::IsMember({"servo", "relax"}));
   cmd->add_option("--jobs", o->request.jobs, "runs at a time (default: the available cores), each with OMP_NUM_THREADS=1");

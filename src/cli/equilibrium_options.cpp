@@ -42,19 +42,19 @@ void EquilibriumOptions::add_to(CLI::App& cmd) {
       ->capture_default_str();
 }
 
-nlohmann::json EquilibriumOptions::to_json() const {
-  return {{"pressure_tolerance", tolerances.pressure},
-          {"force_tolerance", tolerances.force},
-          {"torque_tolerance", tolerances.torque},
-          {"backbone_floor", tolerances.min_backbone_fraction}};
+void to_json(nlohmann::json& j, const EquilibriumOptions& o) {
+  const EquilibriumTolerances& t = o.tolerances;
+  j = {{"pressure_tolerance", t.pressure}, {"force_tolerance", t.force}, {"torque_tolerance", t.torque},
+       {"backbone_floor", t.min_backbone_fraction}};
 }
 
-void EquilibriumOptions::from_json(const nlohmann::json& j) {
-  tolerances.pressure = j.at("pressure_tolerance");
-  tolerances.force = j.at("force_tolerance");
-  tolerances.torque = j.at("torque_tolerance");
-  tolerances.min_backbone_fraction = j.at("backbone_floor");
-  tolerances.validate();
+void from_json(const nlohmann::json& j, EquilibriumOptions& o) {
+  EquilibriumTolerances& t = o.tolerances;
+  j.at("pressure_tolerance").get_to(t.pressure);
+  j.at("force_tolerance").get_to(t.force);
+  j.at("torque_tolerance").get_to(t.torque);
+  j.at("backbone_floor").get_to(t.min_backbone_fraction);
+  t.validate();
 }
 
 std::string verdict_line(const std::string& command, const EquilibriumVerdict& verdict) {

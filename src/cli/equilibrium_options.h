@@ -21,9 +21,11 @@ struct EquilibriumOptions {
   EquilibriumTolerances tolerances;
 
   void add_to(CLI::App& cmd);
-  nlohmann::json to_json() const;            // for checkpoints
-  void from_json(const nlohmann::json& j);   // validated (InputError)
 };
+
+// As a checkpoint stores them, by their option names; read back validated (InputError).
+void to_json(nlohmann::json& j, const EquilibriumOptions& o);
+void from_json(const nlohmann::json& j, EquilibriumOptions& o);
 
 // "<command>: at equilibrium" or "<command>: NOT at equilibrium: <reasons>".
 std::string verdict_line(const std::string& command, const EquilibriumVerdict& verdict);

@@ -47,7 +47,7 @@ class Preparation {
   PreparationResult run() {
     validate();
     if (resume_ != nullptr) {
-      st_ = preparation_progress_from(resume_->progress);
+      st_ = progress_from<PreparationProgress>(resume_->progress);
       if (observer_)
         for (const TrajectoryPoint& p : r_.trajectory) observer_(p);
     } else {

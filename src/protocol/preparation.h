@@ -73,16 +73,20 @@ struct TrajectoryPoint {
   double pressure, phi, Z, Z_nonrattler, unbalanced_force_ratio;
 };
 
-struct PreparationResult {
-  bool converged = false;
-  std::string diagnosis;   // why it did not converge
+// What a preparation has counted so far (a checkpoint carries it).
+struct PreparationCounters {
   std::uint64_t steps = 0;
-  double pressure = 0.0, unbalanced_force_ratio = 0.0;
   std::uint64_t compression_increments = 0, rejected_increments = 0;
   std::uint64_t newton_iterations = 0;
-  std::string newton_solver;  // the polish's linear solve (response/shifted_solve.h); empty: no polish
   double round_off_floor = 0.0;  // Newton: the estimated floor of the force ratio (0: not polished)
   std::vector<TrajectoryPoint> trajectory;
+};
+
+struct PreparationResult : PreparationCounters {
+  bool converged = false;
+  std::string diagnosis;   // why it did not converge
+  double pressure = 0.0, unbalanced_force_ratio = 0.0;
+  std::string newton_solver;  // the polish's linear solve (response/shifted_solve.h); empty: no polish
   EquilibriumVerdict verdict;    // of the final state
 };
 

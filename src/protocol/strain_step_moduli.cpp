@@ -84,7 +84,7 @@ ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& s, con
   ResumedRelaxation resumed_step;
   bool resuming_step = false;
   if (resume != nullptr) {
-    pr = moduli_progress_from(resume->progress);
+    pr = progress_from<ModuliProgress>(resume->progress);
     if (pr.phase == "steps" && pr.in_relaxation) {
       state = std::move(resume->extras.at("reference"));
       resumed_step = {std::move(resume->live), pr.partial, pr.point};
@@ -102,7 +102,7 @@ ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& s, con
     p.in_relaxation = in_relaxation;
     p.partial = partial;
     p.point = point;
-    return moduli_progress_json(p);
+    return progress_json(p);
   };
   if (pr.phase == "settle") {
     const bool mid_settle = resume != nullptr && pr.in_relaxation;

@@ -52,8 +52,8 @@ py::dict prepare(std::size_t n, double p, int dim, bool friction, const std::str
                  double time_step, const std::optional<std::string>& config, const std::optional<double>& alpha,
                  const std::optional<double>& friction_coefficient, const py::object& progress) {
   PrepareRequest request;
-  request.n = n;
-  request.pressure = p;
+  request.N = n;
+  request.p = p;
   request.dim = dim;
   request.friction = friction ? "on" : "off";
   request.protocol = protocol;

@@ -54,22 +54,6 @@ json schedule_json(const RelaxationSchedule& s) {
           {"wall_s", s.seconds}};  // the spectrum's
 }
 
-json tally_json(const ModuliTally& t) {
-  return {{"alpha_index", t.alpha_index}, {"dynamic", t.dynamic}, {"linear", t.linear}, {"difference", t.difference},
-          {"traces", t.traces},           {"all_converged", t.all_converged}};
-}
-
-ModuliTally tally_from(const json& j) {
-  ModuliTally t;
-  t.alpha_index = j.at("alpha_index");
-  t.dynamic = j.at("dynamic");
-  t.linear = j.at("linear");
-  t.difference = j.at("difference");
-  t.traces = j.at("traces");
-  t.all_converged = j.at("all_converged");
-  return t;
-}
-
 double number_or_nan(const json& j, const char* key) { return j[key].is_number() ? j[key].get<double>() : NAN; }
 
 std::string result_line(double alpha, const char* method, const json& j) {
@@ -102,28 +86,9 @@ void ModuliRequest::validate() const {
   if (max_steps == 0) throw InputError(option_value("max-steps", 0) + ": the step budget must be at least one step");
 }
 
-json moduli_request_json(const ModuliRequest& r) {
-  return {{"method", r.method},   {"alphas", r.alphas},   {"strains", r.strains},
-          {"tangential", r.tangential}, {"friction", r.friction}, {"damping", r.damping},
-          {"relative_tolerance", r.relative_tolerance}, {"max_steps", r.max_steps}};
-}
-
-ModuliRequest moduli_request_from_json(const json& j) {
-  ModuliRequest r;
-  r.method = j.at("method");
-  r.alphas = j.at("alphas").get<std::vector<double>>();
-  r.strains = j.at("strains").get<std::vector<double>>();
-  r.tangential = j.at("tangential");
-  r.friction = j.at("friction");
-  r.damping = j.at("damping");
-  r.relative_tolerance = j.at("relative_tolerance");
-  r.max_steps = j.at("max_steps");
-  return r;
-}
-
 ModuliLoopResume moduli_loop_resume(const json& progress, System live, std::map<std::string, System> extras) {
   const json& context = progress.at("context");
-  return {tally_from(context.at("tally")), {progress.at("protocol"), std::move(live), std::move(extras)}, context.at("caller")};
+  return {context.at("tally").get<ModuliTally>(), {progress.at("protocol"), std::move(live), std::move(extras)}, context.at("caller")};
 }
 
 ModuliTally measure_moduli(const System& packing, const ModuliRequest& r, const ModuliStart& start, const ModuliReporter& report,
@@ -131,14 +96,14 @@ ModuliTally measure_moduli(const System& packing, const ModuliRequest& r, const 
   r.validate();
   ModuliTally tally = resume ? resume->tally : ModuliTally{};
   if (!resume) tally.traces = moduli_traces_header;
-  json at_alpha_start = tally_json(tally), caller = resume ? resume->caller : json();
+  json at_alpha_start = tally, caller = resume ? resume->caller : json();
   std::optional<ContextSink> with_context;
   if (sink) with_context.emplace(*sink, [&] { return json{{"tally", at_alpha_start}, {"caller", caller}}; });
   for (std::size_t index = tally.alpha_index; index < r.alphas.size(); ++index) {
     const bool resuming = resume && index == resume->tally.alpha_index;
     tally.alpha_index = index;
     if (!resuming) {
-      at_alpha_start = tally_json(tally);
+      at_alpha_start = tally;
       caller = report.context ? report.context() : json();
     }
     const double alpha = r.alphas[index];

@@ -35,8 +35,9 @@ struct ModuliRequest {
   void validate() const;  // InputError naming the option
 };
 
-nlohmann::json moduli_request_json(const ModuliRequest& r);
-ModuliRequest moduli_request_from_json(const nlohmann::json& j);
+// As a checkpoint stores it (the keys are the members' names).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ModuliRequest, method, alphas, strains, tangential, friction, damping, relative_tolerance,
+                                   max_steps)
 
 // What the loop has measured: keyed by alpha.
 struct ModuliTally {
@@ -46,6 +47,7 @@ struct ModuliTally {
   std::string traces;  // traces.csv's rows (moduli_traces_header)
   bool all_converged = true;  // every strain-step relaxation reached its tolerance
 };
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ModuliTally, alpha_index, dynamic, linear, difference, traces, all_converged)
 
 // traces.csv's header: the tension-positive stress change since each step,
 // and G(t) = dsigma_ab(t) / (2d) for the simple shears.

@@ -41,9 +41,9 @@ Vec3 aspect_of(const PrepareRequest& o) {
 // The request's own ranges, before anything is built; fills in the defaults.
 void validate_request(PrepareRequest& o) {
   if (o.dim != 2 && o.dim != 3) throw InputError(fmt::format("{}: must be 2 or 3", option_value("dim", o.dim)));
-  if (!(o.pressure > 0.0))
-    throw InputError(fmt::format("{}: the target pressure must be > 0 [Pa] (2D: [N/m])", option_value("p", o.pressure)));
-  if (o.n == 0) throw InputError(option_value("N", 0) + ": need at least one grain");
+  if (!(o.p > 0.0))
+    throw InputError(fmt::format("{}: the target pressure must be > 0 [Pa] (2D: [N/m])", option_value("p", o.p)));
+  if (o.N == 0) throw InputError(option_value("N", 0) + ": need at least one grain");
   if (o.protocol != "servo" && o.protocol != "relax" && o.protocol != "uniaxial")
     throw InputError(fmt::format("{}: must be servo, relax or uniaxial", option_value("protocol", o.protocol)));
   if (o.friction != "on" && o.friction != "off")
@@ -97,11 +97,11 @@ void check_feasible(const PrepareRequest& o, const System& gas, const Preparatio
   }
   const double cutoff = 2.0 * gas.particles().max_radius() + gas.neighbors().skin();
   if (side < 2.0 * cutoff) {
-    const double needed = static_cast<double>(o.n) * std::pow(2.0 * cutoff / side, o.dim);
+    const double needed = static_cast<double>(o.N) * std::pow(2.0 * cutoff / side, o.dim);
     throw InputError(
         fmt::format("{}: too few grains: the {}D cell would shrink to {:.3g} m, less than two neighbour "
                     "cut-offs ({:.3g} m); use at least {:.0f} grains",
-                    option_value("N", o.n), o.dim, side, 2.0 * cutoff, std::ceil(needed)));
+                    option_value("N", o.N), o.dim, side, 2.0 * cutoff, std::ceil(needed)));
   }
   // Reaching jamming (phi about 0.64 in 3D, 0.84 in 2D) from the gas takes
   // at least this many steps (FIRE's steps grow to dt_max).
@@ -152,57 +152,15 @@ PreparationResult prepare_uniaxially(System& system, const PreparationSettings& 
 
 }  // namespace
 
-nlohmann::json request_json(const PrepareRequest& r) {
-  return {{"N", r.n},
-          {"dim", r.dim},
-          {"p", r.pressure},
-          {"protocol", r.protocol},
-          {"friction", r.friction},
-          {"relaxer", r.relaxer},
-          {"cell", r.cell},
-          {"seed", r.seed},
-          {"initial_phi", r.initial_phi},
-          {"aspect", r.aspect},
-          {"compression_rate", r.compression_rate},
-          {"pressure_tolerance", r.pressure_tolerance},
-          {"force_tolerance", r.force_tolerance},
-          {"fire_tolerance", r.fire_tolerance},
-          {"max_steps", r.max_steps},
-          {"max_time", r.max_time},
-          {"time_step", r.time_step}};
-}
-
-PrepareRequest request_from_json(const nlohmann::json& j) {
-  PrepareRequest r;
-  r.n = j.at("N");
-  r.dim = j.at("dim");
-  r.pressure = j.at("p");
-  r.protocol = j.at("protocol");
-  r.friction = j.at("friction");
-  r.relaxer = j.at("relaxer");
-  r.cell = j.at("cell");
-  r.seed = j.at("seed");
-  r.initial_phi = j.at("initial_phi");
-  r.aspect = j.at("aspect").get<std::vector<double>>();
-  r.compression_rate = j.at("compression_rate");
-  r.pressure_tolerance = j.at("pressure_tolerance");
-  r.force_tolerance = j.at("force_tolerance");
-  r.fire_tolerance = j.at("fire_tolerance");
-  r.max_steps = j.at("max_steps");
-  r.max_time = j.at("max_time");
-  r.time_step = j.at("time_step");
-  return r;
-}
-
 PreparationPlan plan_preparation(PrepareRequest o, const io::Model& model) {
   validate_request(o);
   const bool frictional = o.friction == "on";
   ContactLaw law = frictional ? model.law : ContactLaw::frictionless(model.material);
   if (frictional && !law.has_tangential()) law.tangential = TangentialLaw::Mindlin;
   const Vec3 aspect = aspect_of(o);
-  PreparationPlan plan{o, PreparationSettings{}, make_gas_system(model, o.n, o.dim, o.initial_phi, o.seed, law, aspect), {}};
+  PreparationPlan plan{o, PreparationSettings{}, make_gas_system(model, o.N, o.dim, o.initial_phi, o.seed, law, aspect), {}};
   PreparationSettings& s = plan.settings;
-  s.target_pressure = o.pressure;
+  s.target_pressure = o.p;
   s.protocol = o.protocol == "relax" ? PrepProtocol::Relax : PrepProtocol::Servo;  // uniaxial + fire: a servo on sigma_zz
   s.relaxer = o.relaxer == "fire" ? Relaxer::Fire : Relaxer::Damped;
   s.time_step = o.time_step > 0.0 ? o.time_step : model_time_step(model, plan.system);
@@ -226,7 +184,7 @@ PreparationPlan plan_preparation(PrepareRequest o, const io::Model& model) {
 
 std::string protocol_record(const PrepareRequest& o, std::optional<bool> converged) {
   nlohmann::json j{{"name", "prepare"}, {"protocol", o.protocol}, {"friction", o.friction}, {"relaxer", o.relaxer},
-                   {"cell", o.cell},    {"p_target", o.pressure}, {"seed", o.seed}};
+                   {"cell", o.cell},    {"p_target", o.p}, {"seed", o.seed}};
   if (converged) j["converged"] = *converged;
   return j.dump();
 }
@@ -242,7 +200,7 @@ PreparationResult run_preparation(System& system, const PrepareRequest& request,
         report({{"step", t.step}, {"stage", t.stage}, {"p", t.pressure}, {"phi", t.phi}, {"Z", t.Z},
                 {"Z_nonrattler", t.Z_nonrattler}, {"unbalanced_force_ratio", t.unbalanced_force_ratio}},
                fmt::format("prepare: step {} [{}] p = {:.4g} (target {:.4g}), phi = {:.4f}, Z = {:.3f}, unbalanced {:.2e}", t.step,
-                           t.stage, t.pressure, request.pressure, t.phi, t.Z_nonrattler, t.unbalanced_force_ratio));
+                           t.stage, t.pressure, request.p, t.phi, t.Z_nonrattler, t.unbalanced_force_ratio));
       },
       sink, resume);
 }
@@ -266,10 +224,10 @@ nlohmann::json preparation_summary(const System& system, const PrepareRequest& o
   // The stress --p sets: p, or sigma_zz (2D: sigma_yy) in a uniaxial cell.
   const bool uniaxial = o.protocol == "uniaxial";
   const double controlled = uniaxial ? m.stress(system.dim() - 1, system.dim() - 1) : m.pressure;
-  summary.update({{"p_target", o.pressure},
+  summary.update({{"p_target", o.p},
                   {"stress_controlled", uniaxial ? (system.dim() == 3 ? "sigma_zz" : "sigma_yy") : "p"},
                   {"stress_controlled_value", controlled},
-                  {"pressure_deviation", std::abs(controlled - o.pressure) / o.pressure},
+                  {"pressure_deviation", std::abs(controlled - o.p) / o.p},
                   {"pressure_tolerance", o.pressure_tolerance},
                   {"force_tolerance", o.force_tolerance},
                   {"converged", r.converged},

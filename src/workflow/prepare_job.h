@@ -16,16 +16,16 @@
 
 #include "io/model_config.h"
 #include "io/state_file.h"
-#include "protocol/preparation.h"
+#include "protocol/preparation_checkpoint.h"
 
 namespace granpack {
 
 // What a preparation is asked for. Zeros mean "the default", filled in by
 // plan_preparation. Names as on the command line (`granpack prepare --help`).
 struct PrepareRequest {
-  std::size_t n = 10000;
+  std::size_t N = 10000;
   int dim = 3;
-  double pressure = 1e5;  // p_t [Pa] (2D: N/m); uniaxial: sigma_zz (2D: sigma_yy)
+  double p = 1e5;  // p_t [Pa] (2D: N/m); uniaxial: sigma_zz (2D: sigma_yy)
   std::string protocol = "servo";  // servo | relax | uniaxial
   std::string friction = "off";    // on: tangential springs and Coulomb friction from the gas
   std::string relaxer = "fire";    // fire | damped
@@ -43,8 +43,10 @@ struct PrepareRequest {
   double time_step = 0.0;          // [s]; 0: the model's (Appendix D)
 };
 
-nlohmann::json request_json(const PrepareRequest& r);
-PrepareRequest request_from_json(const nlohmann::json& j);
+// As a checkpoint stores it (the keys are the members' names).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PrepareRequest, N, dim, p, protocol, friction, relaxer, cell, seed, initial_phi, aspect,
+                                   compression_rate, pressure_tolerance, force_tolerance, fire_tolerance, max_steps,
+                                   max_time, time_step)
 
 // The run a request implies: its gas, settings and record.
 struct PreparationPlan {

@@ -100,7 +100,7 @@ std::vector<StageJob> sweep_jobs(const fs::path& dir, const std::string& id, std
 std::vector<StageJob> uniaxial_jobs(const fs::path& dir, const ReproduceScale& s) {
   const fs::path out = dir / "uniaxial";
   return {granpack_job({"prepare", "--protocol", "uniaxial", "--friction", "on", "--N", std::to_string(s.N_uniaxial), "--p",
-                        number(s.uniaxial_stress), "--seed", "1", "--out", out.string()},
+                        number(s.uniaxial_stress_Pa), "--seed", "1", "--out", out.string()},
                        out, dir / "logs" / "uniaxial.log")};
 }
 
@@ -116,7 +116,7 @@ std::string sound_name(double p) { return fmt::format("p{:.0e}", p); }
 // The long packings of the sound pulses, seed 1.
 std::vector<StageJob> sound_packing_jobs(const fs::path& dir, const ReproduceScale& s) {
   std::vector<StageJob> jobs;
-  for (double p : s.sound_pressures) {
+  for (double p : s.sound_pressures_Pa) {
     const fs::path out = dir / "sound_packings" / sound_name(p);
     jobs.push_back(granpack_job({"prepare", "--N", std::to_string(s.N_sound), "--p", number(p), "--aspect",
                                  fmt::format("{:g},1,1", s.sound_aspect), "--seed", "1", "--out", out.string()},
@@ -128,12 +128,12 @@ std::vector<StageJob> sound_packing_jobs(const fs::path& dir, const ReproduceSca
 // A pulse of each polarisation at alpha = 1 through each converged long packing.
 std::vector<StageJob> sound_jobs(const fs::path& dir, const ReproduceScale& s) {
   std::vector<StageJob> jobs;
-  for (double p : s.sound_pressures) {
+  for (double p : s.sound_pressures_Pa) {
     const fs::path packing = dir / "sound_packings" / sound_name(p);
     if (!fs::exists(packing / "summary.json") || !read_json(packing / "summary.json").at("converged").get<bool>()) continue;
     const fs::path out = dir / "sound" / sound_name(p);
     jobs.push_back(granpack_job({"sound", "--in", (packing / "packing.h5").string(), "--alpha", "1", "--wavelength",
-                                 fmt::format("{:g}", s.sound_wavelength), "--out", out.string()},
+                                 fmt::format("{:g}", s.sound_wavelength_diameters), "--out", out.string()},
                                 out, dir / "logs" / "sound" / (sound_name(p) + ".log")));
   }
   return jobs;
@@ -154,7 +154,7 @@ std::vector<StageJob> moduli_jobs(const fs::path& dir, const ReproduceScale& s) 
   std::vector<StageJob> jobs;
   for (const char* sweep : kSweeps)
     for (const Packing& p : converged_packings(dir, sweep)) {
-      const bool reference = p.dim == 3 && same_pressure(p.p_target, s.reference_pressure);
+      const bool reference = p.dim == 3 && same_pressure(p.p_target, s.reference_pressure_Pa);
       const fs::path out = dir / "moduli" / p.sweep / p.name;
       jobs.push_back(granpack_job({"moduli", "--in", p.file.string(), "--method", "linear", "--alpha",
                                    join(reference ? s.reference_alphas : s.alphas), "--out", out.string()},
@@ -166,11 +166,11 @@ std::vector<StageJob> moduli_jobs(const fs::path& dir, const ReproduceScale& s) 
 // The paper's strain steps on the reference packing of seed 1 (Fig. 8, MD of Fig. 7).
 std::vector<StageJob> dynamic_jobs(const fs::path& dir, const ReproduceScale& s) {
   for (const Packing& p : converged_packings(dir, "sweep3d"))
-    if (p.seed == 1 && same_pressure(p.p_target, s.reference_pressure)) {
+    if (p.seed == 1 && same_pressure(p.p_target, s.reference_pressure_Pa)) {
       const fs::path out = dir / "moduli_dynamic";
       return {granpack_job({"moduli", "--in", p.file.string(), "--method", "dynamic", "--alpha", join(s.dynamic_alphas),
                             "--strain", fmt::format("{:g}", s.dynamic_strain), "--relative-tolerance",
-                            fmt::format("{:g}", s.dynamic_tolerance), "--out", out.string()},
+                            fmt::format("{:g}", s.dynamic_relative_tolerance), "--out", out.string()},
                            out, dir / "logs" / "moduli_dynamic.log")};
     }
   return {};
@@ -264,7 +264,7 @@ std::vector<StageJob> gap_emt_jobs(const fs::path& dir, const ReproduceScale& s)
   if (targets.size() < 2) return {};
   const double phi = mean_phi_at(measured, *std::min_element(targets.begin(), targets.end()));
   const std::string fit = fit_pairs(measured);
-  const std::vector<double> grid = curve_pressures(s.pressures, s.curve_points);
+  const std::vector<double> grid = curve_pressures(s.pressures_Pa, s.corrected_emt_curve_points);
   std::vector<StageJob> jobs;
   for (std::size_t k = 0; k < grid.size(); ++k)
     jobs.push_back(theory_job({"gap", "--fit", fit, "--p", number(grid[k]), "--phi", number(phi), "--Zc",
@@ -279,7 +279,7 @@ std::vector<StageJob> theory_jobs(const fs::path& dir, const ReproduceScale& s) 
   for (const char* sweep : {"sweep3d", "sweep2d"})
     for (const Packing& p : converged_packings(dir, sweep)) {
       const fs::path out = root / p.sweep / p.name;
-      const bool reference = p.dim == 3 && same_pressure(p.p_target, s.reference_pressure);
+      const bool reference = p.dim == 3 && same_pressure(p.p_target, s.reference_pressure_Pa);
       for (double a : reference ? s.reference_alphas : s.alphas)
         jobs.push_back(theory_job({"emt", "--in", p.file.string(), "--alpha", number(a)},
                                   out / fmt::format("emt_alpha{:g}.json", a)));
@@ -294,10 +294,10 @@ std::vector<StageJob> theory_jobs(const fs::path& dir, const ReproduceScale& s) 
     }
   // Corrected EMT (Eqs. (12), (14) with Z(p), phi(p)): with the run's own
   // fits where the sweep has them, and with the paper's fits.
-  for (const auto& [sweep, dim, pressures] : {std::tuple{"sweep3d", 3, s.pressures}, std::tuple{"sweep2d", 2, s.pressures_2d}}) {
+  for (const auto& [sweep, dim, pressures] : {std::tuple{"sweep3d", 3, s.pressures_Pa}, std::tuple{"sweep2d", 2, s.pressures_2d_N_per_m}}) {
     if (pressures.empty()) continue;
     const std::vector<std::string> own = fit_options(dir, sweep);
-    const std::vector<double> grid = curve_pressures(pressures, s.curve_points);
+    const std::vector<double> grid = curve_pressures(pressures, s.corrected_emt_curve_points);
     for (const auto& [source, fit] : {std::pair{"own_fit", own}, std::pair{"paper_fit", std::vector<std::string>{}}}) {
       if (std::string(source) == "own_fit" && fit.empty()) continue;
       for (double a : {0.0, 1.0})
@@ -317,14 +317,14 @@ std::vector<StageJob> theory_jobs(const fs::path& dir, const ReproduceScale& s) 
 std::vector<StageJob> analyze_jobs(const fs::path& dir, const ReproduceScale& s) {
   std::vector<StageJob> jobs;
   for (const Packing& p : converged_packings(dir, "sweep3d"))
-    if (p.seed == 1 && same_pressure(p.p_target, s.reference_pressure)) {
+    if (p.seed == 1 && same_pressure(p.p_target, s.reference_pressure_Pa)) {
       const fs::path out = dir / "analyze" / "3d";
       jobs.push_back(granpack_job({"analyze", "--in", p.file.string(), "--out", out.string(), "--zeta", "--alpha", "1",
                                    "--chains", "--chain-axis", "z"},
                                   out, dir / "logs" / "analyze_3d.log"));
     }
   for (const Packing& p : converged_packings(dir, "sweep2d"))
-    if (p.seed == 1 && same_pressure(p.p_target, s.reference_pressure_2d)) {
+    if (p.seed == 1 && same_pressure(p.p_target, s.reference_pressure_2d_N_per_m)) {
       const fs::path out = dir / "analyze" / "2d";
       jobs.push_back(granpack_job({"analyze", "--in", p.file.string(), "--out", out.string(), "--chains", "--chain-axis", "y"},
                                   out, dir / "logs" / "analyze_2d.log"));
@@ -346,18 +346,18 @@ ReproduceScale reproduce_scale(const std::string& name) {
   if (name == "tiny") {  // the end-to-end test: every stage, in seconds
     s.N = s.N_2d = 150;
     s.N_finite_size = 100;
-    s.pressures = {1e5, 1e6};
-    s.pressures_2d = {20.0, 200.0};
+    s.pressures_Pa = {1e5, 1e6};
+    s.pressures_2d_N_per_m = {20.0, 200.0};
     s.seeds = 1;
     s.alphas = {0.0, 1.0};
     s.reference_alphas = {0.0, 0.5, 1.0};
     s.dynamic_alphas = {1.0};
-    s.dynamic_tolerance = 1e-2;
-    s.curve_points = 6;
+    s.dynamic_relative_tolerance = 1e-2;
+    s.corrected_emt_curve_points = 6;
     s.N_uniaxial = 150;
     s.N_sound = 600;
-    s.sound_pressures = {1e6};
-    s.sound_wavelength = 6.0;
+    s.sound_pressures_Pa = {1e6};
+    s.sound_wavelength_diameters = 6.0;
     s.note = "test scale: two pressures, one seed (no fits of Z(p), phi(p): they need three pressures); no frictional "
              "sweep (one uniaxial frictional packing, N = 150, for Fig. 11a); strain steps at alpha = 1 only, relaxed to 1e-2 of the initial unbalanced force";
   } else if (name == "quick") {  // make demo: under 10 minutes on 2 cores
@@ -365,17 +365,17 @@ ReproduceScale reproduce_scale(const std::string& name) {
     s.N_2d = 500;
     s.N_finite_size = 432;
     s.N_friction = 300;
-    s.pressures = {1e4, 1e5, 1e6, 1e7, 1e8};
-    s.pressures_2d = {2.0, 20.0, 200.0, 2e3, 2e4};
-    s.pressures_friction = {1e5, 1e6};
+    s.pressures_Pa = {1e4, 1e5, 1e6, 1e7, 1e8};
+    s.pressures_2d_N_per_m = {2.0, 20.0, 200.0, 2e3, 2e4};
+    s.pressures_friction_Pa = {1e5, 1e6};
     s.N_uniaxial = 1000;
     s.N_sound = 2000;
-    s.sound_pressures = {1e5, 1e6};
+    s.sound_pressures_Pa = {1e5, 1e6};
     s.seeds = 2;
     s.alphas = {0.0, 1.0};
     s.reference_alphas = all_alphas;
     s.dynamic_alphas = {1.0};
-    s.dynamic_tolerance = 1e-4;
+    s.dynamic_relative_tolerance = 1e-4;
     s.note = "quick scale: N = 1000 (2D: 500), five pressures from 10 kPa, two seeds; a small frictional sweep "
              "(Fig. 3b: N = 300, two pressures); one frictional packing under uniaxial compression (Fig. 11a: N = "
              "1000, sigma_zz = 10 kPa); sound pulses through N = 2000 long packings at two pressures; strain steps at alpha = 1 only (the paper's G(t) is at "
@@ -383,50 +383,21 @@ ReproduceScale reproduce_scale(const std::string& name) {
   } else if (name == "paper") {  // the paper's N (docs/physics.md): hours
     s.N = s.N_2d = s.N_friction = s.N_uniaxial = 10000;
     s.N_finite_size = 432;
-    s.pressures = {1e4, 3e4, 1e5, 3e5, 1e6, 3e6, 1e7, 1e8};
-    s.pressures_2d = {2.0, 6.0, 20.0, 60.0, 200.0, 600.0, 2e3, 2e4};
-    s.pressures_friction = {1e4, 1e5, 1e6, 1e7};
+    s.pressures_Pa = {1e4, 3e4, 1e5, 3e5, 1e6, 3e6, 1e7, 1e8};
+    s.pressures_2d_N_per_m = {2.0, 6.0, 20.0, 60.0, 200.0, 600.0, 2e3, 2e4};
+    s.pressures_friction_Pa = {1e4, 1e5, 1e6, 1e7};
     s.seeds = 3;
     s.alphas = all_alphas;
     s.reference_alphas = all_alphas;
     s.dynamic_alphas = {0.0, 0.2, 1.0};
     s.N_sound = 10000;
-    s.sound_pressures = {1e5, 1e6, 1e7};
+    s.sound_pressures_Pa = {1e5, 1e6, 1e7};
     s.sound_aspect = 16.0;
     s.note = "paper scale: N = 10000, eight pressures from 10 kPa to 100 MPa, three seeds, alpha in {0, 0.2, ..., 1}";
   } else {
     throw InputError(fmt::format("--scale '{}': allowed are quick, paper (and tiny, for the tests)", name));
   }
   return s;
-}
-
-json scale_json(const ReproduceScale& s) {
-  return {{"name", s.name},
-          {"N", s.N},
-          {"N_2d", s.N_2d},
-          {"N_friction", s.N_friction},
-          {"N_finite_size", s.N_finite_size},
-          {"pressures_Pa", s.pressures},
-          {"pressures_2d_N_per_m", s.pressures_2d},
-          {"pressures_friction_Pa", s.pressures_friction},
-          {"seeds", s.seeds},
-          {"alphas", s.alphas},
-          {"reference_alphas", s.reference_alphas},
-          {"dynamic_alphas", s.dynamic_alphas},
-          {"dynamic_strain", s.dynamic_strain},
-          {"dynamic_relative_tolerance", s.dynamic_tolerance},
-          {"corrected_emt_curve_points", s.curve_points},
-          {"reference_pressure_Pa", s.reference_pressure},
-          {"reference_pressure_2d_N_per_m", s.reference_pressure_2d},
-          {"N_uniaxial", s.N_uniaxial},
-          {"uniaxial_stress_Pa", s.uniaxial_stress},
-          {"N_sound", s.N_sound},
-          {"sound_pressures_Pa", s.sound_pressures},
-          {"sound_aspect", s.sound_aspect},
-          {"sound_wavelength_diameters", s.sound_wavelength},
-          {"preparation", "enthalpy minimisation by FIRE 2.0 (granpack prepare --relaxer fire, docs/preparation.md): "
-                          "frictionless packings polished by Newton; frictional ones by FIRE over translations and spins"},
-          {"note", s.note}};
 }
 
 std::vector<Stage> reproduce_stages(const ReproduceScale& s, bool has_analyze, const std::string& python,
@@ -446,12 +417,12 @@ std::vector<Stage> reproduce_stages(const ReproduceScale& s, bool has_analyze, c
     st.jobs = [=](const fs::path& d) { return sweep_jobs(d, id, N, pressures, seeds, dim, friction); };
     st.sub_progress = [id](const fs::path& d) { return sweep_progress(d / id); };
   };
-  sweep("sweep3d", "3D frictionless packings (Fig. 3a)", s.N, s.pressures, 3, false);
-  sweep("sweep2d", "2D frictionless packings (Fig. 3c, Appendix E)", s.N_2d, s.pressures_2d, 2, false);
+  sweep("sweep3d", "3D frictionless packings (Fig. 3a)", s.N, s.pressures_Pa, 3, false);
+  sweep("sweep2d", "2D frictionless packings (Fig. 3c, Appendix E)", s.N_2d, s.pressures_2d_N_per_m, 2, false);
   sweep("finite_size", fmt::format("finite-size check, N = {} at the reference pressure", s.N_finite_size), s.N_finite_size,
-        {s.reference_pressure}, 3, false);
-  if (!s.pressures_friction.empty())
-    sweep("sweep_friction", "3D frictional packings (Fig. 3b)", s.N_friction, s.pressures_friction, 3, true);
+        {s.reference_pressure_Pa}, 3, false);
+  if (!s.pressures_friction_Pa.empty())
+    sweep("sweep_friction", "3D frictional packings (Fig. 3b)", s.N_friction, s.pressures_friction_Pa, 3, true);
   if (s.N_uniaxial > 0)
     add("uniaxial", "a frictional packing under uniaxial compression (Fig. 11a)", false).jobs = [s](const fs::path& d) {
       return uniaxial_jobs(d, s);

@@ -20,31 +20,39 @@ namespace granpack {
 struct ReproduceScale {
   std::string name;
   std::size_t N = 0, N_2d = 0, N_friction = 0, N_finite_size = 0;
-  std::vector<double> pressures, pressures_2d, pressures_friction;  // friction empty: not run
+  std::vector<double> pressures_Pa, pressures_2d_N_per_m, pressures_friction_Pa;  // friction empty: not run
   long long seeds = 1;
   std::vector<double> alphas;            // linear-response moduli of every packing
   std::vector<double> reference_alphas;  // ... and of the packings at the reference pressure (Fig. 7)
   std::vector<double> dynamic_alphas;  // the paper's strain steps on the 100 kPa packing (seed 1)
   double dynamic_strain = 1e-6;
-  double dynamic_tolerance = 1e-5;     // moduli --relative-tolerance of the strain steps
-  int curve_points = 25;               // pressures of the corrected-EMT curves
-  double reference_pressure = 1e5;     // the paper's 100 kPa: Figs. 7, 8, 10, 11, 12
-  double reference_pressure_2d = 20.0; // N/m: the 2D packing for the chains of Fig. 11c
+  double dynamic_relative_tolerance = 1e-5;  // moduli --relative-tolerance of the strain steps
+  int corrected_emt_curve_points = 25;       // pressures of the corrected-EMT curves
+  double reference_pressure_Pa = 1e5;          // the paper's 100 kPa: Figs. 7, 8, 10, 11, 12
+  double reference_pressure_2d_N_per_m = 20.0; // the 2D packing for the chains of Fig. 11c
   std::size_t N_uniaxial = 0;          // the frictional packing under uniaxial compression (Fig. 11a); 0: none
-  double uniaxial_stress = 1e4;        // Pa: its sigma_zz, near jamming as in Fig. 11a
+  double uniaxial_stress_Pa = 1e4;     // its sigma_zz, near jamming as in Fig. 11a
   // Sound pulses (docs/sound.md) through long frictionless packings at these
   // pressures, at alpha = 1 as the velocities figure; N_sound 0: none.
   std::size_t N_sound = 0;
-  std::vector<double> sound_pressures;
-  double sound_aspect = 24.0;          // the sample's length over its width
-  double sound_wavelength = 10.0;      // mean grain diameters
+  std::vector<double> sound_pressures_Pa;
+  double sound_aspect = 24.0;                // the sample's length over its width
+  double sound_wavelength_diameters = 10.0;  // in mean grain diameters
+  std::string preparation =
+      "enthalpy minimisation by FIRE 2.0 (granpack prepare --relaxer fire, docs/preparation.md): frictionless packings "
+      "polished by Newton; frictional ones by FIRE over translations and spins";
   std::string note;                    // what this scale leaves out and why
 };
+// reproduce's record of the scale (DIR/plan.json, summary.json), a key per member.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ReproduceScale, name, N, N_2d, N_friction, N_finite_size, pressures_Pa,
+                                   pressures_2d_N_per_m, pressures_friction_Pa, seeds, alphas, reference_alphas,
+                                   dynamic_alphas, dynamic_strain, dynamic_relative_tolerance, corrected_emt_curve_points,
+                                   reference_pressure_Pa, reference_pressure_2d_N_per_m, N_uniaxial, uniaxial_stress_Pa,
+                                   N_sound, sound_pressures_Pa, sound_aspect, sound_wavelength_diameters, preparation, note)
 
 // "tiny" (the test), "quick" (make demo), "paper" (the paper's N,
 // docs/physics.md "What the paper reports"); InputError otherwise.
 ReproduceScale reproduce_scale(const std::string& name);
-nlohmann::json scale_json(const ReproduceScale& s);
 
 struct StageJob {
   std::vector<std::string> arguments;  // argv[1...]

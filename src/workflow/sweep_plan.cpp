@@ -52,10 +52,9 @@ std::string pressure_label(double p) {
 
 }  // namespace
 
-nlohmann::json sweep_request_json(const SweepRequest& o) {
-  return {{"pressures", o.pressures}, {"dims", o.dims}, {"friction", o.friction}, {"alpha", o.alpha}, {"relaxer", o.relaxer},
-          {"protocol", o.protocol}, {"config", o.config.empty() ? "" : std::filesystem::absolute(o.config).string()},
-          {"seeds", o.seeds}, {"N", o.n}, {"jobs", o.jobs}, {"max_steps", o.max_steps}, {"executor", o.executor}};
+nlohmann::json sweep_request_json(SweepRequest r) {
+  if (!r.config.empty()) r.config = std::filesystem::absolute(r.config).string();
+  return r;
 }
 
 SweepRequest sweep_request_from(const std::string& dir) {
@@ -64,19 +63,7 @@ SweepRequest sweep_request_from(const std::string& dir) {
   if (!in) throw InputError(fmt::format("--resume {}: {} missing: not a sweep directory", dir, file.string()));
   SweepRequest o;
   try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    o.pressures = j.at("pressures");
-    o.dims = j.at("dims");
-    o.friction = j.at("friction");
-    o.alpha = j.at("alpha");
-    o.relaxer = j.at("relaxer");
-    o.protocol = j.at("protocol");
-    o.config = j.at("config");
-    o.seeds = j.at("seeds");
-    o.n = j.at("N");
-    o.jobs = j.at("jobs");
-    o.max_steps = j.at("max_steps");
-    o.executor = j.value("executor", "local");
+    nlohmann::json::parse(in).get_to(o);
   } catch (const std::exception& e) {
     throw InputError(fmt::format("{}: malformed ({})", file.string(), e.what()));
   }
@@ -105,7 +92,7 @@ SweepPlan plan_sweep(const SweepRequest& o, std::size_t cores) {
     plan.friction.push_back(item == "on");
   }
   if (o.seeds < 1) throw InputError(fmt::format("--seeds {}: need at least 1 seed", o.seeds));
-  if (o.n < 1) throw InputError(fmt::format("--N {}: need at least one grain", o.n));
+  if (o.N < 1) throw InputError(fmt::format("--N {}: need at least one grain", o.N));
   if (o.max_steps < 0) throw InputError(fmt::format("--max-steps {}: must be >= 1 (or 0: prepare's default)", o.max_steps));
   if (o.jobs < 0) throw InputError(fmt::format("--jobs {}: must be >= 1 (or 0: one per available core)", o.jobs));
   if (!o.config.empty()) read_model(o.config, {}).config.finish();  // the same checks as prepare's, before anything runs
@@ -128,13 +115,13 @@ SweepPlan plan_sweep(const SweepRequest& o, std::size_t cores) {
         }
   plan.jobs = o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores;
   const double at_once = static_cast<double>(std::min(plan.jobs, plan.runs.size()));
-  require_memory(fmt::format("--N {} with {} prepare runs at once", o.n, at_once),
-                 at_once * system_memory(static_cast<double>(o.n), 3));
+  require_memory(fmt::format("--N {} with {} prepare runs at once", o.N, at_once),
+                 at_once * system_memory(static_cast<double>(o.N), 3));
   return plan;
 }
 
 std::vector<std::string> prepare_arguments(const SweepRequest& o, const SweepRun& r, const std::filesystem::path& dir) {
-  std::vector<std::string> a{"prepare", "--N", std::to_string(o.n), "--dim", std::to_string(r.dim),
+  std::vector<std::string> a{"prepare", "--N", std::to_string(o.N), "--dim", std::to_string(r.dim),
                              "--p", fmt::format("{:.17g}", r.p_target), "--protocol", o.protocol,
                              "--friction", r.frictional ? "on" : "off", "--relaxer", o.relaxer,
                              "--seed", std::to_string(r.seed), "--out", dir.string()};
@@ -200,7 +187,7 @@ nlohmann::json sweep_settings_json(const SweepRequest& o, const SweepPlan& plan)
   nlohmann::json friction = nlohmann::json::array();
   for (bool f : plan.friction) friction.push_back(f ? "on" : "off");
   return {{"pressures", plan.pressures}, {"seeds", o.seeds},   {"dims", plan.dims},
-          {"friction", friction},         {"N", o.n},           {"relaxer", o.relaxer},
+          {"friction", friction},         {"N", o.N},           {"relaxer", o.relaxer},
           {"protocol", o.protocol},       {"jobs", plan.jobs},  {"config", o.config},
           {"max_steps", o.max_steps},
           {"alpha", plan.alphas},

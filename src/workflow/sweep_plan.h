@@ -18,13 +18,18 @@ namespace granpack {
 // Lists as comma-separated text, as given (validated by plan_sweep).
 struct SweepRequest {
   std::string pressures, dims = "3", friction = "off", alpha = "0,1", relaxer = "fire", protocol = "servo", config;
-  long long seeds = 3, n = 500, jobs = 0;  // jobs 0: the available cores
+  long long seeds = 3, N = 500, jobs = 0;  // jobs 0: the available cores
   long long max_steps = 0;                  // 0: prepare's default budget
   std::string executor = "local";           // where the runs go (recorded for --resume)
 };
+// A key per member; a key missing from a sweep_options.json takes the
+// request's default (sweeps from before --executor ran locally).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SweepRequest, pressures, dims, friction, alpha, relaxer, protocol, config, seeds,
+                                                N, jobs, max_steps, executor)
 
-// DIR/sweep_options.json: what `sweep --resume DIR` continues with.
-nlohmann::json sweep_request_json(const SweepRequest& r);
+// DIR/sweep_options.json: what `sweep --resume DIR` continues with (the
+// config file by its absolute path).
+nlohmann::json sweep_request_json(SweepRequest r);
 SweepRequest sweep_request_from(const std::string& dir);  // InputError naming the file
 
 // The validated plan: every list parsed, nothing started.

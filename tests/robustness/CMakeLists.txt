@@ -3,3 +3,4 @@
 granpack_test(test_resume_prepare interface)
 granpack_test(test_resume_moduli interface)
 granpack_test(test_resume_sweep interface)
+granpack_test(test_resume_old_checkpoints interface)

@@ -1,0 +1,105 @@
+// Checkpoints written by granpack 0.1.0 (tests/data/checkpoints_0.1.0,
+// README there) resume with today's code: each is continued with --resume
+// and must end exactly where today's uninterrupted run of the same command
+// ends (prepare: packing.h5, trajectory.csv, summary.json; moduli:
+// summary.json but its wall times, traces.csv, log.jsonl). The cases cover
+// every part of the progress documents: a preparation inside FIRE's
+// enthalpy stages, inside a trial increment of the damped compression
+// (with its "accepted" extra state), inside the final relaxation at fixed
+// cell, a frictional FIRE run; strain-step moduli in the settling, inside
+// a step's relaxation (with the "reference" extra state), and in the
+// second alpha (with the first alpha's results in the tally).
+#include "robustness_support.h"
+
+namespace granpack {
+namespace {
+
+using nlohmann::json;
+using testing::file_text;
+
+const std::filesystem::path kOld = std::filesystem::path(GRANPACK_TEST_DATA) / "checkpoints_0.1.0";
+
+// The wall times differ from run to run; everything else must not.
+json without_wall_times(json j) {
+  if (j.is_object()) {
+    j.erase("wall_s");
+    j.erase("resumed");
+    for (auto& [key, value] : j.items()) value = without_wall_times(value);
+  }
+  return j;
+}
+
+std::filesystem::path copy_of(const std::string& name, const std::filesystem::path& scratch) {
+  const auto dir = scratch / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::copy(kOld / name, dir, std::filesystem::copy_options::recursive);
+  return dir;
+}
+
+struct PrepareCase {
+  const char* name;
+  const char* arguments;  // the command the checkpoint was taken from (tests/data/checkpoints_0.1.0/README.md)
+  int exit_code;          // of the finished run (1: its step budget ends it)
+};
+
+const PrepareCase kPrepareCases[] = {
+    {"prepare_fire", "prepare --N 200 --p 1e5 --relaxer fire --seed 3 --checkpoint-every 700", 0},
+    {"prepare_damped_trial", "prepare --N 200 --p 1e5 --relaxer damped --seed 4 --checkpoint-every 900 --max-steps 70000", 1},
+    {"prepare_relax_final", "prepare --N 200 --p 1e5 --protocol relax --seed 2 --checkpoint-every 500", 0},
+    {"prepare_frictional", "prepare --N 200 --p 1e5 --friction on --seed 2 --checkpoint-every 500", 0},
+};
+
+class ResumeOldPrepare : public ::testing::TestWithParam<PrepareCase> {};
+
+TEST_P(ResumeOldPrepare, EndsInTheBitsOfTodaysUninterruptedRun) {
+  const PrepareCase c = GetParam();
+  const auto scratch = testing::scratch_dir(std::string("resume_old_") + c.name);
+  const auto reference = scratch / "reference";
+  const auto ref = testing::run_granpack(std::string(c.arguments) + " --out '" + reference.string() + "'", scratch);
+  ASSERT_EQ(ref.exit_code, c.exit_code) << ref.output;
+  const auto dir = copy_of(c.name, scratch);
+  const auto resumed = testing::run_granpack("prepare --resume '" + dir.string() + "'", scratch);
+  ASSERT_EQ(resumed.exit_code, c.exit_code) << resumed.output;
+  testing::expect_same_state(reference / "packing.h5", dir / "packing.h5");
+  EXPECT_EQ(file_text(reference / "trajectory.csv"), file_text(dir / "trajectory.csv"));
+  testing::expect_same_summary(reference / "summary.json", dir / "summary.json");
+}
+
+INSTANTIATE_TEST_SUITE_P(Stages, ResumeOldPrepare, ::testing::ValuesIn(kPrepareCases),
+                         [](const ::testing::TestParamInfo<PrepareCase>& i) { return std::string(i.param.name); });
+
+class ResumeOldModuli : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ResumeOldModuli, EndsInTheResultsOfTodaysUninterruptedRun) {
+  const std::string name = GetParam();
+  const auto scratch = testing::scratch_dir("resume_old_" + name);
+  const auto input = scratch / "packing.h5";
+  std::filesystem::copy_file(kOld / "moduli_input.h5", input, std::filesystem::copy_options::overwrite_existing);
+  const auto reference = scratch / "reference";
+  const auto ref = testing::run_granpack("moduli --in '" + input.string() +
+                                             "' --method dynamic --alpha 1,0.5 --relative-tolerance 1e-2 --checkpoint-every 300 "
+                                             "--out '" + reference.string() + "'",
+                                         scratch);
+  ASSERT_EQ(ref.exit_code, 0) << ref.output;
+  // The checkpoint names its input by the absolute path it had where it was
+  // written: point it at the same packing here.
+  const auto dir = copy_of(name, scratch);
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "checkpoint"))
+    if (entry.path().extension() == ".json") {
+      json progress = json::parse(file_text(entry.path()));
+      progress.at("options")["in"] = input.string();
+      std::ofstream(entry.path()) << progress.dump() << "\n";
+    }
+  const auto resumed = testing::run_granpack("moduli --resume '" + dir.string() + "'", scratch);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_EQ(without_wall_times(json::parse(file_text(reference / "summary.json"))).dump(),
+            without_wall_times(json::parse(file_text(dir / "summary.json"))).dump());
+  EXPECT_EQ(file_text(reference / "traces.csv"), file_text(dir / "traces.csv"));
+  EXPECT_EQ(file_text(reference / "log.jsonl"), file_text(dir / "log.jsonl"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Phases, ResumeOldModuli, ::testing::Values("moduli_settle", "moduli_step", "moduli_second_alpha"),
+                         [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
+
+}  // namespace
+}  // namespace granpack
