@@ -23,7 +23,7 @@ inline double normal_energy(const ContactLaw& law, double Ri, double Rj, double 
 
 inline double tangential_energy(const ContactLaw& law, double Ri, double Rj, double xi, const Vec3& ft) {
   if (!law.has_tangential() || !(xi > 0.0)) return 0.0;
-  const double k_rel = 0.5 * law.alpha * law.k_t * std::sqrt(reduced_radius(Ri, Rj) * xi);
+  const double k_rel = mindlin_stiffness(law.alpha * law.k_t, std::sqrt(reduced_radius(Ri, Rj) * xi));
   return ft.squaredNorm() / (2.0 * k_rel);
 }
 

@@ -42,11 +42,16 @@ struct NormalForce {
   double stiffness;  // dF/dxi
 };
 
-// Eq. (3): F_n = (2/3) k_n R^(1/2) xi^(3/2) = (2/3) k_n (R xi)^(1/2) xi, or the
-// power law F_n = c xi^b of Appendix C. sqrt_R_xi = (R xi)^(1/2).
+// 3. Hertz, Eq. (3): F_n = (2/3) k_n R^(1/2) xi^(3/2) = (2/3) k_n (R xi)^(1/2) xi,
+// dF_n/dxi = k_n (R xi)^(1/2). sqrt_R_xi = (R xi)^(1/2). The vectorised
+// pass (dynamics/contact_forces.cpp) calls this too.
+inline NormalForce hertz_normal(double k_n, double xi, double sqrt_R_xi) {
+  return {(2.0 / 3.0) * k_n * sqrt_R_xi * xi, k_n * sqrt_R_xi};
+}
+
+// 3. The law's normal part: Hertz, or the power law F_n = c xi^b of Appendix C.
 inline NormalForce normal_elastic(const ContactLaw& law, double xi, double sqrt_R_xi, bool hertz) {
-  if (hertz)
-    return {(2.0 / 3.0) * law.k_n * sqrt_R_xi * xi, law.k_n * sqrt_R_xi};
+  if (hertz) return hertz_normal(law.k_n, xi, sqrt_R_xi);
   const double b = law.normal.exponent;
   const double f = law.normal.coefficient * std::pow(xi, b);
   return {f, b * f / xi};
@@ -54,6 +59,14 @@ inline NormalForce normal_elastic(const ContactLaw& law, double xi, double sqrt_
 inline NormalForce normal_elastic(const ContactLaw& law, double xi, double sqrt_R_xi) {
   return normal_elastic(law, xi, sqrt_R_xi, law.normal.kind == NormalLaw::Kind::Hertz);
 }
+
+// 5. The Mindlin spring, Eq. (38): dF_t = alpha k_t (R xi)^(1/2) ds, with ds
+// the displacement of the contact point, half the relative displacement
+// rel_t of j's contact point with respect to i's. Per unit rel_t:
+// dF_t/d(rel_t) = alpha k_t (R xi)^(1/2) / 2, with alpha_k_t = alpha k_t.
+// The vectorised pass, the stiffness matrix (response/stiffness.cpp) and the
+// spring's energy (contact_energy.h) take it from here.
+inline double mindlin_stiffness(double alpha_k_t, double sqrt_R_xi) { return 0.5 * (alpha_k_t * sqrt_R_xi); }
 
 // Carries the stored spring force into the plane normal to the current n,
 // keeping its magnitude (rotate, do not just project: docs/physics.md
@@ -81,28 +94,28 @@ struct PairGeometry {
   double reduced_radius;
 };
 
-// One contact, parts in the order of contact_law.h. n = d / r is the unit
-// branch vector. ft is the pair's history (updated); slip is the pair's
-// microslip state, used when the law is TangentialLaw::Microslip (without
-// one, that law falls back to the no-slip spring: a static evaluation).
-// This is the reference kernel: it decides each part from the law, and it
-// serves every law that has no vectorised pass of its own
-// (dynamics/contact_forces.cpp). Inlined into the pair loop: as a call it
-// cost 8 % of the bench (docs/performance.md).
+// One contact, parts in the order of contact_law.h (the numbers below are
+// its steps). n = d / r is the unit branch vector. ft is the pair's history
+// (updated); slip is the pair's microslip state, used when the law is
+// TangentialLaw::Microslip (without one, that law falls back to the no-slip
+// spring: a static evaluation). This is the reference kernel: it decides
+// each part from the law, and it serves every law that has no vectorised
+// pass of its own (dynamics/contact_forces.cpp, which cites these steps).
+// Inlined into the pair loop: a call costs the bench (bench/results/).
 [[gnu::always_inline]] inline PairForce contact_force(const ContactLaw& law, const PairGeometry& g, const Vec3& n,
                                                       const PairMotion& motion, Vec3& ft, MicroslipState* slip = nullptr) {
   PairForce out;
   const double xi = g.xi;
   const double sqrt_R_xi = std::sqrt(g.reduced_radius * xi);
+  // 2. relative displacement of j's contact point with respect to i's
+  const Vec3 rel = motion.translation - motion.rotation.cross(n);
+  const double rel_n = rel.dot(n);
+  const Vec3 rel_t = rel - rel_n * n;
   // 3. normal elastic
   const NormalForce elastic = normal_elastic(law, xi, sqrt_R_xi);
   out.normal_elastic = elastic.force;
   out.normal_stiffness = elastic.stiffness;
   double fn = elastic.force;
-  // 2. relative displacement of j's contact point with respect to i's
-  const Vec3 rel = motion.translation - motion.rotation.cross(n);
-  const double rel_n = rel.dot(n);
-  const Vec3 rel_t = rel - rel_n * n;
   // 4. normal damping: dxi/dt = -(1/2) dr/dt; no attraction
   const bool damped = law.has_contact_damping() && motion.dt > 0.0;
   if (damped && (law.damping.beta_n > 0.0 || law.damping.brilliantov_A > 0.0)) {
@@ -116,17 +129,16 @@ struct PairGeometry {
     ft.setZero();
     return out;
   }
-  // 5. Mindlin spring, Eq. (38): dF_t = alpha k_t (R xi)^(1/2) ds, ds = rel_t / 2
-  const double k_s = law.alpha * law.k_t * sqrt_R_xi;
-  out.tangential_stiffness = 0.5 * k_s;
+  // 5. tangential: the Mindlin spring, or Appendix A's microslip
+  out.tangential_stiffness = mindlin_stiffness(law.alpha * law.k_t, sqrt_R_xi);
   // The spring is worked on in a local and stored once: through the
   // reference every update went to memory (the history may alias the inputs).
   Vec3 spring = rotate_into_tangent_plane(ft, n);
   if (law.tangential == TangentialLaw::Microslip && slip) {  // Appendix A
     slip->direction = rotate_into_tangent_plane(slip->direction, n);
-    microslip_increment(k_s, 0.5 * rel_t, elastic.force, law.friction, spring, *slip);
+    microslip_increment(2.0 * out.tangential_stiffness, 0.5 * rel_t, elastic.force, law.friction, spring, *slip);
   } else {
-    spring += (0.5 * k_s) * rel_t;
+    spring += out.tangential_stiffness * rel_t;
   }
   // 6. Coulomb cap on the stored spring
   out.sliding = coulomb_cap(spring, law.friction * elastic.force);

@@ -176,9 +176,8 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
   double* PF = reinterpret_cast<double*>(in.pf);
   double* PT = reinterpret_cast<double*>(in.pt);
   double* H = reinterpret_cast<double*>(in.hist);
-  const double two_thirds_kn = (2.0 / 3.0) * in.law.k_n;
   const double k_n = in.law.k_n;
-  const double alpha_kt = in.law.alpha * in.law.k_t;
+  const double alpha_k_t = in.law.alpha * in.law.k_t;
   const double friction = in.law.friction;
   const double dt = in.dt;
   const Mat3 de = in.de;
@@ -196,9 +195,9 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
 #pragma omp simd reduction(+ : s0, s1, s2, s3, s4, s5, contacts) reduction(max : overlap_ratio, frequency2)
       for (int p = first; p < last; ++p) {
         const int i = static_cast<int>(owner[p]), j = static_cast<int>(partner[p]);
-        // The image shift H n, decoded in arithmetic rather than gathered
-        // from a table: n in {-1, 0, 1}, so each product is exact and the
-        // sums, in Cell::image_shift's order, give its bits.
+        // 1. geometry. The image shift H n, decoded in arithmetic rather
+        // than gathered from a table: n in {-1, 0, 1}, so each product is
+        // exact and the sums, in Cell::image_shift's order, give its bits.
         // (code / 9 and rest / 3 as multiply-shifts, exact for codes 0..26.)
         const int code = image[p];
         const int q0 = (code * 57) >> 9, rest = code - 9 * q0, q1 = (rest * 11) >> 5;
@@ -212,14 +211,15 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
         const double r = std::sqrt(r2);
         const double inv_r = 1.0 / r;
         const double n0 = d0 * inv_r, n1 = d1 * inv_r, n2 = d2 * inv_r;
-        // The normal part (Eq. (3)).
         const double xi = touching ? 0.5 * (contact - r) : 0.0;
         const double sqrt_R_xi = std::sqrt(pair_R[p] * xi);
-        const double fn = two_thirds_kn * sqrt_R_xi * xi;
+        // 3. normal elastic (no damping: step 4 is the reference kernel's)
+        const NormalForce normal = hertz_normal(k_n, xi, sqrt_R_xi);
+        const double fn = normal.force;
         double g0 = -fn * n0, g1 = -fn * n1, g2 = -fn * n2;  // the force on i
         double f0 = 0.0, f1 = 0.0, f2 = 0.0;                 // the spring F_t
         if constexpr (Tangential) {
-          // The motion of the pair over the step (PairMotion), then rel =
+          // 2. the motion of the pair over the step (PairMotion), then rel =
           // translation - rotation x n and its tangential part.
           const double Ri = R[i], Rj = R[j];
           double t0 = (U[3 * j] - U[3 * i]) * dt, t1 = (U[3 * j + 1] - U[3 * i + 1]) * dt, t2 = (U[3 * j + 2] - U[3 * i + 2]) * dt;
@@ -233,17 +233,18 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
           const double rel0 = t0 - (o1 * n2 - o2 * n1), rel1 = t1 - (o2 * n0 - o0 * n2), rel2 = t2 - (o0 * n1 - o1 * n0);
           const double rel_n = rel0 * n0 + rel1 * n1 + rel2 * n2;
           const double rt0 = rel0 - rel_n * n0, rt1 = rel1 - rel_n * n1, rt2 = rel2 - rel_n * n2;
-          // The stored spring carried into the tangent plane (rotate_into_tangent_plane).
+          // 5. the stored spring carried into the tangent plane
+          // (rotate_into_tangent_plane), then the Mindlin increment.
           const double h0 = H[3 * p], h1 = H[3 * p + 1], h2 = H[3 * p + 2];
           const double along = h0 * n0 + h1 * n1 + h2 * n2;
           const double p0 = h0 - along * n0, p1 = h1 - along * n1, p2 = h2 - along * n2;
           const double plane2 = p0 * p0 + p1 * p1 + p2 * p2;
           const double keep = plane2 > 0.0 ? std::sqrt((h0 * h0 + h1 * h1 + h2 * h2) / plane2) : 0.0;
-          // The Mindlin increment, Eq. (38), then the Coulomb cap.
-          const double half_ks = 0.5 * (alpha_kt * sqrt_R_xi);
-          f0 = p0 * keep + half_ks * rt0;
-          f1 = p1 * keep + half_ks * rt1;
-          f2 = p2 * keep + half_ks * rt2;
+          const double k_tangential = mindlin_stiffness(alpha_k_t, sqrt_R_xi);
+          f0 = p0 * keep + k_tangential * rt0;
+          f1 = p1 * keep + k_tangential * rt1;
+          f2 = p2 * keep + k_tangential * rt2;
+          // 6. the Coulomb cap (coulomb_cap)
           const double limit = friction * fn;
           const double spring2 = f0 * f0 + f1 * f1 + f2 * f2;
           const double cap = spring2 > limit * limit ? limit / std::sqrt(spring2) : 1.0;
@@ -251,6 +252,7 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
           f0 *= stored;
           f1 *= stored;
           f2 *= stored;
+          // 8. the force (no damping: step 7 is the reference kernel's)
           g0 += f0;
           g1 += f1;
           g2 += f2;
@@ -258,7 +260,7 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
         PF[3 * p] = g0;
         PF[3 * p + 1] = g1;
         PF[3 * p + 2] = g2;
-        if constexpr (Tangential) {  // frictionless: no spring and no torque to store (System::set_law)
+        if constexpr (Tangential) {  // 8. the torque arm; frictionless: no spring and no arm to store (System::set_law)
           H[3 * p] = f0;
           H[3 * p + 1] = f1;
           H[3 * p + 2] = f2;
@@ -275,7 +277,7 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
         s5 += 0.5 * (d1 * -g2 + d2 * -g1);
         contacts += touching ? 1 : 0;
         overlap_ratio = std::max(overlap_ratio, xi * pair_inv_R[p]);
-        frequency2 = std::max(frequency2, 0.5 * (k_n * sqrt_R_xi) * pair_inv_m[p]);
+        frequency2 = std::max(frequency2, 0.5 * normal.stiffness * pair_inv_m[p]);
       }
       BlockTotals& acc = totals[blk];
       acc.s[0] = s0;

@@ -35,7 +35,7 @@ std::vector<ContactStiffness> linearise_contacts(const System& system, const std
     c.normal = k.normal;
     c.normal_force = k.normal_force;
     c.k_normal = 0.5 * k.normal_stiffness;  // dF_n/dr = -(1/2) dF_n/dxi
-    c.k_tangential = alpha > 0.0 ? 0.5 * alpha * k_t * std::sqrt(reduced_radius(R[k.i], R[k.j]) * k.overlap) : 0.0;
+    c.k_tangential = alpha > 0.0 ? mindlin_stiffness(alpha * k_t, std::sqrt(reduced_radius(R[k.i], R[k.j]) * k.overlap)) : 0.0;
     out.push_back(c);
   }
   return out;
