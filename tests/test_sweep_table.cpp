@@ -35,16 +35,16 @@ std::vector<double> log_spaced(double lo, double hi, int n) {
 
 TEST(MeanSE, ByHand) {
   // {1, 2, 3, 4}: mean 5/2, s^2 = (9/4 + 1/4 + 1/4 + 9/4) / 3 = 5/3, SE = sqrt(5/3 / 4).
-  const MeanSE s = mean_and_standard_error({1.0, 2.0, 3.0, 4.0});
+  const theory::MeanSE s = theory::mean_and_standard_error({1.0, 2.0, 3.0, 4.0});
   EXPECT_EQ(s.n, 4u);
   EXPECT_DOUBLE_EQ(s.mean, 2.5);
   EXPECT_DOUBLE_EQ(s.standard_error, std::sqrt(5.0 / 12.0));
   // Two values a, b: SE = |a - b| / 2.
-  EXPECT_NEAR(mean_and_standard_error({6.0, 6.4}).standard_error, 0.2, 1e-14);
-  const MeanSE one = mean_and_standard_error({7.0});
+  EXPECT_NEAR(theory::mean_and_standard_error({6.0, 6.4}).standard_error, 0.2, 1e-14);
+  const theory::MeanSE one = theory::mean_and_standard_error({7.0});
   EXPECT_DOUBLE_EQ(one.mean, 7.0);
   EXPECT_TRUE(std::isnan(one.standard_error));
-  const MeanSE none = mean_and_standard_error({});
+  const theory::MeanSE none = theory::mean_and_standard_error({});
   EXPECT_EQ(none.n, 0u);
   EXPECT_TRUE(std::isnan(none.mean));
 }
@@ -80,7 +80,7 @@ TEST(FitCurve, RecoversExactParameters) {
     y.push_back(law(x));
     se.push_back(0.01);
   }
-  const CurveFit c = fit_curve(p, y, se, 0.3);
+  const theory::CurveFit c = theory::fit_curve(p, y, se, 0.3);
   ASSERT_TRUE(c.fitted) << c.note;
   EXPECT_TRUE(c.weighted);
   EXPECT_EQ(c.dof, 3u);
@@ -109,7 +109,7 @@ TEST(FitCurve, NoisyDataWithinReportedUncertainty) {
         y.push_back(law(x) + sigma * gauss(rng));
         se.push_back(sigma);
       }
-      const CurveFit c = fit_curve(p, y, se, law.exponent);
+      const theory::CurveFit c = theory::fit_curve(p, y, se, law.exponent);
       ASSERT_TRUE(c.fitted) << c.note;
       ASSERT_TRUE(c.weighted);
       ASSERT_TRUE(std::isfinite(c.fit.sigma_exponent));
@@ -139,7 +139,7 @@ TEST(FitCurve, ThreePointsInterpolateWithoutUncertainty) {
   const std::vector<double> p = {1e4, 1e6, 1e8};
   std::vector<double> y;
   for (double x : p) y.push_back(law(x));
-  const CurveFit c = fit_curve(p, y, {}, 0.3);  // no standard errors: unweighted
+  const theory::CurveFit c = theory::fit_curve(p, y, {}, 0.3);  // no standard errors: unweighted
   ASSERT_TRUE(c.fitted) << c.note;
   EXPECT_FALSE(c.weighted);
   EXPECT_EQ(c.dof, 0u);
@@ -157,23 +157,23 @@ TEST(FitCurve, PointWithoutStandardErrorGetsTheLargest) {
     y.push_back(law(p[k]) + (k % 2 == 0 ? 1e-4 : -1e-4));
     se.push_back(k == 0 ? std::nan("") : 1e-4 * static_cast<double>(k));
   }
-  const CurveFit c = fit_curve(p, y, se, 0.62);
+  const theory::CurveFit c = theory::fit_curve(p, y, se, 0.62);
   ASSERT_TRUE(c.fitted) << c.note;
   EXPECT_TRUE(c.weighted);
   EXPECT_NE(c.note.find("1 pressure(s) with one converged seed"), std::string::npos) << c.note;
   EXPECT_NEAR(c.fit.law.offset, 0.63, 5.0 * c.fit.sigma_offset + 1e-4);
   // Only one standard error: unweighted.
-  const CurveFit u = fit_curve(p, y, {std::nan(""), std::nan(""), std::nan(""), std::nan(""), 1e-4}, 0.62);
+  const theory::CurveFit u = theory::fit_curve(p, y, {std::nan(""), std::nan(""), std::nan(""), std::nan(""), 1e-4}, 0.62);
   EXPECT_FALSE(u.weighted);
   EXPECT_NE(u.note.find("unweighted"), std::string::npos);
 }
 
 TEST(FitCurve, TooFewPointsOrBadDataSayWhy) {
-  const CurveFit two = fit_curve({1e4, 1e5}, {6.1, 6.2}, {}, 0.3);
+  const theory::CurveFit two = theory::fit_curve({1e4, 1e5}, {6.1, 6.2}, {}, 0.3);
   EXPECT_FALSE(two.fitted);
   EXPECT_NE(two.note.find("at least 3"), std::string::npos);
   // Flat data: no power law to find; reported, not thrown.
-  const CurveFit flat = fit_curve({1e4, 1e5, 1e6, 1e7}, {6.0, 6.0, 6.0, 6.0}, {}, 0.3);
+  const theory::CurveFit flat = theory::fit_curve({1e4, 1e5, 1e6, 1e7}, {6.0, 6.0, 6.0, 6.0}, {}, 0.3);
   EXPECT_FALSE(flat.fitted);
   EXPECT_FALSE(flat.note.empty());
 }

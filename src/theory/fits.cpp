@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <limits>
 
 #include "core/error.h"
 #include "theory/least_squares.h"
@@ -82,9 +84,12 @@ std::vector<double> local_log_slopes(const std::vector<double>& x, const std::ve
 }
 
 OffsetPowerLawFit fit_offset_power_law(const std::vector<double>& pressure, const std::vector<double>& y,
-                                       OffsetPowerLaw guess) {
-  require_pairs(pressure, y, "p", "y", 4);
-  if (!(guess.scale > 0.0)) {
+                                       OffsetPowerLaw guess, const std::vector<double>& weight) {
+  const bool guessed = guess.scale > 0.0;
+  require_pairs(pressure, y, "p", "y", guessed ? 3 : 4);
+  if (!weight.empty() && weight.size() != y.size())
+    throw InputError(fmt::format("{} weights for {} points: need one per point", weight.size(), y.size()));
+  if (!guessed) {
     const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
     guess.offset = *lo - 0.1 * (*hi - *lo);
     std::vector<double> lx, ly;
@@ -99,10 +104,9 @@ OffsetPowerLawFit fit_offset_power_law(const std::vector<double>& pressure, cons
   }
   require_positive("guess.scale", guess.scale);
   require_positive("guess.exponent", guess.exponent);
-  // Parameters (offset, ln scale, exponent): the scale stays positive.
   const ResidualFunction residual = [&](const std::vector<double>& x, std::vector<double>& r) {
     for (std::size_t k = 0; k < y.size(); ++k)
-      r[k] = x[0] + std::exp(x[2] * (std::log(pressure[k]) - x[1])) - y[k];
+      r[k] = (weight.empty() ? 1.0 : weight[k]) * (x[0] + std::exp(x[2] * (std::log(pressure[k]) - x[1])) - y[k]);
   };
   const LeastSquaresResult fit =
       least_squares(residual, y.size(), {guess.offset, std::log(guess.scale), guess.exponent});
@@ -115,6 +119,85 @@ OffsetPowerLawFit fit_offset_power_law(const std::vector<double>& pressure, cons
   out.iterations = fit.iterations;
   out.converged = fit.converged;
   return out;
+}
+
+namespace {
+
+OffsetPowerLaw three_point_guess(const std::vector<double>& x, const std::vector<double>& y, double exponent) {
+  const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
+  OffsetPowerLaw g;
+  g.offset = *lo - 0.1 * (*hi - *lo);
+  g.exponent = exponent;
+  const std::size_t top = static_cast<std::size_t>(hi - y.begin());
+  g.scale = x[top] / std::pow(*hi - g.offset, 1.0 / exponent);
+  return g;
+}
+
+}  // namespace
+
+CurveFit fit_curve(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& se,
+                   double exponent_guess) {
+  CurveFit c;
+  c.points = y.size();
+  if (x.size() != y.size() || (!se.empty() && se.size() != y.size())) {
+    c.note = fmt::format("{} pressures but {} values and {} standard errors", x.size(), y.size(), se.size());
+    return c;
+  }
+  if (c.points < 3) {
+    c.note = fmt::format("{} converged pressures: need at least 3 for 3 parameters", c.points);
+    return c;
+  }
+  c.dof = c.points - 3;
+  // Weights 1/se. A point without a standard error (one converged seed)
+  // gets the largest one of the others; with fewer than 2 standard errors
+  // the fit is unweighted.
+  std::vector<double> weight(y.size(), 1.0);
+  double largest = 0.0;
+  std::size_t known = 0, filled = 0;
+  for (double s : se)
+    if (std::isfinite(s) && s > 0.0) {
+      largest = std::max(largest, s);
+      ++known;
+    }
+  c.weighted = known >= 2;
+  if (c.weighted)
+    for (std::size_t k = 0; k < y.size(); ++k) {
+      const bool has = std::isfinite(se[k]) && se[k] > 0.0;
+      filled += has ? 0 : 1;
+      weight[k] = 1.0 / (has ? se[k] : largest);
+    }
+  try {
+    if (c.points >= 4) {
+      c.fit = fit_offset_power_law(x, y);
+      if (c.weighted) {
+        // GSL's driver ends with "exceeded max number of iterations" when its
+        // first iteration finds no step that lowers the cost: from a start
+        // that is already a converged fit (equal weights: the same minimum)
+        // that is success.
+        const bool start_is_minimum = c.fit.converged;
+        c.fit = fit_offset_power_law(x, y, start_is_minimum ? c.fit.law : three_point_guess(x, y, exponent_guess), weight);
+        c.fit.converged = c.fit.converged || (start_is_minimum && c.fit.iterations <= 1);
+      }
+    } else {
+      c.fit = fit_offset_power_law(x, y, three_point_guess(x, y, exponent_guess), weight);
+    }
+  } catch (const std::exception& e) {
+    c.note = fmt::format("fit failed: {}", e.what());
+    return c;
+  }
+  c.chi2_per_dof = c.dof > 0 ? c.fit.chi2 / static_cast<double>(c.dof) : std::numeric_limits<double>::quiet_NaN();
+  const auto& law = c.fit.law;
+  c.fitted = c.fit.converged && std::isfinite(law.offset) && std::isfinite(law.scale) && law.exponent > 0.0;
+  if (!c.fitted)
+    c.note = fmt::format("the least-squares fit did not converge (offset {:.4g}, scale {:.4g}, exponent {:.4g})", law.offset,
+                         law.scale, law.exponent);
+  else if (c.dof == 0)
+    c.note = "3 points for 3 parameters: the curve interpolates them, no uncertainty";
+  const auto add_note = [&](const std::string& text) { c.note += (c.note.empty() ? "" : "; ") + text; };
+  if (c.fitted && !c.weighted) add_note("unweighted (fewer than 2 pressures with a standard error)");
+  if (c.fitted && filled > 0)
+    add_note(fmt::format("{} pressure(s) with one converged seed weighted by the largest standard error", filled));
+  return c;
 }
 
 }  // namespace granpack::theory

@@ -9,6 +9,7 @@
 //    least squares (least_squares.h), with the parameter uncertainties.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "theory/corrected_emt.h"
@@ -39,10 +40,36 @@ struct OffsetPowerLawFit {
   bool converged = false;
 };
 
-// Fits y = offset + (p/scale)^exponent to (p_k, y_k), p_k > 0 (at least 4
-// points). The guess, if not given (scale <= 0), is offset = min y minus a
+// Fits y = offset + (p/scale)^exponent to (p_k, y_k), p_k, y_k > 0, by
+// least squares on the residuals weight_k (offset + (p_k/scale)^exponent
+// - y_k) (weight empty: 1), in the parameters (offset, ln scale, exponent)
+// so that the scale stays > 0. From `guess` (at least 3 points), or without
+// one (guess.scale <= 0; at least 4 points) from offset = min y minus a
 // tenth of the range and a straight line through ln(y - offset) vs ln p.
 OffsetPowerLawFit fit_offset_power_law(const std::vector<double>& pressure, const std::vector<double>& y,
-                                       OffsetPowerLaw guess = {0.0, 0.0, 0.0});
+                                       OffsetPowerLaw guess = {0.0, 0.0, 0.0}, const std::vector<double>& weight = {});
+
+// The fit of a measured curve y(x) = offset + (x/scale)^exponent (Eqs. (29),
+// (30): Z(p), phi(p) over the seeds' means), with what a table says of it.
+struct CurveFit {
+  bool fitted = false;     // false: too few points or the fit failed (see note)
+  bool weighted = false;   // residuals divided by the standard errors
+  std::size_t points = 0;  // pressures with at least one converged run
+  std::size_t dof = 0;     // points - 3
+  OffsetPowerLawFit fit;   // law and 1-sigma (NaN when dof = 0)
+  double chi2_per_dof = 0.0;  // NaN when dof = 0
+  std::string note;
+};
+
+// Fits y = offset + (x/scale)^exponent, x > 0, with at least 3 points.
+// Weighted by 1/se^2 when at least 2 se are finite and > 0 (se may be
+// empty: unweighted); a point without one gets the largest of the others.
+// Uncertainties as in least_squares.h (covariance scaled by chi2/dof, so the
+// scatter about the curve sets them; NaN when dof = 0). Start: with 4 or
+// more points the unweighted fit; with 3, offset = min y - range/10 and
+// `exponent_guess`, scale through the top point. Never throws for bad data:
+// returns fitted = false with a note.
+CurveFit fit_curve(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& se,
+                   double exponent_guess);
 
 }  // namespace granpack::theory

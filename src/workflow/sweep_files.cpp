@@ -14,10 +14,10 @@ namespace {
 const char* friction_word(bool frictional) { return frictional ? "on" : "off"; }
 const char* pressure_unit(int dim) { return dim == 3 ? "Pa" : "N/m"; }
 
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 nlohmann::json stat_json(const MeanSE& s) {
-  return {{"mean", number(s.mean)}, {"standard_error", number(s.standard_error)}, {"n", s.n}};
+  return {{"mean", finite_or_null(s.mean)}, {"standard_error", finite_or_null(s.standard_error)}, {"n", s.n}};
 }
 
 // The paper's fit (Eqs. (29), (30), (E1), (E2)) with the 1-sigma of its
@@ -46,14 +46,14 @@ nlohmann::json curve_json(const CurveFit& c, int dim, bool frictional, bool z) {
                       {"scale_unit", pressure_unit(dim)}};
   if (c.points >= 3) {
     const auto& f = c.fit;
-    j.update({{offset, number(f.law.offset)},
-              {fmt::format("sigma_{}", offset), number(f.sigma_offset)},
-              {scale, number(f.law.scale)},
-              {fmt::format("sigma_{}", scale), number(f.sigma_scale)},
-              {exponent, number(f.law.exponent)},
-              {fmt::format("sigma_{}", exponent), number(f.sigma_exponent)},
-              {"chi2", number(f.chi2)},
-              {"chi2_per_dof", number(c.chi2_per_dof)},
+    j.update({{offset, finite_or_null(f.law.offset)},
+              {fmt::format("sigma_{}", offset), finite_or_null(f.sigma_offset)},
+              {scale, finite_or_null(f.law.scale)},
+              {fmt::format("sigma_{}", scale), finite_or_null(f.sigma_scale)},
+              {exponent, finite_or_null(f.law.exponent)},
+              {fmt::format("sigma_{}", exponent), finite_or_null(f.sigma_exponent)},
+              {"chi2", finite_or_null(f.chi2)},
+              {"chi2_per_dof", finite_or_null(c.chi2_per_dof)},
               {"iterations", f.iterations},
               {"converged", f.converged}});
   }
@@ -73,7 +73,7 @@ nlohmann::json curve_json(const CurveFit& c, int dim, bool frictional, bool z) {
                        {fmt::format("{}_ratio", scale), c.fit.law.scale / paper->law.scale},
                        {exponent, c.fit.law.exponent - paper->law.exponent},
                        {fmt::format("{}_in_sigma", exponent),
-                        number((c.fit.law.exponent - paper->law.exponent) / combined)}};
+                        finite_or_null((c.fit.law.exponent - paper->law.exponent) / combined)}};
   }
   return j;
 }
