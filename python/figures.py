@@ -558,16 +558,6 @@ def finite_size_rows(run):
     return out
 
 
-def nu_standard(k_over_mu):
-    """nu = (3K - 2mu) / (2(3K + mu)) as a function of K/mu."""
-    return (3 * k_over_mu - 2) / (2 * (3 * k_over_mu + 1))
-
-
-def nu_printed(k_over_mu):
-    """The paper's printed form (K - 2mu/3) / (2(K - mu/3)) (a misprint: docs/physics.md)."""
-    return (k_over_mu - 2 / 3) / (2 * (k_over_mu - 1 / 3))
-
-
 def write_report(rep, rows):
     run = rep.run
     sc = run.scale
@@ -601,7 +591,6 @@ def write_report(rep, rows):
         ours = fmt_num(r["granpack"], r["granpack_sigma"]) if r["granpack"] is not None else f"- ({r['note'] or 'not measured'})"
         md.append(f"| {r['quantity']} | {paper} | {r['where']} | {ours} | {r['source']} | {r['verdict']} |")
     dis = [r for r in rows if r["verdict"].startswith("disagree")]
-    r_ = PAPER["K_over_mu_md"][1]
     md += ["", "### Disagreements", ""]
     md += [f"- **{r['quantity']}**: paper {fmt_num(r['paper'], r['paper_sigma'])}, granpack "
            f"{fmt_num(r['granpack'], r['granpack_sigma'])} -> {r['verdict']}."
@@ -611,11 +600,16 @@ def write_report(rep, rows):
            "quotes no uncertainty the deviation uses granpack's alone, so 'disagree' there means 'differs by more than "
            "granpack's statistical error', and the relative difference is the better guide. Systematic differences "
            "from the paper's runs (N = 10000, damped dynamics, its pressure range) are not in any sigma."]
+    by_key = {r["key"]: r for r in rows}
+    k_mu, nu_std, nu_pr = (by_key.get(k, {}).get("granpack") for k in ("K_over_mu_md", "poisson_md_standard",
+                                                                       "poisson_md_printed"))
+    measured = (f" granpack's packings have K/mu = {k_mu:.3f}, for which the standard relation gives nu = {nu_std:.3f} "
+                f"and the printed one {nu_pr:.3f} (the rows above, both from `granpack moduli`)."
+                if None not in (k_mu, nu_std, nu_pr) else "")
     md += ["", "The Poisson ratio is shown with both formulas (docs/physics.md \"The paper's misprints and how "
            "granpack reads them\"): the standard isotropic relation "
            "nu = (3K - 2mu)/(2(3K + mu)) and the paper's printed form with K - mu/3 in the denominator. The paper's "
-           f"nu ~ 0.27 at K/mu ~ 1.05 is consistent only with the printed (misprinted) form: at K/mu = {r_:g} the "
-           f"standard relation gives {nu_standard(r_):.3f}, the printed one {nu_printed(r_):.3f}.", ""]
+           "nu ~ 0.27 at K/mu ~ 1.05 is consistent only with the printed (misprinted) form." + measured, ""]
     md += ["## Finite-size check", "", f"At p = {sc['reference_pressure_Pa']:g} Pa: N = {sc['N_finite_size']} against "
            f"N = {sc['N']} (mean ± SE over the seeds; deviation in combined standard errors).", "",
            f"| quantity | N = {sc['N']} | N = {sc['N_finite_size']} | difference [sigma] |", "| --- | --- | --- | --- |"]

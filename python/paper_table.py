@@ -189,15 +189,9 @@ def granpack_values(run):
     put("K_alpha_ratio", *mean_se(ratio)[:2], msrc)
     put("K_over_mu_md", *run.at_reference(lin(1.0, "K_over_mu"))[:2], msrc + " at 100 kPa")
 
-    def nu_printed(r):
-        mm = run.linear_moduli("sweep3d", r["name"], 1.0)
-        if not mm or not isinstance(mm.get("K"), (int, float)):
-            return None
-        K, mu = mm["K"], mm["mu"]
-        return (K - 2 * mu / 3) / (2 * (K - mu / 3))
-
     put("poisson_md_standard", *run.at_reference(lin(1.0, "poisson"))[:2], msrc + " field poisson")
-    put("poisson_md_printed", *run.at_reference(nu_printed)[:2], msrc + " K, mu in the printed formula")
+    put("poisson_md_printed", *run.at_reference(lin(1.0, "poisson_as_printed_in_paper"))[:2],
+        msrc + " field poisson_as_printed_in_paper")
 
     r1 = run.reference_run()
     e1 = run.emt("sweep3d", r1["name"], 1.0) if r1 else None

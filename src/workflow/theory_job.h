@@ -15,16 +15,18 @@
 #include <utility>
 #include <vector>
 
+#include "core/material.h"
 #include "measure/theory_inputs.h"
 
 namespace granpack {
 
 struct TheoryRequest {
-  double mu_g = 29e9, nu_g = 0.2, rho_g = 2600.0;  // the grains [Pa], [-], [kg/m^3]
+  // The grains [Pa], [-], [kg/m^3]; default glass (core/material.h, docs/physics.md "Grains").
+  double mu_g = Material{}.shear_modulus, nu_g = Material{}.poisson, rho_g = Material{}.density;
   // Unset: the dimension's default (3D: 1e5 Pa, 0.64, 6; 2D: 20 Pa m, the
   // line pressure of 1e5 Pa on grains of 2R = 0.2 mm, 0.84, 4).
   std::optional<double> p, phi, Z;
-  double alpha = 1.0, radius = 1e-4;
+  double alpha = 1.0, radius = 1e-4;  // radius: the default grains' mean (docs/physics.md "Grains")
   std::optional<int> dim;          // unset: 3, or the packing's
   std::optional<double> phi_mass;  // the phi of rho = phi rho_g (sound speeds); unset: phi
   bool corrected = false;          // emt: Z(p), phi(p) fits
