@@ -67,6 +67,13 @@ granpack_test(test_sound physics)
 # the paper's numbers): a grep, no build.
 add_test(NAME check_citations COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_citations.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(check_citations PROPERTIES LABELS unit)
+if(GRANPACK_PYTHON)
+  set(GRANPACK_LAYER_PYTHON ${GRANPACK_PYTHON})
+else()
+  set(GRANPACK_LAYER_PYTHON python3)
+endif()
+add_test(NAME check_layers COMMAND ${GRANPACK_LAYER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(check_layers PROPERTIES LABELS unit)
 
 # Theory (pure functions) and linear response tests.
 add_subdirectory(theory)

@@ -7,9 +7,8 @@
 #include "cli/commands.h"
 #include "cli/model_options.h"
 #include "core/error.h"
-#include "dynamics/integrator.h"
-#include "io/packing_input.h"
 #include "io/packing_output.h"
+#include "workflow/packing_input.h"
 
 namespace granpack::cli {
 
@@ -22,13 +21,9 @@ struct ConvertOptions {
 };
 
 void run_convert(const ConvertOptions& o) {
-  const Model model = build_model(o.model);
-  model.config.finish();
-  const bool from_state = io::is_hdf5_file(o.in);
-  io::LoadedState state = io::load_packing(o.in, {model.material, model.law, model.dynamics.skin_fraction, o.dim, o.model.overrides()});
-  System& system = state.system;
-  if (!from_state) prime_forces(system);
-  io::write_packing(o.out, system, state.record, "--out");
+  const InputPacking in = read_packing_input(o.in, o.dim, o.model.config_path, o.model.overrides());
+  const System& system = in.state.system;
+  io::write_packing(o.out, system, in.state.record, "--out");
   fmt::print("convert: {} grains, {} -> {}\n", system.size(), o.in, o.out);
 }
 

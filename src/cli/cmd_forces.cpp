@@ -7,12 +7,11 @@
 
 #include "cli/commands.h"
 #include "cli/equilibrium_options.h"
-#include "measure/measures_json.h"
 #include "cli/model_options.h"
 #include "cli/run_output.h"
-#include "dynamics/integrator.h"
 #include "io/atomic_write.h"
-#include "io/packing_input.h"
+#include "workflow/forces_job.h"
+#include "workflow/packing_input.h"
 
 namespace granpack::cli {
 
@@ -43,27 +42,19 @@ std::string contacts_csv(const Particles& p, const std::vector<ContactRecord>& c
 }
 
 void run_forces(const ForcesOptions& o) {
-  const Model model = build_model(o.model);
-  model.config.finish();
-  io::LoadedState state = io::load_packing(o.in, {model.material, model.law, model.dynamics.skin_fraction, o.dim, o.model.overrides()});
-  System& system = state.system;
-  prime_forces(system);  // static forces of this configuration with its stored history
-  const auto contacts = contact_records(system);
-  const PackingMeasures m = measure_packing(system, contacts);
-  const EquilibriumVerdict verdict =
-      recorded_verdict(system, m, state.record, o.in, o.equilibrium.tolerances);
+  InputPacking in = read_packing_input(o.in, o.dim, o.model.config_path, o.model.overrides());
+  System& system = in.state.system;
+  const ForcesReport report = forces_report(system, in.state.record, o.in, o.equilibrium.tolerances);
+  const PackingMeasures& m = report.measures;
 
   RunOutput out(o.out, "forces");
   io::write_text_atomically(out.file("grains.csv"), grains_csv(system.particles()));
-  io::write_text_atomically(out.file("contacts.csv"), contacts_csv(system.particles(), contacts));
-  nlohmann::json summary = measures_json(system, m);
-  summary["input"] = o.in;
-  summary["equilibrium"] = equilibrium_json(verdict);
-  out.write_summary(summary);
+  io::write_text_atomically(out.file("contacts.csv"), contacts_csv(system.particles(), report.contacts));
+  out.write_summary(report.summary);
   fmt::print("forces: {} grains, {} contacts, p = {:.6g} {}, Z = {:.4f} (non-rattler {:.4f}), phi = {:.4f} -> {}\n",
-             system.size(), contacts.size(), m.pressure, system.dim() == 2 ? "N/m" : "Pa", m.coordination.Z,
+             system.size(), report.contacts.size(), m.pressure, system.dim() == 2 ? "N/m" : "Pa", m.coordination.Z,
              m.coordination.Z_nonrattler, m.packing_fraction, o.out);
-  fmt::print("{}\n", verdict_line("forces", verdict));
+  fmt::print("{}\n", verdict_line("forces", report.verdict));
 }
 
 }  // namespace

@@ -27,8 +27,6 @@
 #include "cli/run_output.h"
 #include "cli/signals.h"
 #include "core/error.h"
-#include "core/memory_estimate.h"
-#include "dynamics/integrator.h"
 #include "io/atomic_write.h"
 #include "io/state_file.h"
 #include "workflow/moduli_job.h"
@@ -44,7 +42,7 @@ struct ModuliOptions {
   ModuliRequest request;
   bool force = false;
   bool no_polish = false;  // measure the linear response on the packing as given
-  double max_unbalanced = 1e-4;
+  double max_unbalanced = ModuliStartSettings{}.max_unbalanced;
   EquilibriumOptions equilibrium;
   RobustnessOptions robustness;
 };
@@ -78,28 +76,12 @@ void print_polish(const RestPolish& p, const std::string& skipped) {
              p.converged ? "" : fmt::format(": NOT at rest, {}", p.diagnosis));
 }
 
-// The strain steps work on a few copies of the packing; the linear response
-// factorises a stiffness matrix with dim translations (+ rotations, alpha >
-// 0: assume them) per grain and one block per contact.
-MemoryEstimate moduli_memory(const System& fresh, bool dynamic, bool linear) {
-  const double n = static_cast<double>(fresh.size());
-  MemoryEstimate e = 3.0 * system_memory(n, fresh.dim());
-  if (!linear) return e;
-  const double per_grain = fresh.dim() == 3 ? 6.0 : 3.0;
-  const double contacts = static_cast<double>(fresh.last_forces().contacts);
-  const double nnz = n * per_grain * (per_grain + 1.0) / 2.0 + contacts * per_grain * per_grain;
-  const MemoryEstimate factor = factor_memory(n * per_grain, nnz, fresh.dim());
-  return dynamic ? e + factor : system_memory(n, fresh.dim()) + factor;
-}
-
 void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
   const ModuliRequest& request = o.request;
   request.validate();
   io::LoadedState loaded = io::read_state_file(o.in);
   System& packing = loaded.system;
-  prime_forces(packing);  // the contacts the memory estimate counts
-  require_memory(fmt::format("--in {} (N = {}, --method {})", o.in, packing.size(), request.method),
-                 moduli_memory(packing, request.dynamic(), request.linear()));
+  require_moduli_memory(packing, o.in, request);
   const ModuliStart start = start_moduli(packing, loaded.record, o.in,
                                          {o.equilibrium.tolerances, o.max_unbalanced, o.force, request.linear(), o.no_polish});
   fmt::print("{}\n", verdict_line("moduli", start.verdict));

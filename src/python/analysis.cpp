@@ -95,8 +95,9 @@ py::dict analyze(const Packing& p, bool zeta, bool chains, const std::optional<s
 
 void bind_analysis(py::module_& m) {
   m.def("analyze", &analyze, py::arg("packing"), py::arg("zeta") = false, py::arg("chains") = false,
-        py::arg("chain_axis") = py::none(), py::arg("alpha") = 1.0, py::arg("strain") = 1e-6, py::arg("points") = 201,
-        py::arg("force") = false, py::arg("max_unbalanced") = 1e-4,
+        py::arg("chain_axis") = py::none(), py::arg("alpha") = AnalyzeRequest{}.alpha, py::arg("strain") = AnalyzeRequest{}.strain,
+        py::arg("points") = AnalyzeRequest{}.points, py::arg("force") = false,
+        py::arg("max_unbalanced") = AnalyzeRequest{}.max_unbalanced,
         "The microstructure of a packing, as `granpack analyze` reports it (docs/analysis.md): a dict with Z, "
         "Z_nonrattler, contacts_per_grain (k, count), force_distribution (f_over_mean, P: the normal-force density), "
         "fabric (tensor, anisotropy), the verdict under 'equilibrium'; numpy arrays for the tables. zeta=True: the "

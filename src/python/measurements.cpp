@@ -81,8 +81,8 @@ py::dict moduli(const Packing& p, const std::vector<double>& alphas, const std::
   request.relative_tolerance = relative_tolerance;
   request.max_steps = max_steps;
   request.validate();
-  if (!(max_unbalanced > 0.0)) throw InputError(fmt::format("max_unbalanced = {}: must be > 0", max_unbalanced));
   System packing = p.state.system;  // the polish moves grains: the Packing stays as read
+  require_moduli_memory(packing, p.source, request);
   nlohmann::json summary;
   ModuliTally tally;
   std::optional<std::string> failure;
@@ -204,10 +204,11 @@ py::dict sound(const Packing& p, const std::string& polarisation, const std::vec
 
 void bind_measurements(py::module_& m) {
   m.def("moduli", &moduli, py::arg("packing"), py::arg("alpha") = std::vector<double>{0.0, 1.0}, py::arg("method") = "linear",
-        py::arg("force") = false, py::arg("polish") = true, py::arg("max_unbalanced") = 1e-4,
-        py::arg("strain") = std::vector<double>{1e-6}, py::arg("tangential") = "mindlin",
-        py::arg("friction_coefficient") = kModuliFriction, py::arg("damping") = 0.0, py::arg("relative_tolerance") = 1e-5,
-        py::arg("max_steps") = 2000000, py::arg("progress") = py::none(),
+        py::arg("force") = false, py::arg("polish") = true, py::arg("max_unbalanced") = ModuliStartSettings{}.max_unbalanced,
+        py::arg("strain") = ModuliRequest{}.strains, py::arg("tangential") = ModuliRequest{}.tangential,
+        py::arg("friction_coefficient") = ModuliRequest{}.friction, py::arg("damping") = ModuliRequest{}.damping,
+        py::arg("relative_tolerance") = ModuliRequest{}.relative_tolerance, py::arg("max_steps") = ModuliRequest{}.max_steps,
+        py::arg("progress") = py::none(),
         "Elastic moduli of a packing, as `granpack moduli` reports them: method 'linear' (the exact linear response, "
         "docs/linear_response.md), 'dynamic' (the paper's strain steps, docs/physics.md) or 'both'. A dict with 'linear' "
         "and/or 'dynamic' keyed by alpha (str(alpha)), each with K, mu [Pa] (2D: N/m), K_over_mu, poisson, v_p, v_s "
@@ -224,9 +225,10 @@ void bind_measurements(py::module_& m) {
         "(numpy arrays, one per mode, ascending), dos (bins x 4: omega_low, omega_high [rad/s], density, Debye density "
         "[s]), omega_star, the zero and unstable modes. method: 'dense' (whole spectrum), 'lanczos' (the lowest `count`), "
         "'automatic' (dense up to 3000 degrees of freedom).");
-  m.def("sound", &sound, py::arg("packing"), py::arg("polarisation") = "both", py::arg("strain") = std::vector<double>{1e-7},
-        py::arg("wavelength") = 10.0, py::arg("slab") = 1.0, py::arg("planes") = 24, py::arg("alpha") = py::none(),
-        py::arg("pulse_friction") = kModuliFriction, py::arg("force") = false, py::arg("progress") = py::none(),
+  m.def("sound", &sound, py::arg("packing"), py::arg("polarisation") = SoundRequest{}.polarisation,
+        py::arg("strain") = SoundRequest{}.strains, py::arg("wavelength") = SoundRequest{}.wavelength,
+        py::arg("slab") = SoundRequest{}.slab, py::arg("planes") = SoundRequest{}.planes, py::arg("alpha") = py::none(),
+        py::arg("pulse_friction") = SoundRequest{}.pulse_friction, py::arg("force") = false, py::arg("progress") = py::none(),
         "Sound pulses through a long packing (docs/sound.md), as `granpack sound` reports them: a dict with 'pulses', each "
         "with its speeds [m/s] beside the linear response's, the linearity check, dispersion, and time [s], distance [m] "
         "and signal (time x planes, mean displacement [m]) as numpy arrays. wavelength and slab in mean grain diameters; "

@@ -8,14 +8,10 @@
 #include <optional>
 
 #include "core/error.h"
-#include "dynamics/integrator.h"
-#include "workflow/model_system.h"
-#include "io/packing_input.h"
 #include "io/packing_output.h"
-#include "measure/contacts.h"
-#include "measure/measures_json.h"
-#include "measure/packing_measures.h"
 #include "python/json_to_python.h"
+#include "workflow/forces_job.h"
+#include "workflow/packing_input.h"
 
 namespace granpack::python {
 
@@ -44,18 +40,12 @@ py::array_t<double> vectors(const std::vector<Vec3>& v, int dim, py::handle owne
 }
 
 Packing read(const std::filesystem::path& path, int dim, const std::optional<std::string>& config) {
-  if (dim != 2 && dim != 3) throw InputError(fmt::format("dim = {}: must be 2 or 3 (the dimension of a LAMMPS dump or data file)", dim));
-  io::Model model = read_model(config.value_or(""), {});
-  model.config.finish();
-  const bool from_state = io::is_hdf5_file(path);
-  Packing p{io::load_packing(path, {model.material, model.law, model.dynamics.skin_fraction, dim, {}}), path.string()};
-  if (!from_state) prime_forces(p.state.system);  // a dump or data file carries no forces
-  return p;
+  return {read_packing_input(path.string(), dim, config.value_or(""), {}).state, path.string()};
 }
 
 py::dict contacts(const Packing& p) {
   const System& s = p.state.system;
-  const std::vector<ContactRecord> c = contact_records(s);
+  const std::vector<ContactRecord> c = static_contacts(s);
   const auto n = static_cast<py::ssize_t>(c.size());
   const py::ssize_t d = s.dim();
   py::array_t<std::int64_t> i(n), j(n);
@@ -146,7 +136,7 @@ void bind_packing(py::module_& m) {
            "image) [m], force (on grain j) [N], tangential_force (on grain i) [N], normal_force [N], overlap (half overlap "
            "xi) [m].")
       .def(
-          "measures", [](const Packing& p) { return to_python(measures_json(p.state.system, measure_packing(p.state.system))); },
+          "measures", [](const Packing& p) { return to_python(packing_measures_json(p.state.system)); },
           "p, stress, phi, Z, Z_nonrattler, rattler fraction, force and torque ratios, as `granpack prepare` reports them (a dict)")
       .def(
           "write",

@@ -98,11 +98,12 @@ py::dict prepare(std::size_t n, double p, int dim, bool friction, const std::str
 }  // namespace
 
 void bind_preparation(py::module_& m) {
-  m.def("prepare", &prepare, py::arg("N") = 10000, py::arg("p") = 1e5, py::arg("dim") = 3, py::arg("friction") = false,
-        py::arg("protocol") = "servo", py::arg("relaxer") = "fire", py::arg("cell") = "isotropic", py::arg("seed") = 1,
-        py::arg("aspect") = std::vector<double>{}, py::arg("initial_phi") = 0.0, py::arg("compression_rate") = 0.0,
-        py::arg("pressure_tolerance") = 0.0, py::arg("force_tolerance") = 0.0, py::arg("max_steps") = 20000000,
-        py::arg("time_step") = 0.0, py::arg("config") = py::none(), py::arg("alpha") = py::none(),
+  const PrepareRequest d;  // the command's defaults
+  m.def("prepare", &prepare, py::arg("N") = d.N, py::arg("p") = d.p, py::arg("dim") = d.dim, py::arg("friction") = false,
+        py::arg("protocol") = d.protocol, py::arg("relaxer") = d.relaxer, py::arg("cell") = d.cell, py::arg("seed") = d.seed,
+        py::arg("aspect") = d.aspect, py::arg("initial_phi") = d.initial_phi, py::arg("compression_rate") = d.compression_rate,
+        py::arg("pressure_tolerance") = d.pressure_tolerance, py::arg("force_tolerance") = d.force_tolerance,
+        py::arg("max_steps") = d.max_steps, py::arg("time_step") = d.time_step, py::arg("config") = py::none(), py::arg("alpha") = py::none(),
         py::arg("friction_coefficient") = py::none(), py::arg("progress") = py::none(),
         "A jammed packing of N grains at the target pressure p [Pa] (2D: N/m), from a seeded random gas, as `granpack "
         "prepare` makes it (docs/preparation.md): the same arguments (0 means the command's default), the same "

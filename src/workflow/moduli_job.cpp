@@ -7,6 +7,8 @@
 #include <optional>
 
 #include "core/error.h"
+#include "core/memory_estimate.h"
+#include "dynamics/integrator.h"
 #include "workflow/option_names.h"
 #include "protocol/relaxation_schedule.h"
 #include "protocol/strain_step.h"
@@ -62,7 +64,27 @@ std::string result_line(double alpha, const char* method, const json& j) {
                      j["has_negative_modulus"].get<bool>() ? " NEGATIVE modulus" : "");
 }
 
+// The strain steps work on a few copies of the packing; the linear response
+// factorises a stiffness matrix with dim translations (+ rotations, alpha >
+// 0: assume them) per grain and one block per contact.
+MemoryEstimate moduli_memory(const System& fresh, bool dynamic, bool linear) {
+  const double n = static_cast<double>(fresh.size());
+  MemoryEstimate e = 3.0 * system_memory(n, fresh.dim());
+  if (!linear) return e;
+  const double per_grain = fresh.dim() == 3 ? 6.0 : 3.0;
+  const double contacts = static_cast<double>(fresh.last_forces().contacts);
+  const double nnz = n * per_grain * (per_grain + 1.0) / 2.0 + contacts * per_grain * per_grain;
+  const MemoryEstimate factor = factor_memory(n * per_grain, nnz, fresh.dim());
+  return dynamic ? e + factor : system_memory(n, fresh.dim()) + factor;
+}
+
 }  // namespace
+
+void require_moduli_memory(System& packing, const std::string& file, const ModuliRequest& request) {
+  prime_forces(packing);  // the contacts the memory estimate counts
+  require_memory(fmt::format("{} (N = {}, {})", option_value("in", file), packing.size(), option_value("method", request.method)),
+                 moduli_memory(packing, request.dynamic(), request.linear()));
+}
 
 void ModuliRequest::validate() const {
   if (method != "dynamic" && method != "linear" && method != "both")

@@ -39,6 +39,11 @@ struct ModuliRequest {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ModuliRequest, method, alphas, strains, tangential, friction, damping, relative_tolerance,
                                    max_steps)
 
+// Gives `packing` (read from `file`) its static forces with the stored
+// history and refuses (InputError naming --in, core/memory_estimate.h) a
+// request whose strain steps or factorisation would not fit in memory.
+void require_moduli_memory(System& packing, const std::string& file, const ModuliRequest& request);
+
 // What the loop has measured: keyed by alpha.
 struct ModuliTally {
   std::size_t alpha_index = 0;  // the alpha under way

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/error.h"
 #include "dynamics/integrator.h"
 #include "dynamics/time_step.h"
 #include "measure/measures_json.h"
@@ -12,6 +13,7 @@
 #include "protocol/strain_step.h"
 
 #include "theory/derived_moduli.h"
+#include "workflow/option_names.h"
 
 namespace granpack {
 
@@ -109,6 +111,8 @@ json polish_json(const RestPolish& p, const std::string& skipped) {
 }
 
 ModuliStart start_moduli(System& packing, const io::RunRecord& record, const std::string& file, const ModuliStartSettings& s) {
+  if (!(s.max_unbalanced > 0.0))
+    throw InputError(fmt::format("{}: must be > 0", option_value("max-unbalanced", s.max_unbalanced)));
   prime_forces(packing);  // static forces with the stored history, as forces and analyze judge them
   ModuliStart m;
   m.measures = measure_packing(packing);
