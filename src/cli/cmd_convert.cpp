@@ -5,26 +5,24 @@
 #include <fmt/format.h>
 
 #include "cli/commands.h"
-#include "cli/model_options.h"
+#include "cli/input_options.h"
 #include "core/error.h"
 #include "io/packing_output.h"
-#include "workflow/packing_input.h"
 
 namespace granpack::cli {
 
 namespace {
 
 struct ConvertOptions {
-  std::string in, out;
-  int dim = 3;
-  ModelOptions model;
+  PackingInputOptions input;
+  std::string out;
 };
 
 void run_convert(const ConvertOptions& o) {
-  const InputPacking in = read_packing_input(o.in, o.dim, o.model.config_path, o.model.overrides());
+  const InputPacking in = o.input.read();
   const System& system = in.state.system;
   io::write_packing(o.out, system, in.state.record, "--out");
-  fmt::print("convert: {} grains, {} -> {}\n", system.size(), o.in, o.out);
+  fmt::print("convert: {} grains, {} -> {}\n", system.size(), o.input.in, o.out);
 }
 
 }  // namespace
@@ -32,10 +30,8 @@ void run_convert(const ConvertOptions& o) {
 void add_convert_command(CLI::App& app) {
   auto options = std::make_shared<ConvertOptions>();
   auto* cmd = app.add_subcommand("convert", "Convert packing.h5 <-> LAMMPS dump; also to LAMMPS data (.data) and VTK (.vtk)");
-  cmd->add_option("--in", options->in, "packing.h5 or LAMMPS text dump")->required();
+  options->input.add_to(*cmd, "2 or 3: dimension of a LAMMPS dump");
   cmd->add_option("--out", options->out, "output file; format from extension: .h5 .dump .lammpstrj .data .vtk")->required();
-  cmd->add_option("--dim", options->dim, "2 or 3: dimension of a LAMMPS dump")->check(CLI::IsMember({2, 3}));
-  options->model.add_to(*cmd);
   cmd->callback([options] { run_convert(*options); });
 }
 

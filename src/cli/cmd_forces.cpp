@@ -7,20 +7,18 @@
 
 #include "cli/commands.h"
 #include "cli/equilibrium_options.h"
-#include "cli/model_options.h"
+#include "cli/input_options.h"
 #include "cli/run_output.h"
 #include "io/atomic_write.h"
 #include "workflow/forces_job.h"
-#include "workflow/packing_input.h"
 
 namespace granpack::cli {
 
 namespace {
 
 struct ForcesOptions {
-  std::string in, out;
-  int dim = 3;
-  ModelOptions model;
+  PackingInputOptions input;
+  std::string out;
   EquilibriumOptions equilibrium;
 };
 
@@ -42,9 +40,9 @@ std::string contacts_csv(const Particles& p, const std::vector<ContactRecord>& c
 }
 
 void run_forces(const ForcesOptions& o) {
-  InputPacking in = read_packing_input(o.in, o.dim, o.model.config_path, o.model.overrides());
+  InputPacking in = o.input.read();
   System& system = in.state.system;
-  const ForcesReport report = forces_report(system, in.state.record, o.in, o.equilibrium.tolerances);
+  const ForcesReport report = forces_report(system, in.state.record, o.input.in, o.equilibrium.tolerances);
   const PackingMeasures& m = report.measures;
 
   RunOutput out(o.out, "forces");
@@ -62,11 +60,8 @@ void run_forces(const ForcesOptions& o) {
 void add_forces_command(CLI::App& app) {
   auto options = std::make_shared<ForcesOptions>();
   auto* cmd = app.add_subcommand("forces", "Static contact forces, stress and Z of a configuration (packing.h5 or LAMMPS dump)");
-  cmd->add_option("--in", options->in, "packing.h5 or LAMMPS text dump")->required();
+  options->input.add_to(*cmd, "2 or 3: dimension of a LAMMPS dump (a state file knows its own)");
   cmd->add_option("--out", options->out, "output directory (summary.json, grains.csv, contacts.csv)")->required();
-  cmd->add_option("--dim", options->dim, "2 or 3: dimension of a LAMMPS dump (a state file knows its own)")
-      ->check(CLI::IsMember({2, 3}));
-  options->model.add_to(*cmd);
   options->equilibrium.add_to(*cmd);
   cmd->callback([options] { run_forces(*options); });
 }

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "workflow/analyze_job.h"
+#include "python/columns.h"
 #include "python/json_to_python.h"
 #include "python/packing.h"
 
@@ -17,44 +18,22 @@ namespace {
 
 // Segments as arrays: from, to (n, 3) [m], force (n,) [N], path (n,).
 py::dict segment_arrays(const std::vector<io::ForceSegment>& segments) {
-  const auto n = static_cast<py::ssize_t>(segments.size());
-  py::array_t<double> from({n, py::ssize_t{3}}), to({n, py::ssize_t{3}}), force(n);
-  py::array_t<int> path(n);
-  auto f = from.mutable_unchecked<2>(), t = to.mutable_unchecked<2>();
-  for (py::ssize_t k = 0; k < n; ++k) {
-    const io::ForceSegment& s = segments[static_cast<std::size_t>(k)];
-    for (int a = 0; a < 3; ++a) f(k, a) = s.from[a], t(k, a) = s.to[a];
-    force.mutable_at(k) = s.force;
-    path.mutable_at(k) = s.path;
-  }
   py::dict out;
-  out["from"] = from;
-  out["to"] = to;
-  out["force"] = force;
-  out["path"] = path;
+  out["from"] = vector_column(segments, &io::ForceSegment::from, 3);
+  out["to"] = vector_column(segments, &io::ForceSegment::to, 3);
+  out["force"] = column(segments, &io::ForceSegment::force);
+  out["path"] = column(segments, &io::ForceSegment::path);
   return out;
 }
 
 py::dict zeta_arrays(const std::vector<ZetaRow>& rows) {
-  const auto n = static_cast<py::ssize_t>(rows.size());
-  py::array_t<double> zeta(n), z(n), mu(n), mu_xy(n), dsigma(n);
-  py::array_t<std::size_t> contacts(n);
-  for (py::ssize_t k = 0; k < n; ++k) {
-    const ZetaRow& r = rows[static_cast<std::size_t>(k)];
-    zeta.mutable_at(k) = r.zeta_over_mean_force;
-    z.mutable_at(k) = r.Z;
-    mu.mutable_at(k) = r.mu;
-    mu_xy.mutable_at(k) = r.mu_xy;
-    contacts.mutable_at(k) = r.contacts;
-    dsigma.mutable_at(k) = r.dsigma_xy;
-  }
   py::dict out;
-  out["zeta_over_mean_f"] = zeta;
-  out["Z"] = z;
-  out["mu"] = mu;
-  out["mu_xy"] = mu_xy;
-  out["contacts"] = contacts;
-  out["dsigma_xy"] = dsigma;
+  out["zeta_over_mean_f"] = column(rows, &ZetaRow::zeta_over_mean_force);
+  out["Z"] = column(rows, &ZetaRow::Z);
+  out["mu"] = column(rows, &ZetaRow::mu);
+  out["mu_xy"] = column(rows, &ZetaRow::mu_xy);
+  out["contacts"] = column(rows, &ZetaRow::contacts);
+  out["dsigma_xy"] = column(rows, &ZetaRow::dsigma_xy);
   return out;
 }
 

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "io/packing_output.h"
+#include "python/columns.h"
 #include "python/json_to_python.h"
 #include "workflow/forces_job.h"
 #include "workflow/packing_input.h"
@@ -44,35 +45,16 @@ Packing read(const std::filesystem::path& path, int dim, const std::optional<std
 }
 
 py::dict contacts(const Packing& p) {
-  const System& s = p.state.system;
-  const std::vector<ContactRecord> c = static_contacts(s);
-  const auto n = static_cast<py::ssize_t>(c.size());
-  const py::ssize_t d = s.dim();
-  py::array_t<std::int64_t> i(n), j(n);
-  py::array_t<double> branch({n, d}), force({n, d}), tangential({n, d}), normal_force(n), overlap(n);
-  auto ii = i.mutable_unchecked<1>(), jj = j.mutable_unchecked<1>();
-  auto b = branch.mutable_unchecked<2>(), f = force.mutable_unchecked<2>(), t = tangential.mutable_unchecked<2>();
-  auto fn = normal_force.mutable_unchecked<1>(), xi = overlap.mutable_unchecked<1>();
-  for (py::ssize_t k = 0; k < n; ++k) {
-    const ContactRecord& r = c[static_cast<std::size_t>(k)];
-    ii(k) = r.i;
-    jj(k) = r.j;
-    for (py::ssize_t a = 0; a < d; ++a) {
-      b(k, a) = r.branch[a];
-      f(k, a) = r.force_on_j[a];
-      t(k, a) = r.tangential_force[a];
-    }
-    fn(k) = r.normal_force;
-    xi(k) = r.overlap;
-  }
+  const std::vector<ContactRecord> c = static_contacts(p.state.system);
+  const int d = p.state.system.dim();
   py::dict out;
-  out["i"] = i;
-  out["j"] = j;
-  out["branch"] = branch;
-  out["force"] = force;
-  out["tangential_force"] = tangential;
-  out["normal_force"] = normal_force;
-  out["overlap"] = overlap;
+  out["i"] = column_as<std::int64_t>(c, &ContactRecord::i);
+  out["j"] = column_as<std::int64_t>(c, &ContactRecord::j);
+  out["branch"] = vector_column(c, &ContactRecord::branch, d);
+  out["force"] = vector_column(c, &ContactRecord::force_on_j, d);
+  out["tangential_force"] = vector_column(c, &ContactRecord::tangential_force, d);
+  out["normal_force"] = column(c, &ContactRecord::normal_force);
+  out["overlap"] = column(c, &ContactRecord::overlap);
   return out;
 }
 

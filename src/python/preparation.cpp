@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "workflow/model_system.h"
 #include "workflow/prepare_job.h"
+#include "python/columns.h"
 #include "python/convergence.h"
 #include "python/json_to_python.h"
 #include "python/packing.h"
@@ -21,28 +22,16 @@ namespace py = pybind11;
 namespace {
 
 py::dict trajectory_arrays(const std::vector<TrajectoryPoint>& points) {
-  const auto n = static_cast<py::ssize_t>(points.size());
-  py::array_t<std::uint64_t> step(n);
-  py::array_t<double> p(n), phi(n), z(n), z_nr(n), ratio(n);
   py::list stage;
-  for (py::ssize_t k = 0; k < n; ++k) {
-    const TrajectoryPoint& t = points[static_cast<std::size_t>(k)];
-    step.mutable_at(k) = t.step;
-    p.mutable_at(k) = t.pressure;
-    phi.mutable_at(k) = t.phi;
-    z.mutable_at(k) = t.Z;
-    z_nr.mutable_at(k) = t.Z_nonrattler;
-    ratio.mutable_at(k) = t.unbalanced_force_ratio;
-    stage.append(t.stage);
-  }
+  for (const TrajectoryPoint& t : points) stage.append(t.stage);
   py::dict out;
-  out["step"] = step;
+  out["step"] = column(points, &TrajectoryPoint::step);
   out["stage"] = stage;
-  out["p"] = p;
-  out["phi"] = phi;
-  out["Z"] = z;
-  out["Z_nonrattler"] = z_nr;
-  out["unbalanced_force_ratio"] = ratio;
+  out["p"] = column(points, &TrajectoryPoint::pressure);
+  out["phi"] = column(points, &TrajectoryPoint::phi);
+  out["Z"] = column(points, &TrajectoryPoint::Z);
+  out["Z_nonrattler"] = column(points, &TrajectoryPoint::Z_nonrattler);
+  out["unbalanced_force_ratio"] = column(points, &TrajectoryPoint::unbalanced_force_ratio);
   return out;
 }
 
