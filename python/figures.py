@@ -25,7 +25,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from paper_table import PAPER, table_rows  # noqa: E402
-from reproduce_data import Run, mean_se, read_csv, read_json  # noqa: E402
+from reproduce_data import Run, alpha_key, read_csv, read_json  # noqa: E402
 from paper_scale_estimate import paper_estimate  # noqa: E402
 
 
@@ -82,9 +82,9 @@ def fig_coord(rep, name, sweep, paper_keys, unit):
     if not s:
         rep.skip(name, f"{sweep} was not run at scale {run.scale['name']}: {run.scale['note']}")
         return
-    z = run.by_pressure(sweep, lambda r: r["Z_nonrattler"])
-    zall = run.by_pressure(sweep, lambda r: r["Z"])
-    phi = run.by_pressure(sweep, lambda r: r["phi"])
+    z = run.by_pressure(sweep, "Z_nonrattler")
+    zall = run.by_pressure(sweep, "Z")
+    phi = run.by_pressure(sweep, "phi")
     if not z:
         rep.skip(name, f"no converged packing in {sweep}")
         return
@@ -208,7 +208,7 @@ def draw_gap_emt(rep, ax, md):
             f"fixed): a_1 R = {value} fitted to the MD K of {packings} packings"
             f"{'' if fit['converged'] else ' (the fit did not converge)'}; rms relative deviation {100 * rms:.1f} %, "
             f"the curve lies {gap_side(curve, md)} the MD K at the {len(md)} pressures")
-    z_md = run.by_pressure("sweep3d", lambda r: r["Z_nonrattler"])
+    z_md = run.by_pressure("sweep3d", "Z_nonrattler")
     if z_md and math.isclose(z_md[-1][0], top["inputs"]["p"], rel_tol=1e-6):  # the model's Z against the packings'
         text += (f"; the fitted gaps imply Z = {top['Z']:.2f} at {top['inputs']['p']:g} Pa, where the packings have "
                  f"Z = {z_md[-1][3]:.2f} (without rattlers)")
@@ -349,8 +349,7 @@ def fig_alpha(rep):
         for k, (label, f) in enumerate(series.items()):
             pts = []
             for a in alphas:
-                vals = [(run.linear_moduli("sweep3d", r["name"], a) or {}).get(f) for r in ref]
-                m, se, n = mean_se([v for v in vals if isinstance(v, (int, float))])
+                m, se, n = run.at_reference(f"linear/{alpha_key(a)}/{f}")
                 if m is not None:
                     pts.append((a, m, se or 0.0, n))
                     rows.append([field, label, a, m, se, n])
@@ -358,7 +357,7 @@ def fig_alpha(rep):
                         capsize=3, label=label)
         pts = []
         for a in alphas:
-            m, se, n = mean_se([(run.emt("sweep3d", r["name"], a) or {}).get("moduli", {}).get(field) for r in ref])
+            m, se, n = run.at_reference(f"emt/{alpha_key(a)}/{field}")
             if m is not None:
                 pts.append((a, m))
                 rows.append([field, "EMT", a, m, se, n])
@@ -395,7 +394,7 @@ def fig_theory(rep):
                                   (field + "_emt", "EMT", "^:")):
             pts = []
             for a in alphas:
-                m, se, n = mean_se([next(x[key] for x in j["results"] if x["alpha"] == a) for j in js])
+                m, se, n = run.at_reference(f"single_particle/{alpha_key(a)}/{key}")
                 pts.append((a, m, se or 0.0))
                 rows.append([field, label, a, m, se, n])
             ax.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=[p[2] for p in pts], fmt=style, capsize=3,
@@ -539,17 +538,10 @@ def fmt_num(v, s=None):
 def finite_size_rows(run):
     """Z, phi, K, mu at the reference pressure: N = N_finite_size against the main N."""
     out = []
-    def lin(sweep, a, f):
-        def g(r):
-            m = run.linear_moduli(sweep, r["name"], a)
-            v = m.get(f) if m else None
-            return v if isinstance(v, (int, float)) else None
-        return g
-    for label, fn in (("Z without rattlers", lambda s: lambda r: r["Z_nonrattler"]), ("phi", lambda s: lambda r: r["phi"]),
-                      ("K (alpha = 1) [Pa]", lambda s: lin(s, 1.0, "K")), ("mu (alpha = 1) [Pa]", lambda s: lin(s, 1.0, "mu")),
-                      ("mu (alpha = 0) [Pa]", lambda s: lin(s, 0.0, "mu"))):
-        a = run.at_reference(fn("sweep3d"), "sweep3d")
-        b = run.at_reference(fn("finite_size"), "finite_size")
+    for label, quantity in (("Z without rattlers", "Z_nonrattler"), ("phi", "phi"), ("K (alpha = 1) [Pa]", "linear/1/K"),
+                            ("mu (alpha = 1) [Pa]", "linear/1/mu"), ("mu (alpha = 0) [Pa]", "linear/0/mu")):
+        a = run.at_reference(quantity, "sweep3d")
+        b = run.at_reference(quantity, "finite_size")
         dev = None
         if a[0] is not None and b[0] is not None:
             comb = math.hypot(a[1] or 0, b[1] or 0)

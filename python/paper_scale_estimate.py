@@ -8,7 +8,7 @@ pressure) where the sizes differ by at least 2x and x comes out in
 """
 import math
 
-from reproduce_data import mean_se, read_json
+from reproduce_data import read_json
 
 PAPER_N = 10000
 PAPER_PRESSURES = 8
@@ -18,10 +18,10 @@ PAPER_DYNAMIC_ALPHAS = 3
 PAPER_FRICTION_PRESSURES = 4
 
 
-def _exponent(run, t_of):
-    """x in t ~ N^x from the reference-pressure runs of sweep3d and finite_size, or None."""
-    a = run.at_reference(t_of("sweep3d"), "sweep3d")[0]
-    b = run.at_reference(t_of("finite_size"), "finite_size")[0]
+def _exponent(run, quantity):
+    """x in t ~ N^x of a wall time from the reference-pressure runs of sweep3d and finite_size, or None."""
+    a = run.at_reference(quantity, "sweep3d")[0]
+    b = run.at_reference(quantity, "finite_size")[0]
     n_a, n_b = run.scale["N"], run.scale["N_finite_size"]
     if not a or not b or a <= 0 or b <= 0 or n_a < 2 * n_b:
         return None  # sizes too close: the exponent would be noise
@@ -37,32 +37,23 @@ def paper_estimate(run):
     if not s3 or not run.runs("sweep3d"):
         return "No estimate: this run has no finished 3D sweep to extrapolate from."
     cores = s3["settings"]["jobs"]
-    prep_x = _exponent(run, lambda sw: lambda r: r["wall_s"])
+    prep_x = _exponent(run, "wall_s")
     x_prep = prep_x if prep_x is not None else 1.5
-    t_prep, _, _ = mean_se([r["wall_s"] for r in run.runs("sweep3d")])
+    t_prep = run.stat("sweep3d", "wall_s")[0]
     ratio = PAPER_N / sc["N"]
     prep = PAPER_PRESSURES * PAPER_SEEDS * t_prep * ratio ** x_prep / cores
-    t2d = mean_se([r["wall_s"] for r in run.runs("sweep2d")])[0] or 0.0
+    t2d = run.stat("sweep2d", "wall_s")[0] or 0.0
     prep2d = PAPER_PRESSURES * PAPER_SEEDS * t2d * (PAPER_N / max(sc["N_2d"], 1)) ** x_prep / cores
-    t_fric = mean_se([r["wall_s"] for r in run.runs("sweep_friction")])[0] if run.sweeps.get("sweep_friction") else None
+    t_fric = run.stat("sweep_friction", "wall_s")[0] if run.sweeps.get("sweep_friction") else None
     prep_fric = (PAPER_FRICTION_PRESSURES * PAPER_SEEDS * t_fric * (PAPER_N / max(sc["N_friction"], 1)) ** x_prep / cores
                  if t_fric else 0.0)
     u = run.uniaxial
     t_uni = u["wall_s"] if u and u.get("converged") else None
     prep_uni = t_uni * (PAPER_N / u["N"]) ** x_prep if t_uni else 0.0
 
-    def linear_wall(sweep):
-        def f(r):
-            s = read_json(run.path("moduli", sweep, r["name"], "summary.json"))
-            if not s or "linear" not in s:
-                return None
-            lin = s["linear"]
-            vals = [v["wall_s"] for v in lin.values()]  # keyed by alpha
-            return sum(vals) / len(vals)
-        return f
-    lin_x = _exponent(run, linear_wall)
+    lin_x = _exponent(run, "linear/mean_wall_s")
     x_lin = lin_x if lin_x is not None else 2.0
-    t_lin = mean_se([linear_wall("sweep3d")(r) for r in run.runs("sweep3d")])[0] or 0.0
+    t_lin = run.stat("sweep3d", "linear/mean_wall_s")[0] or 0.0
     lin = 2 * PAPER_PRESSURES * PAPER_SEEDS * PAPER_ALPHAS * t_lin * ratio ** x_lin / cores
     dyn = read_json(run.path("moduli_dynamic", "summary.json"))
     t_dyn = 0.0

@@ -14,7 +14,7 @@ kind:
 """
 import math
 
-from reproduce_data import mean_se
+from reproduce_data import alpha_key
 
 # ---------------------------------------------------------------------------
 # THE PAPER'S REPORTED NUMBERS (docs/physics.md "What the paper reports").
@@ -158,37 +158,21 @@ def granpack_values(run):
                     why = c["note"] if c else "sweep not run"
                     put(key, None, None, f"{sweep}/sweep.json", f"no fit: {why}")
 
-    ref = run.reference_runs()
     src = "sweep3d runs at the reference pressure"
-    m, se, n = run.at_reference(lambda r: r["Z_nonrattler"])
+    m, se, n = run.at_reference("Z_nonrattler")
     put("Z_100kPa", m, se, src + " (Z_nonrattler)")
-    lo, hi = [], []
-    for r in ref:
-        ps = run.prepare_summary("sweep3d", r["name"])
-        if ps:
-            h = ps["contacts_per_grain_histogram"]
-            ks = [k for k, c in enumerate(h) if c > 0 and k > 0]
-            if ks:
-                lo.append(min(ks))
-                hi.append(max(ks))
-    put("Z_min_100kPa", *mean_se(lo)[:2], "prepare summary.json contacts_per_grain_histogram (k > 0, all grains)")
-    put("Z_max_100kPa", *mean_se(hi)[:2], "prepare summary.json contacts_per_grain_histogram")
+    put("Z_min_100kPa", *run.at_reference("contacts_per_grain_min")[:2],
+        "prepare summary.json contacts_per_grain_histogram (k > 0, all grains)")
+    put("Z_max_100kPa", *run.at_reference("contacts_per_grain_max")[:2], "prepare summary.json contacts_per_grain_histogram")
 
     def lin(alpha, field):
-        def f(r):
-            mm = run.linear_moduli("sweep3d", r["name"], alpha)
-            v = mm.get(field) if mm else None
-            return v if isinstance(v, (int, float)) else None
-        return f
+        return f"linear/{alpha_key(alpha)}/{field}"
 
     msrc = "moduli/sweep3d/*/summary.json (linear response, B moduli)"
     put("mu_alpha1_100kPa", *run.at_reference(lin(1.0, "mu"))[:2], msrc)
     put("mu_alpha0_100kPa", *run.at_reference(lin(0.0, "mu"))[:2], msrc)
-    k0, k1 = run.at_reference(lin(0.0, "K")), run.at_reference(lin(1.0, "K"))
-    ratio = [a / b for a, b in zip([lin(0.0, "K")(r) for r in ref], [lin(1.0, "K")(r) for r in ref]) if a and b]
-    put("K_alpha_ratio", *mean_se(ratio)[:2], msrc)
+    put("K_alpha_ratio", *run.at_reference("linear/K_alpha0_over_alpha1")[:2], msrc)
     put("K_over_mu_md", *run.at_reference(lin(1.0, "K_over_mu"))[:2], msrc + " at 100 kPa")
-
     put("poisson_md_standard", *run.at_reference(lin(1.0, "poisson"))[:2], msrc + " field poisson")
     put("poisson_md_printed", *run.at_reference(lin(1.0, "poisson_as_printed_in_paper"))[:2],
         msrc + " field poisson_as_printed_in_paper")
@@ -202,31 +186,13 @@ def granpack_values(run):
         put("K_over_mu_emt", None, None, "theory emt", "no EMT result")
         put("nu_e", None, None, "theory emt", "no EMT result")
 
-    def affine_gap(r):
-        mm = run.linear_moduli("sweep3d", r["name"], 1.0)
-        e = run.emt("sweep3d", r["name"], 1.0)
-        return abs(mm["mu_affine"] - e["moduli"]["mu"]) / e["moduli"]["mu"] if mm and e else None
-    put("affine_vs_emt", *run.at_reference(affine_gap)[:2], "linear mu_affine vs theory emt --in (same packing)")
-
-    def single(r):
-        j = run.theory("sweep3d", r["name"], "single_particle.json")
-        row = next((x for x in (j or {}).get("results", []) if x["alpha"] == 0), None)
-        return row["mu"] if row else None
-    put("single_particle_mu0", *run.at_reference(single)[:2], "theory single-particle --in (reference packings)")
-
-    def scema(field, emt_field=None):
-        def f(r):
-            j = run.theory("sweep3d", r["name"], "scema_alpha0.json")
-            if not j:
-                return None
-            pre = j["prefactors_of_sqrt_strain"]
-            return pre[field] / pre[emt_field] - 1 if emt_field else pre[field]
-        return f
+    put("affine_vs_emt", *run.at_reference("affine_vs_emt/1")[:2], "linear mu_affine vs theory emt --in (same packing)")
+    put("single_particle_mu0", *run.at_reference("single_particle/0/mu")[:2], "theory single-particle --in (reference packings)")
     ssrc = "theory scema --in --alpha 0 prefactors_of_sqrt_strain"
-    put("emt_K_prefactor_alpha0", *run.at_reference(scema("K_emt"))[:2], ssrc)
-    put("emt_mu_prefactor_alpha0", *run.at_reference(scema("mu_emt"))[:2], ssrc)
-    put("scema_K_change", *run.at_reference(scema("K", "K_emt"))[:2], ssrc)
-    put("scema_mu_change", *run.at_reference(scema("mu", "mu_emt"))[:2], ssrc)
+    put("emt_K_prefactor_alpha0", *run.at_reference("scema/0/K_emt")[:2], ssrc)
+    put("emt_mu_prefactor_alpha0", *run.at_reference("scema/0/mu_emt")[:2], ssrc)
+    put("scema_K_change", *run.at_reference("scema/0/K_change")[:2], ssrc)
+    put("scema_mu_change", *run.at_reference("scema/0/mu_change")[:2], ssrc)
 
     # Exponents from the seed-averaged moduli (weighted by the SEs where there are seeds).
     mu0 = [(pm, m_, se_) for _, pm, _, m_, se_, _ in run.moduli_by_pressure("sweep3d", 0.0, "mu")]
@@ -248,7 +214,7 @@ def granpack_values(run):
     corr = run.corrected_curve(3, "own_fit", 1.0)
     if corr:
         k_md = run.at_reference(lin(1.0, "K"))
-        p_md = run.at_reference(lambda r: r["p"])[0]
+        p_md = run.at_reference("p")[0]
         # the corrected-EMT curve at the measured reference pressure (log interpolation)
         kc = interpolate_log(corr, p_md)
         put("K_over_corrected_emt", k_md[0] / kc if k_md[0] and kc else None,

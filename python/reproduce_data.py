@@ -1,7 +1,8 @@
 """Reads what `granpack reproduce` wrote into DIR (docs/reproduce.md lists the
-files) and aggregates it over seeds. Nothing here computes physics: the
-values come from the stages' JSON and CSV; this module only groups them by
-pressure and alpha and takes means and standard errors over the seeds.
+files). Nothing here computes physics or statistics: the values come from
+the stages' JSON and CSV, and the means and standard errors over the seeds
+from DIR/tables/seeds.json, which granpack writes before the figures
+(workflow/seed_tables.h names the quantities).
 """
 import csv
 import json
@@ -30,19 +31,6 @@ def alpha_key(alpha):
     return "%g" % alpha
 
 
-def mean_se(values):
-    """(mean, standard error s/sqrt(n), n) over the finite values; SE is None for n < 2."""
-    v = [x for x in values if x is not None and math.isfinite(x)]
-    n = len(v)
-    if n == 0:
-        return None, None, 0
-    m = sum(v) / n
-    if n < 2:
-        return m, None, n
-    s2 = sum((x - m) ** 2 for x in v) / (n - 1)
-    return m, math.sqrt(s2 / n), n
-
-
 class Run:
     """One reproduction directory."""
 
@@ -55,6 +43,10 @@ class Run:
         self.sweeps = {s: read_json(self.path(s, "sweep.json")) for s in ("sweep3d", "sweep2d", "finite_size", "sweep_friction")}
         self.stages = {s: read_json(self.path("stages", s + ".json")) for s in self.plan["stages"]}
         self.uniaxial = read_json(self.path("uniaxial", "summary.json"))  # prepare's summary (Fig. 11a), or None
+        self.tables = read_json(self.path("tables", "seeds.json"))
+        if self.tables is None:
+            raise SystemExit(f"figures.py: {root}/tables/seeds.json is missing: `granpack reproduce --resume {root}` writes "
+                             "it (the statistics over seeds) and redraws the figures")
 
     def path(self, *parts):
         return os.path.join(self.root, *parts)
@@ -129,38 +121,44 @@ class Run:
                              pulse["linear"]))
         return sorted(rows)
 
-    # --- aggregation over seeds ---------------------------------------------
-    def by_pressure(self, sweep, value_of):
-        """[(p_target, p_mean, p_se, mean, se, n)] of value_of(run) over the seeds, by target pressure.
-        value_of returns a number or None (missing)."""
-        groups = {}
-        for r in self.runs(sweep):
-            groups.setdefault(r["p_target"], []).append(r)
+    # --- statistics over seeds (tables/seeds.json) --------------------------
+    @staticmethod
+    def _stat(quantities, quantity):
+        """(mean, standard error, n) of a quantity in a table entry; (None, None, 0) where it has none."""
+        q = quantities.get(quantity)
+        return (q["mean"], q["standard_error"], q["n"]) if q else (None, None, 0)
+
+    def _groups(self, sweep):
+        return (self.tables.get(sweep) or {}).get("by_p_target", [])
+
+    def stat(self, sweep, quantity, p_target=None):
+        """(mean, standard error, n) of a quantity over the converged seeds at p_target, or over the whole sweep."""
+        if p_target is None:
+            return self._stat((self.tables.get(sweep) or {}).get("all", {}).get("quantities", {}), quantity)
+        for g in self._groups(sweep):
+            if math.isclose(g["p_target"], p_target, rel_tol=1e-9):
+                return self._stat(g["quantities"], quantity)
+        return None, None, 0
+
+    def by_pressure(self, sweep, quantity):
+        """[(p_target, p_mean, p_se, mean, se, n)] of a quantity over the seeds, by target pressure (where n > 0)."""
         rows = []
-        for pt in sorted(groups):
-            rs = groups[pt]
-            pm, pse, _ = mean_se([r["p"] for r in rs])
-            m, se, n = mean_se([value_of(r) for r in rs])
+        for g in self._groups(sweep):
+            m, se, n = self._stat(g["quantities"], quantity)
             if n > 0:
-                rows.append((pt, pm, pse, m, se, n))
+                pm, pse, _ = self._stat(g["quantities"], "p")
+                rows.append((g["p_target"], pm, pse, m, se, n))
         return rows
 
     def moduli_by_pressure(self, sweep, alpha, field):
-        def value(r):
-            m = self.linear_moduli(sweep, r["name"], alpha)
-            v = m.get(field) if m else None
-            return v if isinstance(v, (int, float)) else None
-        return self.by_pressure(sweep, value)
+        return self.by_pressure(sweep, f"linear/{alpha_key(alpha)}/{field}")
 
     def emt_by_pressure(self, sweep, alpha, field):
-        def value(r):
-            e = self.emt(sweep, r["name"], alpha)
-            return e["moduli"].get(field) if e else None
-        return self.by_pressure(sweep, value)
+        return self.by_pressure(sweep, f"emt/{alpha_key(alpha)}/{field}")
 
-    def at_reference(self, value_of, sweep="sweep3d"):
-        """(mean, se, n) of value_of(run) over the seeds at the reference pressure."""
-        return mean_se([value_of(r) for r in self.reference_runs(sweep)])
+    def at_reference(self, quantity, sweep="sweep3d"):
+        """(mean, se, n) of a quantity over the seeds at the reference pressure."""
+        return self.stat(sweep, quantity, self.scale["reference_pressure_Pa"])
 
     # --- settings for captions ----------------------------------------------
     def sweep_caption(self, sweep):

@@ -26,6 +26,7 @@
 #include "cli/run_output.h"
 #include "core/error.h"
 #include "io/atomic_write.h"
+#include "io/json_values.h"
 
 namespace granpack::cli {
 
@@ -45,16 +46,6 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 std::string duration_text(double s) {
   if (s < 60.0) return fmt::format("{:.0f} s", s);
   return fmt::format("{}m{:02d}s", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
-}
-
-json read_json_or_null(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) return nullptr;
-  try {
-    return json::parse(in);
-  } catch (const std::exception&) {
-    return nullptr;  // e.g. a marker of a killed older version: treated as absent
-  }
 }
 
 // Stage i/n with the jobs (or a sweep's prepare runs) done and an ETA, on
@@ -131,6 +122,7 @@ struct StageReport {
 StageReport run_stage(const Stage& stage, const fs::path& dir, const std::string& head, const std::string& python,
                       const Executor& executor) {
   const auto t0 = Clock::now();
+  if (stage.before) stage.before(dir);
   std::vector<StageJob> all = stage.jobs(dir), todo;
   for (const StageJob& j : all)
     if (j.done.empty() || !fs::exists(j.done)) todo.push_back(j);
@@ -218,7 +210,7 @@ void run_reproduce(const ReproduceOptions& o, bool has_analyze) {
   if (executor.kind == Executor::Kind::Pipe)
     throw InputError(fmt::format("--executor {}: granpack.sweep's own form, not for reproduce", o.executor));
   const fs::path dir = fs::absolute(out_dir);
-  const json earlier = read_json_or_null(dir / "plan.json");
+  const json earlier = io::read_json_or_null(dir / "plan.json");
   const ReproduceScale scale = scale_for(o.scale, earlier, out_dir);
   const json plan_scale = scale;
   const std::string python = GRANPACK_PYTHON;
@@ -239,7 +231,7 @@ void run_reproduce(const ReproduceOptions& o, bool has_analyze) {
     const Stage& stage = stages[i];
     const std::string head = fmt::format("reproduce [{}/{}]", i + 1, stages.size());
     const fs::path marker = dir / "stages" / (stage.id + ".json");
-    json m = read_json_or_null(marker);
+    json m = io::read_json_or_null(marker);
     std::string status;
     if (stage.id != "figures" && m.is_object() && m.value("completed", false)) {
       fmt::print(stderr, "{}: {}: finished earlier, skipped\n", head, stage.id);

@@ -2,13 +2,9 @@
 
 #include <cmath>
 
+#include "io/json_values.h"
+
 namespace granpack {
-
-namespace {
-
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-}  // namespace
 
 nlohmann::json measures_json(const System& system, const PackingMeasures& m) {
   nlohmann::json stress = nlohmann::json::array();
@@ -27,8 +23,8 @@ nlohmann::json measures_json(const System& system, const PackingMeasures& m) {
       {"rattler_rule", m.coordination.rule},
       {"contacts", m.coordination.contacts},
       {"contacts_per_grain_histogram", m.coordination.contacts_per_grain_histogram},
-      {"unbalanced_force_ratio", number_or_null(m.unbalanced_force_ratio)},
-      {"torque_ratio", number_or_null(m.torque_ratio)},
+      {"unbalanced_force_ratio", io::finite_or_null(m.unbalanced_force_ratio)},
+      {"torque_ratio", io::finite_or_null(m.torque_ratio)},
       {"mean_contact_force", m.mean_contact_force},
       {"max_overlap_ratio", m.max_overlap_ratio},
       {"sliding_contacts", m.sliding_contacts},
@@ -41,7 +37,7 @@ nlohmann::json measures_json(const System& system, const PackingMeasures& m) {
 }
 
 nlohmann::json criterion_json(const EquilibriumCriterion& c) {
-  return {{"value", number_or_null(c.value)}, {"limit", number_or_null(c.limit)}, {"relation", c.at_most ? "<=" : ">="},
+  return {{"value", io::finite_or_null(c.value)}, {"limit", io::finite_or_null(c.limit)}, {"relation", c.at_most ? "<=" : ">="},
           {"ok", c.ok}};
 }
 

@@ -1,5 +1,7 @@
 #include "workflow/reproduce_plan.h"
 
+#include "workflow/seed_tables.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -448,6 +450,7 @@ std::vector<Stage> reproduce_stages(const ReproduceScale& s, bool has_analyze, c
   };
   Stage& figures = add("figures", "figures and report (python/figures.py)", false);
   figures.python = true;
+  figures.before = write_seed_tables;  // the statistics over seeds the figures read
   figures.jobs = [script](const fs::path& d) {
     // No `done` file: always redrawn, so the report shows the files as they are now.
     return std::vector<StageJob>{{{script.string(), d.string()}, d / "logs" / "figures.log", {}, false}};

@@ -74,6 +74,9 @@ struct Stage {
   std::string id, title;
   bool python = false;   // run by the figures interpreter instead of granpack
   bool parallel = true;  // jobs share the cores (each OMP_NUM_THREADS=1); false: one job, all cores
+  // Work done in this process when the stage starts, before its jobs are
+  // built (the figures' seed tables, workflow/seed_tables.h); unset: none.
+  std::function<void(const std::filesystem::path& dir)> before;
   // Builds the jobs from the run directory (called when the stage starts).
   std::function<std::vector<StageJob>(const std::filesystem::path& dir)> jobs;
   // Sweeps: (prepare runs finished, runs) from the sweep's folder, for the

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 
+#include "io/json_values.h"
 #include "theory/corrected_emt.h"
 
 namespace granpack {
@@ -14,10 +15,8 @@ namespace {
 const char* friction_word(bool frictional) { return frictional ? "on" : "off"; }
 const char* pressure_unit(int dim) { return dim == 3 ? "Pa" : "N/m"; }
 
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
 nlohmann::json stat_json(const MeanSE& s) {
-  return {{"mean", finite_or_null(s.mean)}, {"standard_error", finite_or_null(s.standard_error)}, {"n", s.n}};
+  return {{"mean", io::finite_or_null(s.mean)}, {"standard_error", io::finite_or_null(s.standard_error)}, {"n", s.n}};
 }
 
 // The paper's fit (Eqs. (29), (30), (E1), (E2)) with the 1-sigma of its
@@ -46,14 +45,14 @@ nlohmann::json curve_json(const CurveFit& c, int dim, bool frictional, bool z) {
                       {"scale_unit", pressure_unit(dim)}};
   if (c.points >= 3) {
     const auto& f = c.fit;
-    j.update({{offset, finite_or_null(f.law.offset)},
-              {fmt::format("sigma_{}", offset), finite_or_null(f.sigma_offset)},
-              {scale, finite_or_null(f.law.scale)},
-              {fmt::format("sigma_{}", scale), finite_or_null(f.sigma_scale)},
-              {exponent, finite_or_null(f.law.exponent)},
-              {fmt::format("sigma_{}", exponent), finite_or_null(f.sigma_exponent)},
-              {"chi2", finite_or_null(f.chi2)},
-              {"chi2_per_dof", finite_or_null(c.chi2_per_dof)},
+    j.update({{offset, io::finite_or_null(f.law.offset)},
+              {fmt::format("sigma_{}", offset), io::finite_or_null(f.sigma_offset)},
+              {scale, io::finite_or_null(f.law.scale)},
+              {fmt::format("sigma_{}", scale), io::finite_or_null(f.sigma_scale)},
+              {exponent, io::finite_or_null(f.law.exponent)},
+              {fmt::format("sigma_{}", exponent), io::finite_or_null(f.sigma_exponent)},
+              {"chi2", io::finite_or_null(f.chi2)},
+              {"chi2_per_dof", io::finite_or_null(c.chi2_per_dof)},
               {"iterations", f.iterations},
               {"converged", f.converged}});
   }
@@ -73,7 +72,7 @@ nlohmann::json curve_json(const CurveFit& c, int dim, bool frictional, bool z) {
                        {fmt::format("{}_ratio", scale), c.fit.law.scale / paper->law.scale},
                        {exponent, c.fit.law.exponent - paper->law.exponent},
                        {fmt::format("{}_in_sigma", exponent),
-                        finite_or_null((c.fit.law.exponent - paper->law.exponent) / combined)}};
+                        io::finite_or_null((c.fit.law.exponent - paper->law.exponent) / combined)}};
   }
   return j;
 }

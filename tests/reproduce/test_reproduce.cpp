@@ -36,13 +36,6 @@ std::string read_text(const fs::path& path) {
 
 json read_json(const fs::path& path) { return json::parse(read_text(path)); }
 
-// `python3 python/figures.py DIR` (the interpreter CMake found); its exit code.
-int run_figures(const fs::path& dir) {
-  const std::string cmd = std::string("'") + GRANPACK_PYTHON + "' '" + GRANPACK_SOURCE_DIR + "/python/figures.py' '" +
-                          dir.string() + "' > '" + (dir / "figures_rerun.log").string() + "' 2>&1";
-  return std::system(cmd.c_str());
-}
-
 // The keys of the paper's table (python/paper_table.py PAPER), in order.
 std::vector<std::string> paper_keys(const fs::path& scratch) {
   const fs::path out = scratch / "keys.txt";
@@ -199,7 +192,10 @@ TEST_F(ReproduceTiny, ReportIsRedrawnFromTheRunsJson) {
   for (auto& r : sweep["runs"])
     if (r["p_target"] == 1e5) r["Z_nonrattler"] = 7.25;
   std::ofstream(copy / "sweep3d" / "sweep.json") << sweep.dump(2);
-  ASSERT_EQ(run_figures(copy), 0) << read_text(copy / "figures_rerun.log");
+  // A rerun into the directory skips the finished stages and redraws: the
+  // seed tables (workflow/seed_tables.h), then figures.py.
+  const auto redrawn = testing::run_granpack("reproduce --resume '" + copy.string() + "'", scratch_);
+  ASSERT_EQ(redrawn.exit_code, 0) << redrawn.output;
   const std::string md = read_text(copy / "report.md");
   EXPECT_NE(md.find("| Z (without rattlers) at 100 kPa | 6.14 | Sec. IV E | 7.25 |"), std::string::npos);
   EXPECT_NE(table(copy).at("Z_100kPa"), table(dir_).at("Z_100kPa"));
