@@ -101,7 +101,9 @@ struct PairGeometry {
 // spring: a static evaluation). This is the reference kernel: it decides
 // each part from the law, and it serves every law that has no vectorised
 // pass of its own (dynamics/contact_forces.cpp, which cites these steps).
-// Inlined into the pair loop: a call costs the bench (bench/results/).
+// Inlined into the pair loop: left to itself GCC kept it a call, and the
+// call slowed the loop
+// (bench/results/2026-12-25-choices-in-the-code.md, "The reference kernel inlined").
 [[gnu::always_inline]] inline PairForce contact_force(const ContactLaw& law, const PairGeometry& g, const Vec3& n,
                                                       const PairMotion& motion, Vec3& ft, MicroslipState* slip = nullptr) {
   PairForce out;
@@ -132,7 +134,8 @@ struct PairGeometry {
   // 5. tangential: the Mindlin spring, or Appendix A's microslip
   out.tangential_stiffness = mindlin_stiffness(law.alpha * law.k_t, sqrt_R_xi);
   // The spring is worked on in a local and stored once: through the
-  // reference every update went to memory (the history may alias the inputs).
+  // reference every update went to memory (the history may alias the inputs;
+  // bench/results/2026-12-25-choices-in-the-code.md, "The spring in a local").
   Vec3 spring = rotate_into_tangent_plane(ft, n);
   if (law.tangential == TangentialLaw::Microslip && slip) {  // Appendix A
     slip->direction = rotate_into_tangent_plane(slip->direction, n);

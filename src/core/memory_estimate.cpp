@@ -14,9 +14,9 @@ namespace granpack {
 
 namespace {
 
-// Half-list pairs per grain of a jammed packing at skin 0.1 R_min (measured
-// on the demo packing, N = 2000 in 3D, and a 2D packing); pairs reach to
-// R_i + R_j + skin, so other skins scale with the cut-off volume.
+// Half-list pairs per grain of a jammed packing at skin 0.1 R_min, as
+// measured (bench/results/2026-12-25-choices-in-the-code.md, "Memory estimate calibration");
+// pairs reach to R_i + R_j + skin, so other skins scale with the cut-off volume.
 double pairs_per_grain(int dim, double skin_fraction) {
   const double at_default = dim == 3 ? 3.5 : 2.2;
   return at_default * std::pow((2.0 + skin_fraction) / 2.1, dim);
@@ -58,9 +58,9 @@ MemoryEstimate system_memory(double n, int dim, double skin_fraction) {
 MemoryEstimate factor_memory(double n_dof, double nnz, int dim) {
   // nnz(L) of a nested-dissection ordering: ~ n^(4/3) for a 3D network,
   // ~ n log2 n in 2D, times the nonzeros per column of the matrix; 8 B per
-  // value + 4 B per row index + supernodal padding (16 B per nonzero:
-  // measured 1.45 GB peak for 96000 unknowns, docs/robustness-input.md),
-  // plus the matrix and CHOLMOD's workspace.
+  // value + 4 B per row index + supernodal padding (16 B per nonzero, from a
+  // measured peak; bench/results/2026-12-25-choices-in-the-code.md,
+  // "Memory estimate calibration"), plus the matrix and CHOLMOD's workspace.
   const double per_column = nnz / std::max(n_dof, 1.0);
   const double fill = dim == 3 ? std::cbrt(n_dof) : std::log2(std::max(n_dof, 2.0));
   const double factor_nnz = per_column * n_dof * fill;

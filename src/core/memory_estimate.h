@@ -2,9 +2,8 @@
 // would need more memory than the
 // machine has is refused before it allocates anything (exit 2), with the
 // estimate. The estimates are upper-end figures for a jammed packing,
-// calibrated on measured peak RSS (docs/robustness-input.md: `granpack
-// forces` on a jammed packing tiled to 54000 grains peaks 1730 B per grain
-// above the N = 2000 run; the estimate is 1875 B):
+// calibrated on measured peak RSS and kept above it
+// (bench/results/2026-12-25-choices-in-the-code.md, "Memory estimate calibration"):
 //   grains          kBytesPerGrain per grain (SoA arrays, list reference,
 //                   per-grain constants, the temporaries of a rebuild and
 //                   of the measurements)

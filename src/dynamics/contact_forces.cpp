@@ -29,8 +29,9 @@ constexpr std::size_t kForceBlock = 256;  // rows per work unit (fixed: determin
 // per pair and rows own unequal shares of the pairs. (The grains are sorted
 // by bin, so a row owns its pairs towards later bins, and the rows of the
 // first slab of bins also own those across the periodic boundary: with
-// equal runs of rows the first thread had 59 % of the pairs' time.) Which
-// thread runs a block does not change its results.
+// equal runs of rows the first thread had the larger share of the pass's
+// time: bench/results/2026-12-25-choices-in-the-code.md, "Pass 1 split by pair count".)
+// Which thread runs a block does not change its results.
 std::pair<std::size_t, std::size_t> pair_balanced_blocks(const std::uint32_t* row, std::size_t n, std::size_t blocks,
                                                          int part, int parts) {
   const double pairs = row[n];
@@ -142,14 +143,15 @@ void evaluate_pairs(const PairPass& in, std::vector<BlockTotals>& totals, int th
 // so that the compiler evaluates several at a time (with AVX-512, eight).
 // Per grain it gathers only positions (and, with the spring, velocities,
 // spins and radii): the contact distance is a per-pair constant, and the
-// image shift is decoded from its code in arithmetic (a gather of its
-// three components from the 27-entry table cost the frictionless pass
-// 13 %, docs/performance.md). 32-bit indices and no errno from sqrt
-// (-fno-math-errno): GCC 12 vectorises the loop only with both (pair counts
-// stay below 2^31). The spring's two branches are selections: carried into
-// the tangent plane it keeps its magnitude (scale sqrt(|F_t|^2 / |t|^2),
-// exactly 1 where F_t already lies in the plane, as the reference's early
-// return), and the Coulomb cap scales by limit / |F_t| or by exactly 1. A
+// image shift is decoded from its code in arithmetic, which costs less than
+// a gather of its three components from the 27-entry table. 32-bit indices
+// and no errno from sqrt (-fno-math-errno): without both GCC leaves the
+// loop scalar (pair counts stay below 2^31)
+// (bench/results/2026-12-25-choices-in-the-code.md, "The vectorised Hertz pass").
+// The spring's two branches are selections: carried into the tangent plane
+// it keeps its magnitude (scale sqrt(|F_t|^2 / |t|^2), exactly 1 where F_t
+// already lies in the plane, as the reference's early return), and the
+// Coulomb cap scales by limit / |F_t| or by exactly 1. A
 // pair apart gets xi = 0, so no normal force, and its spring, force and arm
 // are zeroed, as in the reference. The block's totals are summed lane by
 // lane and then added: a fixed order for any thread count, though not the
@@ -370,7 +372,7 @@ ForceSummary System::compute_forces(const StepIncrement& increment) {
 
   // Reused from step to step: a per-step allocation and free costs more
   // than its size suggests where glibc trims the heap eagerly
-  // (docs/performance.md "Sweeps on Dask").
+  // (bench/results/2026-12-25-choices-in-the-code.md, "No allocation per force evaluation").
   thread_local std::vector<BlockTotals> totals;
   totals.assign((n + kForceBlock - 1) / kForceBlock, BlockTotals{});
   const int threads = parallel_threads(n);  // both passes

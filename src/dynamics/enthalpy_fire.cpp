@@ -153,8 +153,9 @@ ForceSummary enthalpy_fire_step(System& system, const EnthalpyFireSettings& s, E
   }
   // The cell stops on its own power: its generalised force is the sum over
   // every contact, so in a common power test each of its oscillations
-  // would turn the total negative and reset every grain (at N = 10^4: a
-  // reset every ~30 iterations, dt pinned near 2 dt_MD, and no convergence).
+  // would turn the total negative and reset every grain, and a large
+  // packing did not converge
+  // (bench/results/2026-12-25-choices-in-the-code.md, "The cell's own power test").
   Mixing cell;
   if (cell_power > 0.0) {
     cell = mixing(st.alpha, cell_v2, cell_f2);

@@ -60,16 +60,16 @@ struct EnthalpyFireSettings {
   // The cap dt omega <= this, omega the stiffest contact's frequency
   // (dynamics/time_step.h). FIRE needs a stable step, not an accurate one:
   // semi-implicit Euler is stable while dt omega_max < 2, and the network's
-  // omega_max was measured at 1.7x the stiffest pair's (N = 1000, 10 kPa:
-  // 0.3 took 28 thousand iterations from 100 kPa to a force ratio of 1e-7,
-  // 0.6 took 14 thousand, 0.9 12 thousand, 1.2 diverged). 0.6 keeps a
-  // factor 2 from that edge.
+  // omega_max lies above the stiffest pair's, so the edge comes earlier in
+  // these units. 0.6 keeps a factor 2 from it; a smaller cap costs
+  // iterations, a larger one saves few
+  // (bench/results/2026-12-25-choices-in-the-code.md, "FIRE's step cap").
   double max_step_times_frequency = 0.6;
   // The same cap where spins move (tangential forces act): the MD bound
   // (dynamics/time_step.h). The spins' tangential springs oscillate faster
-  // than the normal ones that omega measures, and at 0.6 N = 10000
-  // frictional at 100 kPa did not converge in 600 s (268 thousand
-  // iterations), against 37 thousand iterations and 49 s at 0.3.
+  // than the normal ones that omega measures, and with the frictionless cap
+  // a frictional preparation no longer converged
+  // (bench/results/2026-12-25-choices-in-the-code.md, "FIRE's step cap with spins").
   double max_step_times_frequency_spins = kMaxStepTimesFrequency;
   void validate() const;
 };

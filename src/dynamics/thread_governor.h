@@ -2,11 +2,13 @@
 // (docs/performance.md "Threads under load"). With another CPU-bound
 // process on the machine, a thread that shares its core with it is
 // descheduled for whole time slices while the others wait at the next
-// barrier: two threads then run slower than one (0.5x measured), whatever
-// the wait policy or schedule. So in adaptive mode the governor times the
-// steps with the most threads and with one, keeps the faster, and checks
-// again at growing intervals (fourfold after each check that confirms the
-// choice, so the checks cost under 1 % once the choice is settled).
+// barrier: two threads then run slower than one, whatever the wait policy
+// or schedule
+// (bench/results/2026-12-25-choices-in-the-code.md, "Two threads beside a competing process").
+// So in adaptive mode the governor times the steps with the most threads
+// and with one, keeps the faster, and checks again at growing intervals
+// (fourfold after each check that confirms the choice, so the checks cost
+// under 1 % once the choice is settled).
 // What is compared is the mean step time: that of the kept count since the
 // last check, against that of a short trial of the other. Most steps with
 // two threads stay fast under load and the loss is in the few that wait a

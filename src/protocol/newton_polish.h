@@ -41,16 +41,15 @@ struct NewtonSettings {
   CellFreedom cell = CellFreedom::Isotropic;
   double force_tolerance = 1e-10;     // on the force ratio (all grains)
   double pressure_tolerance = 1e-8;   // on |sigma - p_t I| / p_t (the components the cell may take)
-  // From a force ratio of 1e-6 a stable packing needs 1-4 iterations; far
+  // From a force ratio of 1e-6 a stable packing needs a few iterations; far
   // from the minimum LM steps crawl, and FIRE is the faster way back.
   // Newton converges quadratically or not at all: when neither the force
   // ratio nor the stress deviation has fallen tenfold below its best of
-  // stall_iterations iterations earlier, the polish stops (`stalled`). At
-  // N = 10^4, 100 kPa, from a force ratio of 3e-6, each step made new
-  // contacts (Z 6.081 -> 6.083) and the ratio wandered in 5e-7 .. 5e-6 for
-  // 20 iterations (seconds each); FIRE then took 10^4 iterations to 1e-8, where
-  // two Newton steps finished. A stall after a state within the round-off
-  // floor returns that state, at the floor.
+  // stall_iterations iterations earlier, the polish stops (`stalled`). A
+  // polish whose steps keep making new contacts wanders for many slow
+  // iterations, where a FIRE round and a fresh Newton attempt finish sooner
+  // (bench/results/2026-12-25-choices-in-the-code.md, "The Newton polish's stall rule").
+  // A stall after a state within the round-off floor returns that state, at the floor.
   int stall_iterations = 3;
   ShiftedSolveSettings linear;  // the linear solve: Cholesky or conjugate gradients (cg_tolerance: set per iteration)
 };

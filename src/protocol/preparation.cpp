@@ -23,9 +23,10 @@ constexpr double kUnjammedPressure = 0.1;
 constexpr std::uint64_t kServoCheck = 100;    // steps between servo convergence checks
 constexpr std::uint64_t kFireRecordEvery = 1000;  // FIRE iterations between trajectory points
 // The quench (docs/preparation.md "Why a quench"): near jamming, FIRE at
-// fixed pressure creeps for 10^5 steps as the packing compacts; a packing
-// jammed deep (mean xi / R = kQuenchOverlap) and then decompressed by
-// kDecompression per stage, each relaxed to kDecompressionTolerance, is
+// fixed pressure creeps for a long time as the packing compacts
+// (bench/results/2026-12-25-choices-in-the-code.md, "The creep near jamming").
+// A packing jammed deep (mean xi / R = kQuenchOverlap) and then decompressed
+// by kDecompression per stage, each relaxed to kDecompressionTolerance, is
 // near its minimum when p reaches p_t.
 constexpr double kQuenchOverlap = 5e-3;
 constexpr double kDecompression = 10.0;
@@ -239,12 +240,13 @@ class Preparation {
   // Protocol relax, stage 2: the packing stage 1 left at p >= p_t, relaxed
   // there only as far as the increment's outcome needed, relaxed at fixed
   // cell to the force tolerance. Near jamming that can take the load away:
-  // the compressed state was held up by its own unbalanced forces (N = 300,
-  // 100 kPa: 4 of 40 seeds relaxed to p ~ 0, three of them crawling at a
-  // force ratio of 1e-1 for millions of steps). Where the relaxed p falls
-  // below p_t / overshoot_factor (the relaxation ends early below
-  // kUnjammedPressure p_t), stage 1 goes on from the relaxed state, so that
-  // p ends within a factor overshoot_factor of p_t on either side.
+  // the compressed state was held up by its own unbalanced forces, and some
+  // seeds relaxed to p ~ 0 and crawled there
+  // (bench/results/2026-12-25-choices-in-the-code.md, "The relax protocol's lost loads").
+  // Where the relaxed p falls below p_t / overshoot_factor (the relaxation
+  // ends early below kUnjammedPressure p_t), stage 1 goes on from the
+  // relaxed state, so that p ends within a factor overshoot_factor of p_t on
+  // either side.
   bool relax_at_fixed_cell() {
     while (true) {
       const RelaxResult rr = relax_here(system_, s_.force_tolerance, kUnjammedPressure, "relax");

@@ -15,11 +15,13 @@
 //           about omega^2/gamma below, so gamma = 2 omega_min maximises the
 //           slowest decay rate over the spectrum, which is then omega_min.
 // The paper fixes neither rule: its step is a fraction of the time a shear
-// wave crosses a grain (Appendix D), which at 10 kPa is about 30x below
-// the stiffest contact's bound, and it damps "to get the simulations to
-// equilibrate to the final answer in a reasonable amount of computer time"
-// (Sec. II E); the relaxed state it measures "is supposed to be
-// independent on the type of damping used" (Appendix B).
+// wave crosses a grain (Appendix D), which at low pressure lies far below
+// the stiffest contact's bound
+// (bench/results/2026-12-25-choices-in-the-code.md, "The paper's step at low pressure"),
+// and it damps "to get the simulations to equilibrate to the final answer
+// in a reasonable amount of computer time" (Sec. II E); the relaxed state it
+// measures "is supposed to be independent on the type of damping used"
+// (Appendix B).
 #pragma once
 
 #include <optional>

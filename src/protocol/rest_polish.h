@@ -4,11 +4,13 @@
 // polish (protocol/newton_polish.h, CellFreedom::Fixed), with FIRE at fixed
 // cell wherever Newton fails. The cell is held, so the pressure moves; the
 // result says by how much, and what the residual was before and after.
-// A residue matters: on an N = 300 packing at 1 MPa a force ratio of 1e-5
-// moves mu(alpha = 0) by about 2 % (docs/preparation.md "Polish before
-// the linear response"). A packing whose law has tangential forces is left
-// as it is (`applies` false): its moduli start from fresh springs, whose
-// normal-force balance the caller judges (cli/response_gate.h).
+// A residue matters more than its size suggests: a force ratio that the
+// equilibrium verdict accepts visibly moves mu(alpha = 0)
+// (docs/preparation.md "Polish before the linear response";
+// bench/results/2026-12-25-choices-in-the-code.md, "A residue before the linear response").
+// A packing whose law has tangential forces is left as it is (`applies`
+// false): its moduli start from fresh springs, whose normal-force balance
+// the caller judges (cli/response_gate.h).
 #pragma once
 
 #include <cstdint>

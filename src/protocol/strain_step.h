@@ -15,9 +15,8 @@
 //      stress. The force test alone does not bound the stress: a mode of
 //      frequency omega carries a force omega^2 times its displacement, so
 //      the slow shear modes of a frictionless packing, which hold most of
-//      the stress still to relax, hardly show in the force ratio (N = 10000
-//      at 10 kPa, alpha = 0: with the force ratio at 1e-5 of its start, one
-//      shear modulus was still 1.7 % off the linear response's).
+//      the stress still to relax, hardly show in the force ratio
+//      (bench/results/2026-12-25-choices-in-the-code.md, "The strain step's stress test").
 // Stresses are Love–Weber, COMPRESSIVE positive, as the engine reports them;
 // elastic_moduli.h turns the changes into tension-positive moduli.
 #pragma once
@@ -51,12 +50,12 @@ System moduli_state(const System& packing, const ModuliLaw& law);
 inline System moduli_state(const System& packing, double alpha) { return moduli_state(packing, ModuliLaw{.alpha = alpha}); }
 
 // Global damping of the relaxation when none is given: gamma dt = 2e-3 with
-// tangential stiffness, 6e-4 without. Measured on N = 300 glass at 1 MPa
-// (steps to relax a simple shear to 1e-5 of its initial unbalanced force):
-// alpha = 1: 12000 (2e-3) vs 40000 (6e-4); alpha = 0: 127000 (2e-3), 52000
-// (6e-4), 89000 (2e-4). Frictionless packings have soft shear modes (mu ~ 10 p)
-// that the larger damping overdamps; the optimum is about twice their
-// frequency, so larger packings (softer long-wave modes) may want less.
+// tangential stiffness, 6e-4 without: each the value tried that relaxed a
+// simple shear in the fewest steps. Frictionless packings have
+// soft shear modes (mu ~ 10 p) that the larger damping overdamps; the
+// optimum is about twice their frequency, so larger packings (softer
+// long-wave modes) may want less
+// (bench/results/2026-12-25-choices-in-the-code.md, "Default damping of the strain steps").
 GlobalDamping default_moduli_damping(double alpha, double time_step);
 
 struct StrainStepSettings {

@@ -7,13 +7,13 @@
 //                       core/memory_estimate.h) and its time faster still
 //   conjugate_gradient  Eigen's conjugate gradients on the Jacobi-scaled
 //                       matrix: memory of order nnz(A), converged to a
-//                       relative residual `cg_tolerance`. Measured on an
-//                       N = 10000 packing at 100 kPa (29,559 unknowns, 2
-//                       threads) at a relative residual of 1e-8: 5,000-5,200
-//                       iterations and 5.9 s per Newton iteration, against
-//                       3.3 s for Cholesky; an incomplete-Cholesky
-//                       preconditioner took 2,500 iterations but 12 s (its
-//                       triangular solves are serial)
+//                       relative residual `cg_tolerance`; at a tight
+//                       residual slower per Newton iteration than Cholesky
+//                       where the factor fits. Incomplete Cholesky needs
+//                       fewer iterations but was slower still: its
+//                       triangular solves are serial
+//                       (bench/results/2026-12-25-choices-in-the-code.md,
+//                       "Conjugate gradients against Cholesky")
 // Either reports a matrix that is not positive definite at this shift as
 // no solution: the factorisation breaks down, or CG does not converge
 // within its iteration cap (on an indefinite matrix it need not).
@@ -29,10 +29,11 @@ namespace granpack {
 // more than kCholeskyFactorBudget and half the available memory, else
 // conjugate gradients. The budget is set by memory: it passes N = 10^5 in
 // 3D (3.5 GB estimated) to CG, so that the run stays within 4 GiB; the
-// switch comes near N = 65000. At N = 10^4 a whole polish took 18.0 s with
-// Cholesky and 14.9 s with inexact CG (protocol/newton_polish.cpp); CG's
-// cap makes an indefinite matrix cost it far more than a failed
-// factorisation, so Cholesky stays the choice where it fits.
+// switch comes near N = 65000. Where both fit, a whole polish with inexact
+// CG (protocol/newton_polish.cpp) is about as fast as with Cholesky, but
+// CG's cap makes an indefinite matrix cost it far more than a failed
+// factorisation, so Cholesky stays the choice where it fits
+// (bench/results/2026-12-25-choices-in-the-code.md, "The automatic linear solver").
 enum class LinearSolver { automatic, cholesky, conjugate_gradient };
 inline constexpr double kCholeskyFactorBudget = 2.0 * 1024 * 1024 * 1024;  // bytes
 
@@ -48,8 +49,9 @@ struct ShiftedSolveSettings {
   // residual by about eta at best (the Newton polish sets it per iteration).
   double cg_tolerance = 1e-8;
   // CG's iteration cap, after which the matrix counts as not positive
-  // definite: 0 = 4x the measured count, 5,200 at 3e4 unknowns scaled
-  // with the stiffness's condition number as n^(1/3) in 3D (n^(1/2) in 2D).
+  // definite: 0 = 4x the count measured at 3e4 unknowns, scaled with the
+  // stiffness's condition number as n^(1/3) in 3D (n^(1/2) in 2D)
+  // (bench/results/2026-12-25-choices-in-the-code.md, "Conjugate gradients against Cholesky").
   int cg_max_iterations = 0;
 };
 
