@@ -10,7 +10,7 @@
 // bench/results/2026-12-25-choices-in-the-code.md, "A residue before the linear response").
 // A packing whose law has tangential forces is left as it is (`applies`
 // false): its moduli start from fresh springs, whose normal-force balance
-// the caller judges (cli/response_gate.h).
+// the caller judges (workflow/packing_gates.h).
 #pragma once
 
 #include <cstdint>

@@ -102,6 +102,16 @@ inline void expect_same_summary(const std::filesystem::path& a, const std::files
   EXPECT_EQ(ja, jb);
 }
 
+// A summary without what differs from run to run (wall times, the resume flag), at every depth.
+inline nlohmann::json without_wall_times(nlohmann::json j) {
+  if (j.is_object()) {
+    j.erase("wall_s");
+    j.erase("resumed");
+    for (auto& [key, value] : j.items()) value = without_wall_times(value);
+  }
+  return j;
+}
+
 // No temporary file of an atomic write is left in `dir` (recursively).
 inline void expect_no_temporaries(const std::filesystem::path& dir) {
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir))

@@ -15,16 +15,6 @@ namespace {
 using nlohmann::json;
 using testing::file_text;
 
-// The wall times differ from run to run; everything else must not.
-json without_wall_times(json j) {
-  if (j.is_object()) {
-    j.erase("wall_s");
-    j.erase("resumed");
-    for (auto& [key, value] : j.items()) value = without_wall_times(value);
-  }
-  return j;
-}
-
 std::uint64_t total_steps(const json& dynamic) {
   std::uint64_t n = dynamic.at("settle").at("steps").get<std::uint64_t>();
   for (const auto& t : dynamic.at("tests")) n += t.at("steps").get<std::uint64_t>();
@@ -48,8 +38,8 @@ class ResumeModuli : public ::testing::Test {
            "' --method dynamic --alpha 1,0.5 --relative-tolerance 1e-2 --checkpoint-every 300 --out '" + out.string() + "'";
   }
   static void expect_same_run(const std::filesystem::path& reference, const std::filesystem::path& run) {
-    EXPECT_EQ(without_wall_times(json::parse(file_text(reference / "summary.json"))),
-              without_wall_times(json::parse(file_text(run / "summary.json"))));
+    EXPECT_EQ(testing::without_wall_times(json::parse(file_text(reference / "summary.json"))),
+              testing::without_wall_times(json::parse(file_text(run / "summary.json"))));
     EXPECT_EQ(file_text(reference / "traces.csv"), file_text(run / "traces.csv"));
     EXPECT_EQ(file_text(reference / "log.jsonl"), file_text(run / "log.jsonl"));
     EXPECT_FALSE(std::filesystem::exists(run / "checkpoint"));

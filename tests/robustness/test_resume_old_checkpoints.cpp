@@ -19,16 +19,6 @@ using testing::file_text;
 
 const std::filesystem::path kOld = std::filesystem::path(GRANPACK_TEST_DATA) / "checkpoints_0.1.0";
 
-// The wall times differ from run to run; everything else must not.
-json without_wall_times(json j) {
-  if (j.is_object()) {
-    j.erase("wall_s");
-    j.erase("resumed");
-    for (auto& [key, value] : j.items()) value = without_wall_times(value);
-  }
-  return j;
-}
-
 std::filesystem::path copy_of(const std::string& name, const std::filesystem::path& scratch) {
   const auto dir = scratch / name;
   std::filesystem::remove_all(dir);
@@ -92,8 +82,8 @@ TEST_P(ResumeOldModuli, EndsInTheResultsOfTodaysUninterruptedRun) {
     }
   const auto resumed = testing::run_granpack("moduli --resume '" + dir.string() + "'", scratch);
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
-  EXPECT_EQ(without_wall_times(json::parse(file_text(reference / "summary.json"))).dump(),
-            without_wall_times(json::parse(file_text(dir / "summary.json"))).dump());
+  EXPECT_EQ(testing::without_wall_times(json::parse(file_text(reference / "summary.json"))).dump(),
+            testing::without_wall_times(json::parse(file_text(dir / "summary.json"))).dump());
   EXPECT_EQ(file_text(reference / "traces.csv"), file_text(dir / "traces.csv"));
   EXPECT_EQ(file_text(reference / "log.jsonl"), file_text(dir / "log.jsonl"));
 }
