@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     auto config = granpack::io::ConfigReader::from_file(file.hold(data, size));
     const granpack::Material material = granpack::io::read_material(config);
     granpack::io::read_contact_law(config, material);
-    granpack::io::read_size_distribution(config);
+    granpack::io::read_size_distribution(config, granpack::SizeDistribution{});
     granpack::io::read_dynamics(config);
     config.finish();
   } catch (const granpack::InputError&) {

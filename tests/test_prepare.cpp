@@ -110,16 +110,16 @@ TEST(Prepare, RelaxProtocolCompressesOnWhereTheFinalRelaxationUnloads) {
     request.p = 1e5;
     request.protocol = "relax";
     request.seed = seed;
-    PreparationPlan plan = plan_preparation(request, model);
-    const PreparationResult r = run_preparation(plan.system, plan.request, plan.settings, {});
+    PreparationPlan plan = plan_preparation(request, model, BlowUpLimits{});
+    const PreparationResult r = run_preparation(plan.system, plan.request, plan.settings, plan.record, BlowUpLimits{}, {}).result;
     ASSERT_TRUE(r.converged) << "seed " << seed << ": " << r.diagnosis;
-    EXPECT_GE(r.pressure, 0.5 * request.p) << "seed " << seed;
-    EXPECT_LE(r.pressure, 2.0 * request.p) << "seed " << seed;
+    EXPECT_GE(r.pressure, 0.5 * *request.p) << "seed " << seed;
+    EXPECT_LE(r.pressure, 2.0 * *request.p) << "seed " << seed;
     bool loaded = false, unloaded = false;
     for (const TrajectoryPoint& t : r.trajectory) {
       if (t.stage != "relaxed") continue;
-      if (t.pressure >= request.p) loaded = true;
-      if (loaded && t.pressure < 0.5 * request.p) unloaded = true;
+      if (t.pressure >= *request.p) loaded = true;
+      if (loaded && t.pressure < 0.5 * *request.p) unloaded = true;
     }
     EXPECT_TRUE(unloaded) << "seed " << seed << ": the final relaxation kept its load (the case this test is for)";
   }

@@ -50,9 +50,9 @@ void RobustnessOptions::refuse_other_options(const CLI::App& cmd) {
 }
 
 RunCheckpointer::RunCheckpointer(const std::filesystem::path& run_dir, const std::string& command, CheckpointCadence cadence,
-                                 io::RunRecord record, nlohmann::json options, StepMonitor* monitor)
+                                 io::RunRecord record, nlohmann::json options)
     : store_(run_dir), run_dir_(run_dir), command_(command), cadence_(cadence), record_(std::move(record)),
-      options_(std::move(options)), monitor_(monitor), last_time_(std::chrono::steady_clock::now()) {}
+      options_(std::move(options)), last_time_(std::chrono::steady_clock::now()) {}
 
 void RunCheckpointer::resumed_at(const System& system, std::uint64_t generation) {
   store_.continue_after(generation);
@@ -61,23 +61,14 @@ void RunCheckpointer::resumed_at(const System& system, std::uint64_t generation)
   last_time_ = std::chrono::steady_clock::now();
 }
 
-void RunCheckpointer::set_wall_budget(double seconds) {
-  wall_budget_ = seconds;
-  started_ = std::chrono::steady_clock::now();
-}
-
-bool RunCheckpointer::budget_spent() const {
-  return wall_budget_ > 0.0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() >= wall_budget_;
-}
-
 bool RunCheckpointer::due(const System& system) {
-  if (StopSignals::pending() != 0 || !written_ || budget_spent()) return true;  // the first safe point: a run can always be resumed
+  if (StopSignals::pending() != 0 || !written_ || budget_.spent()) return true;  // the first safe point: a run can always be resumed
   if (cadence_.steps > 0) return system.step >= last_step_ + cadence_.steps || system.step < last_step_;
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - last_time_).count() >= cadence_.seconds;
 }
 
 void RunCheckpointer::write(const System& system, const nlohmann::json& progress, const ExtraStates& extras) {
-  if (monitor_) monitor_->check_state(system);  // never checkpoint a blown-up state
+  if (StepMonitor* monitor = active_step_monitor()) monitor->check_state(system);  // never checkpoint a blown-up state
   store_.write(system, record_, {{"command", command_}, {"options", options_}, {"progress", progress}}, extras);
   written_ = true;
   last_step_ = system.step;
@@ -85,10 +76,9 @@ void RunCheckpointer::write(const System& system, const nlohmann::json& progress
   if (const int sig = StopSignals::pending(); sig != 0)
     throw RunInterrupted(fmt::format("granpack {}: stopped by {} at step {}; checkpoint written to {}; continue with: {}", command_,
                                      signal_name(sig), system.step, store_.state_path().string(), resume_command()));
-  if (budget_spent())
-    throw WallBudgetSpent(fmt::format("wall-time budget --max-time {:g} s spent at step {}; checkpoint written to {}; continue "
-                                      "with: {}",
-                                      wall_budget_, system.step, store_.state_path().string(), resume_command()));
+  if (budget_.spent())
+    throw WallBudgetSpent(fmt::format("{}; checkpoint written to {}; continue with: {}", budget_.spent_message(system.step),
+                                      store_.state_path().string(), resume_command()));
 }
 
 void RunCheckpointer::stop_if_requested(const System& system) {
@@ -97,8 +87,8 @@ void RunCheckpointer::stop_if_requested(const System& system) {
                                        store_.state_path().string(), resume_command());
   if (const int sig = StopSignals::pending(); sig != 0)
     throw RunInterrupted(fmt::format("granpack {}: stopped by {} at step {}; {}", command_, signal_name(sig), system.step, kept));
-  if (budget_spent())
-    throw WallBudgetSpent(fmt::format("wall-time budget --max-time {:g} s spent at step {}; {}", wall_budget_, system.step, kept));
+  if (budget_.spent())
+    throw WallBudgetSpent(fmt::format("{}; {}", budget_.spent_message(system.step), kept));
 }
 
 std::string RunCheckpointer::resume_command() const { return fmt::format("granpack {} --resume {}", command_, run_dir_.string()); }

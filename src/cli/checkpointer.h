@@ -17,6 +17,7 @@
 
 #include "io/checkpoint_store.h"
 #include "workflow/blow_up_limits.h"
+#include "workflow/wall_budget.h"
 #include "io/checkpoint_sink.h"
 
 namespace granpack::cli {
@@ -43,22 +44,17 @@ struct RobustnessOptions {
 // As a checkpoint stores them (--resume itself is not stored).
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RobustnessOptions, checkpoint_every, max_overlap)
 
-// The user's wall-time budget ran out at a safe point: the checkpoint is
-// written and kept (exit 1; the run can be continued with --resume).
-class WallBudgetSpent : public PhysicsError {
- public:
-  using PhysicsError::PhysicsError;
-};
-
 class RunCheckpointer : public CheckpointSink {
  public:
+  // Before it writes, a checkpoint checks the state with the active blow-up
+  // monitor (dynamics/step_monitor.h): a checkpoint never holds a blown-up state.
   RunCheckpointer(const std::filesystem::path& run_dir, const std::string& command, CheckpointCadence cadence,
-                  io::RunRecord record, nlohmann::json options, StepMonitor* monitor);
+                  io::RunRecord record, nlohmann::json options);
   // A resumed run: the next checkpoint is one cadence after `system`, and follows `generation`.
   void resumed_at(const System& system, std::uint64_t generation);
   // --max-time: after `seconds` of wall time (from now) the next safe point
-  // writes a checkpoint and throws WallBudgetSpent (0: no budget).
-  void set_wall_budget(double seconds);
+  // writes a checkpoint and throws WallBudgetSpent, which keeps it (0: no budget).
+  void set_wall_budget(double seconds) { budget_ = WallBudget(seconds); }
   bool due(const System& system) override;
   void write(const System& system, const nlohmann::json& progress, const ExtraStates& extras) override;
   void stop_if_requested(const System& system) override;
@@ -72,13 +68,10 @@ class RunCheckpointer : public CheckpointSink {
   CheckpointCadence cadence_;
   io::RunRecord record_;
   nlohmann::json options_;
-  StepMonitor* monitor_;
   bool written_ = false;
   std::uint64_t last_step_ = 0;
   std::chrono::steady_clock::time_point last_time_;
-  double wall_budget_ = 0.0;
-  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
-  bool budget_spent() const;
+  WallBudget budget_;
 };
 
 // The options and progress a command stored in its checkpoint.

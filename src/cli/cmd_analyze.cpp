@@ -101,9 +101,9 @@ void run_analyze(AnalyzeOptions o) {
   summary["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.write_summary(summary);
   const json& fabric = summary["fabric"];
-  fmt::print("analyze: {} grains, Z = {:.4f} (non-rattler {:.4f}), fabric anisotropy {:.3g} (isotropic within {:.3g}){}{} -> {}\n",
-             packing.size(), summary["Z"].get<double>(), summary["Z_nonrattler"].get<double>(), fabric["anisotropy"].get<double>(),
-             fabric["isotropic_within"].get<double>(),
+  fmt::print("analyze: {} grains, Z = {:.4f} (non-rattler {:.4f}), {}, fabric anisotropy {:.3g} (isotropic within {:.3g}){}{} -> {}\n",
+             packing.size(), summary["Z"].get<double>(), summary["Z_nonrattler"].get<double>(), structure_line(summary),
+             fabric["anisotropy"].get<double>(), fabric["isotropic_within"].get<double>(),
              o.request.zeta ? fmt::format(", mu_full = {:.6g} ({})", summary["zeta"]["mu_full"].get<double>(),
                                           summary["zeta"]["transition"].get<std::string>())
                             : "",

@@ -49,9 +49,9 @@ void run_forces(const ForcesOptions& o) {
   io::write_text_atomically(out.file("grains.csv"), grains_csv(system.particles()));
   io::write_text_atomically(out.file("contacts.csv"), contacts_csv(system.particles(), report.contacts));
   out.write_summary(report.summary);
-  fmt::print("forces: {} grains, {} contacts, p = {:.6g} {}, Z = {:.4f} (non-rattler {:.4f}), phi = {:.4f} -> {}\n",
+  fmt::print("forces: {} grains, {} contacts, p = {:.6g} {}, Z = {:.4f} (non-rattler {:.4f}), phi = {:.4f}, {} -> {}\n",
              system.size(), report.contacts.size(), m.pressure, system.dim() == 2 ? "N/m" : "Pa", m.coordination.Z,
-             m.coordination.Z_nonrattler, m.packing_fraction, o.out);
+             m.coordination.Z_nonrattler, m.packing_fraction, structure_line(report.summary), o.out);
   fmt::print("{}\n", verdict_line("forces", report.verdict));
 }
 

@@ -96,7 +96,7 @@ void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
   const StopSignals signals;
   json options = options_json(o);
   options["input_step"] = packing.step;
-  RunCheckpointer checkpoints(o.out, "moduli", parse_cadence(o.robustness.checkpoint_every), loaded.record, options, &monitor);
+  RunCheckpointer checkpoints(o.out, "moduli", parse_cadence(o.robustness.checkpoint_every), loaded.record, options);
   // Checkpoints (docs/robustness.md) also hold how long log.jsonl was at
   // the start of the alpha under way: a resumed run cuts it back to that.
   const auto log_path = out.dir() / "log.jsonl";

@@ -49,10 +49,9 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, io::R
 void run_prepare(PrepareOptions o) {
   Model model = build_model(o.model);
   model.config.finish();
-  PreparationPlan plan = plan_preparation(o.request, model);
+  PreparationPlan plan = plan_preparation(o.request, model, o.robustness.limits());
   o.request = plan.request;
   parse_cadence(o.robustness.checkpoint_every);
-  o.robustness.limits();  // validates --max-overlap before anything is written
   finish_prepare(o, plan.settings, std::move(plan.record), plan.system, nullptr, 0);
 }
 
@@ -74,21 +73,18 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, io::R
                     PreparationResume* resume, std::uint64_t generation) {
   const PrepareRequest& request = o.request;
   RunOutput out(o.out, "prepare");
-  StepMonitor monitor(o.robustness.limits());
-  const ScopedStepMonitor monitoring(monitor);
   const StopSignals signals;
-  RunCheckpointer checkpoints(o.out, "prepare", parse_cadence(o.robustness.checkpoint_every), record, options_json(o, s), &monitor);
+  RunCheckpointer checkpoints(o.out, "prepare", parse_cadence(o.robustness.checkpoint_every), record, options_json(o, s));
   if (resume) {
     checkpoints.resumed_at(system, generation);
     std::filesystem::remove(out.dir() / "log.jsonl");  // the resumed run replays its trajectory into it
   }
   checkpoints.set_wall_budget(request.max_time);
   const auto t0 = std::chrono::steady_clock::now();
-  PreparationResult r;
-  bool budget_spent = false;
+  PreparationRun run;
   try {
-    r = run_preparation(
-        system, request, s,
+    run = run_preparation(
+        system, request, s, record, o.robustness.limits(),
         [&](const nlohmann::json& line, const std::string& status) {
           out.log(line);
           out.progress(status);
@@ -98,16 +94,11 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, io::R
     out.end_progress();
     fmt::print("{}\n", e.what());
     return;
-  } catch (const WallBudgetSpent& e) {  // the outputs of the last state follow; the checkpoint stays
-    out.end_progress();
-    r = stopped_preparation(system, record, s, e.what());
-    budget_spent = true;
   } catch (const BlowUpError& e) {
     out.end_progress();
-    throw BlowUpError(fmt::format("{}. The last good checkpoint is kept: {} (start again with a smaller --time-step, or inspect "
-                                  "it)",
-                                  e.what(), checkpoints.store().state_path().string()));
+    throw BlowUpError(fmt::format("{}. The last good checkpoint is kept: {}", e.what(), checkpoints.store().state_path().string()));
   }
+  const PreparationResult& r = run.result;
   out.end_progress();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -117,13 +108,12 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, io::R
   const nlohmann::json summary = preparation_summary(system, request, s, r, wall, resume != nullptr);
   out.write_summary(summary);
   auto number = [&](const char* key) { return summary[key].is_number() ? summary[key].get<double>() : NAN; };
-  if (!budget_spent) checkpoints.store().remove();  // the run has ended
+  if (!run.budget_spent) checkpoints.store().remove();  // the run has ended
   fmt::print("prepare: {} after {} steps ({:.1f} s): {} = {:.6g} (target {:.6g}), phi = {:.4f}, Z = {:.3f}, Z without rattlers = "
-             "{:.3f}, unbalanced force ratio {:.2e} -> {}\n",
+             "{:.3f}, unbalanced force ratio {:.2e}, {} -> {}\n",
              r.converged ? "equilibrium" : "NOT converged", r.steps, wall, summary["stress_controlled"].get<std::string>(),
-             number("stress_controlled_value"), request.p, number("phi"), number("Z"), number("Z_nonrattler"),
-             number("unbalanced_force_ratio"),
-             o.out);
+             number("stress_controlled_value"), *request.p, number("phi"), number("Z"), number("Z_nonrattler"),
+             number("unbalanced_force_ratio"), structure_line(summary), o.out);
   if (!r.converged)
     throw PhysicsError(fmt::format("{} (last state saved in {}/packing.h5; raise --max-steps or loosen the tolerances)", r.diagnosis,
                                    o.out));
@@ -137,7 +127,9 @@ void add_prepare_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "output directory (packing.h5, summary.json, trajectory.csv, log.jsonl)");
   cmd->add_option("--N", o->request.N, "number of grains");
   cmd->add_option("--dim", o->request.dim, "2 or 3")->check(CLI::IsMember({2, 3}));
-  cmd->add_option("--p", o->request.p, "target pressure p_t [Pa] (2D: [N/m])");
+  cmd->add_option("--p", o->request.p,
+                  "target pressure p_t [Pa] (2D: a line pressure [N/m]); default 1e5 Pa, in 2D 20 N/m (docs/preparation.md "
+                  "\"Pressures\": 3D's 10 kPa - 100 MPa are 2 - 2e4 N/m in 2D)");
   cmd->add_option("--protocol", o->request.protocol,
                   "servo (hold p_t until equilibrium), relax (relax at fixed cell) or uniaxial (only the last axis strains, "
                   "until its stress sigma_zz is --p at equilibrium: force chains, Fig. 11a; fire: the enthalpy minimisation "

@@ -195,7 +195,10 @@ void add_sweep_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("sweep", "granpack prepare over pressures x seeds (x dims, x friction), in parallel; "
                                           "table of means and standard errors, fits Z(p) and phi(p) (the paper's Eqs. (29), (30))");
   cmd->add_option("--out", o->out, "output directory (sweep.csv, sweep.json, runs.csv, summary.json, runs/)");
-  cmd->add_option("--pressures", o->request.pressures, "target pressures, comma-separated, e.g. 1e4,1e5,1e6 [Pa] (2D: [N/m])");
+  cmd->add_option("--pressures", o->request.pressures,
+                  "target pressures, comma-separated, e.g. 1e4,1e5,1e6 [Pa] (2D, without --pressures-2d: [N/m])");
+  cmd->add_option("--pressures-2d", o->request.pressures_2d,
+                  "the 2D runs' target pressures [N/m], e.g. 2,20,200 (docs/preparation.md \"Pressures\"; default: --pressures)");
   cmd->add_option("--resume", o->resume,
                   "continue the stopped sweep in this directory: finished runs are kept, checkpointed ones resumed "
                   "(prepare --resume), the others run again; takes no other option but --executor");

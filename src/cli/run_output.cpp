@@ -44,4 +44,11 @@ void RunOutput::write_summary(nlohmann::json summary) {
   io::write_text_atomically(file("summary.json"), summary.dump(2) + "\n");
 }
 
+std::string structure_line(const nlohmann::json& summary) {
+  const nlohmann::json& order = summary.at("order");
+  if (!order.at("measured").get<bool>()) return fmt::format("structure {}", summary.at("structure").get<std::string>());
+  return fmt::format("{} (crystal-like fraction {:.3f}, {})", summary.at("structure").get<std::string>(),
+                     order.at("crystal_like_fraction").get<double>(), order.at("order_parameter").get<std::string>());
+}
+
 }  // namespace granpack::cli

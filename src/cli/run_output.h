@@ -33,4 +33,8 @@ class RunOutput {
   bool terminal_;
 };
 
+// "amorphous (crystal-like fraction 0.021, psi6)": the structure of a
+// summary's packing (measure/structure.h), as the commands print it.
+std::string structure_line(const nlohmann::json& summary);
+
 }  // namespace granpack::cli

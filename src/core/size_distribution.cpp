@@ -7,6 +7,25 @@
 
 namespace granpack {
 
+SizeDistribution SizeDistribution::default_for(int dim) {
+  SizeDistribution d;
+  if (dim == 2) {
+    d.r1 = 0.7e-3 / 6.0;  // 2 R1 / 2 R2 = 1.4, (R1 + R2) / 2 = 0.1 mm
+    d.r2 = 0.5e-3 / 6.0;
+  }
+  return d;
+}
+
+double SizeDistribution::mean_radius() const {
+  switch (kind) {
+    case Kind::Bidisperse: return fraction_r1 * r1 + (1.0 - fraction_r1) * r2;
+    case Kind::Monodisperse: return r1;
+    case Kind::Uniform: return 0.5 * (r1 + r2);
+    case Kind::Lognormal: return r1 * std::exp(0.5 * lognormal_sigma * lognormal_sigma);
+  }
+  return r1;
+}
+
 SizeDistribution::Kind SizeDistribution::parse_kind(const std::string& name) {
   if (name == "bidisperse") return Kind::Bidisperse;
   if (name == "monodisperse") return Kind::Monodisperse;

@@ -73,7 +73,8 @@ void StepMonitor::after_step(const System& system, const ForceSummary& forces, d
   if (!std::isfinite(forces.stress.trace())) fail(system, "a contact force is not finite (NaN or inf in the stress)");
   if (!(forces.max_overlap_ratio <= limits_.max_overlap_ratio))
     fail(system, fmt::format("a half overlap reached {:.3g} of the smaller radius (limit {:.3g})",
-                             forces.max_overlap_ratio, limits_.max_overlap_ratio));
+                             forces.max_overlap_ratio, limits_.max_overlap_ratio),
+         true);
   if (std::isfinite(forces.max_contact_frequency2))
     max_good_frequency2_ = std::max(max_good_frequency2_, forces.max_contact_frequency2);
   if (system.step % limits_.check_interval == 0) full_check(system, true);
@@ -105,7 +106,7 @@ void StepMonitor::full_check(const System& system, bool scheduled) {
   last_cell_ = system.cell().matrix();
 }
 
-void StepMonitor::fail(const System& system, const std::string& what) const {
+void StepMonitor::fail(const System& system, const std::string& what, bool overlap) const {
   const Particles& p = system.particles();
   std::string grain, contact;
   const char* field = "";
@@ -123,6 +124,12 @@ void StepMonitor::fail(const System& system, const std::string& what) const {
     advice = fmt::format("; dt = {:.4g} s: the stiffest contact of the good steps had dt*omega = {:.3g}, a safe dt is <= {:.4g} s "
                          "(dt*omega <= {}, dynamics/time_step.h)",
                          dt_, c.dt_omega, c.safe_dt, kMaxStepTimesFrequency);
+    // At a stable step the overlap grew under the load itself: a smaller
+    // step cannot help (dt omega < 2 is velocity Verlet's stability edge).
+    if (overlap && c.dt_omega < kStableStepTimesFrequency)
+      advice += fmt::format("; the step was stable (dt*omega < {}): the load is too high for the model, whose Hertz "
+                            "contacts do not hold at such overlaps; lower the pressure (docs/preparation.md \"Pressures\")",
+                            kStableStepTimesFrequency);
   } else {
     advice = fmt::format("; dt = {:.4g} s (no contact was seen before the failure to estimate a safe dt)", dt_);
   }

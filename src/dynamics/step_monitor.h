@@ -12,7 +12,9 @@
 //   up to Verlet's bounded O((dt omega)^2) fluctuation).
 // A failure throws BlowUpError (a PhysicsError: exit 1) with a diagnosis
 // that names the grain, the contact and the time step the stiffest contact
-// seen in the good steps allows (dynamics/time_step.h).
+// seen in the good steps allows (dynamics/time_step.h); an overlap beyond
+// the limit at a step that was stable (dt omega below
+// kStableStepTimesFrequency) says that the load, not the step, is too large.
 #pragma once
 
 #include <cstdint>
@@ -21,6 +23,9 @@
 #include "dynamics/system.h"
 
 namespace granpack {
+
+// Half of velocity Verlet's stability edge dt omega = 2.
+inline constexpr double kStableStepTimesFrequency = 1.0;
 
 struct BlowUpLimits {
   // Half overlap xi / min(R_i, R_j). 0.1 is ~5 times the largest overlap of
@@ -51,7 +56,8 @@ class StepMonitor {
   void check_state(const System& system);
 
  private:
-  [[noreturn]] void fail(const System& system, const std::string& what) const;
+  // overlap: the failure is the overlap limit (its advice then depends on whether the step was stable).
+  [[noreturn]] void fail(const System& system, const std::string& what, bool overlap = false) const;
   void full_check(const System& system, bool scheduled);
 
   BlowUpLimits limits_;

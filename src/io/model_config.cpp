@@ -34,8 +34,7 @@ ContactLaw read_contact_law(ConfigReader& c, const Material& material) {
   return law;
 }
 
-SizeDistribution read_size_distribution(ConfigReader& c) {
-  SizeDistribution d;
+SizeDistribution read_size_distribution(ConfigReader& c, SizeDistribution d) {
   d.kind = SizeDistribution::parse_kind(c.text("grains.distribution", SizeDistribution::kind_name(d.kind)));
   d.r1 = c.number("grains.r1", d.r1);
   d.r2 = c.number("grains.r2", d.r2);
@@ -66,7 +65,8 @@ Model read_model(ConfigReader config) {
   try {  // range checks (Material::validate, ...) name the key; this adds the file
     m.material = read_material(m.config);
     m.law = read_contact_law(m.config, m.material);
-    m.radii = read_size_distribution(m.config);
+    m.radii_3d = read_size_distribution(m.config, SizeDistribution::default_for(3));
+    m.radii_2d = read_size_distribution(m.config, SizeDistribution::default_for(2));
     m.dynamics = read_dynamics(m.config);
   } catch (const InputError& e) {
     throw InputError(in_file(m.config.source_name(), e.what()));

@@ -30,7 +30,8 @@ struct DynamicsSettings {
 
 Material read_material(ConfigReader& config);
 ContactLaw read_contact_law(ConfigReader& config, const Material& material);
-SizeDistribution read_size_distribution(ConfigReader& config);
+// The [grains] keys over the defaults `d` (SizeDistribution::default_for).
+SizeDistribution read_size_distribution(ConfigReader& config, SizeDistribution d);
 DynamicsSettings read_dynamics(ConfigReader& config);
 
 // Everything a configuration describes. finish() (unknown keys) is left to
@@ -39,7 +40,8 @@ struct Model {
   ConfigReader config;
   Material material;
   ContactLaw law;
-  SizeDistribution radii;
+  SizeDistribution radii_3d, radii_2d;  // the [grains] keys over each dimension's default
+  const SizeDistribution& radii(int dim) const { return dim == 2 ? radii_2d : radii_3d; }
   DynamicsSettings dynamics;
 };
 

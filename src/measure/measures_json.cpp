@@ -6,7 +6,28 @@
 
 namespace granpack {
 
+nlohmann::json structure_json(const Structure& s) {
+  const bool plane = s.dim == 2;
+  return {{"order_parameter", plane ? "psi6" : "q6"},
+          {"neighbour_reach", kNeighbourReach},
+          {"measured", s.measured},
+          {"note", s.note},
+          {"grains", s.grains},
+          {"mean_neighbours", s.mean_neighbours},
+          {"mean_local_order", s.mean_local_order},
+          {"global_order", s.global_order},
+          {"crystal_like_fraction", s.crystal_like_fraction},
+          {"ordered_bond_above", kOrderedBond},
+          {"crystal_like_bonds", plane ? kCrystalBonds2D : kCrystalBonds3D},
+          {"crystalline_above", kCrystallineFraction}};
+}
+
+std::string structure_word(const Structure& s) {
+  return !s.measured ? "not measured" : s.crystalline() ? "crystalline" : "amorphous";
+}
+
 nlohmann::json measures_json(const System& system, const PackingMeasures& m) {
+  const Structure structure = measure_structure(system, m.coordination.is_rattler);
   nlohmann::json stress = nlohmann::json::array();
   for (int r = 0; r < 3; ++r) stress.push_back({m.stress(r, 0), m.stress(r, 1), m.stress(r, 2)});
   const bool plane = system.dim() == 2;
@@ -29,6 +50,8 @@ nlohmann::json measures_json(const System& system, const PackingMeasures& m) {
       {"max_overlap_ratio", m.max_overlap_ratio},
       {"sliding_contacts", m.sliding_contacts},
       {"contact_law", system.law().describe()},
+      {"structure", structure_word(structure)},
+      {"order", structure_json(structure)},
       {"units",
        {{"p", plane ? "N/m (2D: force per length)" : "Pa"},
         {"stress", plane ? "N/m, compressive positive" : "Pa, compressive positive"},

@@ -6,12 +6,21 @@
 
 #include <nlohmann/json.hpp>
 
+#include <string>
+
 #include "measure/equilibrium.h"
 #include "measure/packing_measures.h"
+#include "measure/structure.h"
 
 namespace granpack {
 
+// The measures, with the packing's structure (measure/structure.h): "structure"
+// ("amorphous", "crystalline" or "not measured") and "order" (structure_json).
 nlohmann::json measures_json(const System& system, const PackingMeasures& m);
+
+// The order parameters, the crystal-like fraction and the thresholds that define them.
+nlohmann::json structure_json(const Structure& s);
+std::string structure_word(const Structure& s);
 
 // {"value", "limit", "relation": "<=" | ">=", "ok"}
 nlohmann::json criterion_json(const EquilibriumCriterion& c);

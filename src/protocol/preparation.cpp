@@ -9,6 +9,7 @@
 #include "contact/pair_kernel.h"
 #include "measure/packing_measures.h"
 #include "protocol/enthalpy_minimization.h"
+#include "protocol/jamming_estimate.h"
 #include "protocol/newton_polish.h"
 #include "protocol/preparation_checkpoint.h"
 
@@ -399,14 +400,11 @@ class Preparation {
     return p;
   }
 
-  // The pressure at which the Hertz estimate puts the mean half overlap at
-  // kQuenchOverlap R: p = Z phi F(xi) / (4 pi R^2) in 3D (Z phi F / (2 pi R)
-  // in 2D), with Z = 2D and phi at random close packing.
+  // The pressure at which the mean-field estimate puts the mean half overlap
+  // at kQuenchOverlap R (protocol/jamming_estimate.h).
   double quench_pressure() const {
     const double R = 0.5 * (system_.particles().min_radius() + system_.particles().max_radius());
-    const double xi = kQuenchOverlap * R;
-    const double F = normal_elastic(system_.law(), xi, std::sqrt(R * xi)).force;
-    return dim_ == 3 ? 6.0 * 0.64 * F / (4.0 * M_PI * R * R) : 4.0 * 0.84 * F / (2.0 * M_PI * R);
+    return jammed_pressure(system_.law(), R, kQuenchOverlap * R, dim_);
   }
 
   System& system_;

@@ -28,7 +28,7 @@ System make_gas_system(const io::Model& model, std::size_t n, int dim, double ph
   gas.n = n;
   gas.dim = dim;
   gas.packing_fraction = phi;
-  gas.radii = model.radii;
+  gas.radii = model.radii(dim);
   gas.non_overlapping = true;
   gas.aspect = aspect;
   Random rng(seed);

@@ -12,8 +12,10 @@
 #include "measure/measures_json.h"
 #include "measure/recorded_verdict.h"
 #include "workflow/model_system.h"
+#include "protocol/jamming_estimate.h"
 #include "protocol/preparation_checkpoint.h"
 #include "protocol/uniaxial_compression.h"
+#include "workflow/wall_budget.h"
 
 namespace granpack {
 
@@ -41,8 +43,9 @@ Vec3 aspect_of(const PrepareRequest& o) {
 // The request's own ranges, before anything is built; fills in the defaults.
 void validate_request(PrepareRequest& o) {
   if (o.dim != 2 && o.dim != 3) throw InputError(fmt::format("{}: must be 2 or 3", option_value("dim", o.dim)));
-  if (!(o.p > 0.0))
-    throw InputError(fmt::format("{}: the target pressure must be > 0 [Pa] (2D: [N/m])", option_value("p", o.p)));
+  if (!o.p) o.p = default_pressure(o.dim);
+  if (!(*o.p > 0.0))
+    throw InputError(fmt::format("{}: the target pressure must be > 0 [Pa] (2D: [N/m])", option_value("p", *o.p)));
   if (o.N == 0) throw InputError(option_value("N", 0) + ": need at least one grain");
   if (o.protocol != "servo" && o.protocol != "relax" && o.protocol != "uniaxial")
     throw InputError(fmt::format("{}: must be servo, relax or uniaxial", option_value("protocol", o.protocol)));
@@ -152,15 +155,33 @@ PreparationResult prepare_uniaxially(System& system, const PreparationSettings& 
 
 }  // namespace
 
-PreparationPlan plan_preparation(PrepareRequest o, const io::Model& model) {
+double default_pressure(int dim) { return dim == 2 ? 20.0 : 1e5; }
+
+double estimated_largest_overlap(const io::Model& model, int dim, double p) {
+  const double R = model.radii(dim).mean_radius();
+  return kLargestOverMeanOverlap * jammed_mean_overlap(model.law, R, p, dim) / R;
+}
+
+void require_within_model(const io::Model& model, int dim, double p, double max_overlap, const std::string& name) {
+  const double largest = estimated_largest_overlap(model, dim, p);
+  if (largest <= max_overlap) return;
+  throw InputError(fmt::format(
+      "{}: beyond the model: at this pressure the contacts would reach half overlaps of about {:.2g} of the smaller radius "
+      "(docs/preparation.md \"Pressures\"), past the blow-up limit {:g} ({}) near which Hertz contacts stop holding{}",
+      option_value(name, p), largest, max_overlap, option("max-overlap"),
+      dim == 2 ? "; in 2D the pressure is a line pressure [N/m]: 3D's 10 kPa - 100 MPa correspond to 2 - 2e4 N/m" : ""));
+}
+
+PreparationPlan plan_preparation(PrepareRequest o, const io::Model& model, const BlowUpLimits& limits) {
   validate_request(o);
+  require_within_model(model, o.dim, *o.p, limits.max_overlap_ratio, "p");
   const bool frictional = o.friction == "on";
   ContactLaw law = frictional ? model.law : ContactLaw::frictionless(model.material);
   if (frictional && !law.has_tangential()) law.tangential = TangentialLaw::Mindlin;
   const Vec3 aspect = aspect_of(o);
   PreparationPlan plan{o, PreparationSettings{}, make_gas_system(model, o.N, o.dim, o.initial_phi, o.seed, law, aspect), {}};
   PreparationSettings& s = plan.settings;
-  s.target_pressure = o.p;
+  s.target_pressure = *o.p;
   s.protocol = o.protocol == "relax" ? PrepProtocol::Relax : PrepProtocol::Servo;  // uniaxial + fire: a servo on sigma_zz
   s.relaxer = o.relaxer == "fire" ? Relaxer::Fire : Relaxer::Damped;
   s.time_step = o.time_step > 0.0 ? o.time_step : model_time_step(model, plan.system);
@@ -184,13 +205,27 @@ PreparationPlan plan_preparation(PrepareRequest o, const io::Model& model) {
 
 std::string protocol_record(const PrepareRequest& o, std::optional<bool> converged) {
   nlohmann::json j{{"name", "prepare"}, {"protocol", o.protocol}, {"friction", o.friction}, {"relaxer", o.relaxer},
-                   {"cell", o.cell},    {"p_target", o.p}, {"seed", o.seed}};
+                   {"cell", o.cell},    {"p_target", *o.p}, {"seed", o.seed}};
   if (converged) j["converged"] = *converged;
   return j.dump();
 }
 
-PreparationResult run_preparation(System& system, const PrepareRequest& request, const PreparationSettings& s,
-                                  const PrepareReport& report, CheckpointSink* sink, PreparationResume* resume) {
+namespace {
+
+// The result of a run its wall-time budget stopped: not converged, with the
+// verdict on the last state.
+PreparationResult stopped_preparation(const System& system, const io::RunRecord& record, const PreparationSettings& s,
+                                      std::string diagnosis) {
+  PreparationResult r;
+  r.converged = false;
+  r.diagnosis = std::move(diagnosis);
+  r.steps = system.step;
+  r.verdict = recorded_verdict(system, measure_packing(system), record, "the stopped run", tolerances_of(s));
+  return r;
+}
+
+PreparationResult prepare(System& system, const PrepareRequest& request, const PreparationSettings& s, const PrepareReport& report,
+                          CheckpointSink* sink, PreparationResume* resume) {
   // The damped uniaxial protocol has no checkpoints (yet); it does get the blow-up detection.
   if (request.protocol == "uniaxial" && request.relaxer == "damped") return prepare_uniaxially(system, s, report);
   return prepare_packing(
@@ -200,19 +235,24 @@ PreparationResult run_preparation(System& system, const PrepareRequest& request,
         report({{"step", t.step}, {"stage", t.stage}, {"p", t.pressure}, {"phi", t.phi}, {"Z", t.Z},
                 {"Z_nonrattler", t.Z_nonrattler}, {"unbalanced_force_ratio", t.unbalanced_force_ratio}},
                fmt::format("prepare: step {} [{}] p = {:.4g} (target {:.4g}), phi = {:.4f}, Z = {:.3f}, unbalanced {:.2e}", t.step,
-                           t.stage, t.pressure, request.p, t.phi, t.Z_nonrattler, t.unbalanced_force_ratio));
+                           t.stage, t.pressure, *request.p, t.phi, t.Z_nonrattler, t.unbalanced_force_ratio));
       },
       sink, resume);
 }
 
-PreparationResult stopped_preparation(const System& system, const io::RunRecord& record, const PreparationSettings& s,
-                                      std::string diagnosis) {
-  PreparationResult r;
-  r.converged = false;
-  r.diagnosis = std::move(diagnosis);
-  r.steps = system.step;
-  r.verdict = recorded_verdict(system, measure_packing(system), record, "the stopped run", tolerances_of(s));
-  return r;
+}  // namespace
+
+PreparationRun run_preparation(System& system, const PrepareRequest& request, const PreparationSettings& s,
+                               const io::RunRecord& record, const BlowUpLimits& limits, const PrepareReport& report,
+                               CheckpointSink* sink, PreparationResume* resume) {
+  StepMonitor monitor(limits);
+  const ScopedStepMonitor monitoring(monitor);
+  BudgetSink budget{WallBudget(request.max_time)};
+  try {
+    return {prepare(system, request, s, report, sink ? sink : &budget, resume), false};
+  } catch (const WallBudgetSpent& e) {
+    return {stopped_preparation(system, record, s, e.what()), true};
+  }
 }
 
 nlohmann::json preparation_summary(const System& system, const PrepareRequest& o, const PreparationSettings& s,
@@ -224,10 +264,10 @@ nlohmann::json preparation_summary(const System& system, const PrepareRequest& o
   // The stress --p sets: p, or sigma_zz (2D: sigma_yy) in a uniaxial cell.
   const bool uniaxial = o.protocol == "uniaxial";
   const double controlled = uniaxial ? m.stress(system.dim() - 1, system.dim() - 1) : m.pressure;
-  summary.update({{"p_target", o.p},
+  summary.update({{"p_target", *o.p},
                   {"stress_controlled", uniaxial ? (system.dim() == 3 ? "sigma_zz" : "sigma_yy") : "p"},
                   {"stress_controlled_value", controlled},
-                  {"pressure_deviation", std::abs(controlled - o.p) / o.p},
+                  {"pressure_deviation", std::abs(controlled - *o.p) / *o.p},
                   {"pressure_tolerance", o.pressure_tolerance},
                   {"force_tolerance", o.force_tolerance},
                   {"converged", r.converged},

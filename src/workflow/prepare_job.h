@@ -15,17 +15,19 @@
 #include <vector>
 
 #include "io/model_config.h"
+#include "dynamics/step_monitor.h"
+#include "io/json_values.h"
 #include "io/state_file.h"
 #include "protocol/preparation_checkpoint.h"
 
 namespace granpack {
 
-// What a preparation is asked for. Zeros mean "the default", filled in by
-// plan_preparation. Names as on the command line (`granpack prepare --help`).
+// What a preparation is asked for. Zeros (and an unset p) mean "the
+// default", filled in by plan_preparation. Names as on the command line (`granpack prepare --help`).
 struct PrepareRequest {
   std::size_t N = 10000;
   int dim = 3;
-  double p = 1e5;  // p_t [Pa] (2D: N/m); uniaxial: sigma_zz (2D: sigma_yy)
+  std::optional<double> p;  // p_t [Pa] (2D: N/m); uniaxial: sigma_zz (2D: sigma_yy); unset: default_pressure(dim)
   std::string protocol = "servo";  // servo | relax | uniaxial
   std::string friction = "off";    // on: tangential springs and Coulomb friction from the gas
   std::string relaxer = "fire";    // fire | damped
@@ -48,6 +50,25 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PrepareRequest, N, dim, p, protocol, friction
                                    compression_rate, pressure_tolerance, force_tolerance, fire_tolerance, max_steps,
                                    max_time, time_step)
 
+// The dimension's default target pressure: the paper's reference 100 kPa;
+// in 2D 20 N/m, 100 kPa times the mean diameter of the default grains
+// (0.2 mm). The pressures granpack prepares at are the paper's 10 kPa to
+// 100 MPa, in 2D the same times that diameter: 2 to 2e4 N/m
+// (docs/preparation.md "Pressures").
+double default_pressure(int dim);
+
+// The largest half overlap, over the smaller radius, that a packing of the
+// model's grains reaches at pressure p: the mean-field estimate of the mean
+// overlap (protocol/jamming_estimate.h) times kLargestOverMeanOverlap.
+inline constexpr double kLargestOverMeanOverlap = 3.0;
+double estimated_largest_overlap(const io::Model& model, int dim, double p);
+
+// Refuses (InputError naming the option `name` and the overlap the pressure would
+// reach) a pressure beyond the model: one whose estimated largest overlap
+// exceeds max_overlap, the blow-up limit (dynamics/step_monitor.h), near
+// which Hertz contacts stop holding.
+void require_within_model(const io::Model& model, int dim, double p, double max_overlap, const std::string& name);
+
 // The run a request implies: its gas, settings and record.
 struct PreparationPlan {
   PrepareRequest request;  // with the defaults filled in
@@ -57,25 +78,31 @@ struct PreparationPlan {
 };
 
 // Validates the request against the model (InputError naming the option:
-// p <= 0, too few grains for the cell, an aspect ratio <= 0, a budget too
-// small to reach jamming, ...) and builds the gas. `model.config` must be
-// finished by the caller.
-PreparationPlan plan_preparation(PrepareRequest request, const io::Model& model);
+// p <= 0 or beyond the model at the blow-up limits, too few grains for the
+// cell, an aspect ratio <= 0, a budget too small to reach jamming, ...) and
+// builds the gas. `model.config` must be finished by the caller.
+PreparationPlan plan_preparation(PrepareRequest request, const io::Model& model, const BlowUpLimits& limits);
 
 // Called as the run goes: a log record (step, stage, p, phi, Z, ...) and a
 // one-line status for people.
 using PrepareReport = std::function<void(const nlohmann::json& record, const std::string& line)>;
 
-// Runs `system` (the plan's gas, or a checkpoint's live state with
-// `resume`) to the request's equilibrium; checkpoints offered to `sink`.
-PreparationResult run_preparation(System& system, const PrepareRequest& request, const PreparationSettings& settings,
-                                  const PrepareReport& report, CheckpointSink* sink = nullptr,
-                                  PreparationResume* resume = nullptr);
+// How a run ended: its result, and whether its wall-time budget stopped it.
+struct PreparationRun {
+  PreparationResult result;
+  bool budget_spent = false;  // stopped at a safe point: not converged, the last state kept
+};
 
-// The result of a run its wall-time budget stopped: not converged, with the
-// verdict on the last state.
-PreparationResult stopped_preparation(const System& system, const io::RunRecord& record, const PreparationSettings& settings,
-                                      std::string diagnosis);
+// Runs `system` (the plan's gas, or a checkpoint's live state with
+// `resume`) to the request's equilibrium, the way both front ends run it:
+// under the blow-up detection with `limits` (dynamics/step_monitor.h: a
+// BlowUpError says what failed), checkpoints offered to `sink`, which also
+// keeps the wall-time budget (--max-time); without a sink the budget is kept
+// by a BudgetSink (workflow/wall_budget.h). A spent budget ends the run with
+// the last state, not converged.
+PreparationRun run_preparation(System& system, const PrepareRequest& request, const PreparationSettings& settings,
+                               const io::RunRecord& record, const BlowUpLimits& limits, const PrepareReport& report,
+                               CheckpointSink* sink = nullptr, PreparationResume* resume = nullptr);
 
 // The record's protocol field (JSON text), with the verdict once known.
 std::string protocol_record(const PrepareRequest& request, std::optional<bool> converged = std::nullopt);

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/memory_estimate.h"
 #include "workflow/model_system.h"
+#include "workflow/prepare_job.h"
 
 namespace granpack {
 
@@ -41,6 +42,16 @@ double parse_number(const std::string& key, const std::string& item) {
   if (end == item.c_str() || *end != '\0' || !std::isfinite(v))
     throw InputError(fmt::format("{}: '{}' is not a number", key, item));
   return v;
+}
+
+std::vector<double> pressure_list(const std::string& key, const std::string& text) {
+  std::vector<double> out;
+  for (const auto& item : split_list(key, text)) {
+    const double p = parse_number(key, item);
+    if (!(p > 0.0)) throw InputError(fmt::format("{}: {}: every target pressure must be > 0 [Pa] (2D: [N/m])", key, item));
+    out.push_back(p);
+  }
+  return out;
 }
 
 // "1e+06" -> "1e06": names of run folders.
@@ -73,11 +84,8 @@ SweepRequest sweep_request_from(const std::string& dir) {
 SweepPlan plan_sweep(const SweepRequest& o, std::size_t cores) {
   SweepPlan plan;
   if (o.pressures.empty()) throw InputError("--pressures: need a non-empty comma-separated list of target pressures > 0");
-  for (const auto& item : split_list("--pressures", o.pressures)) {
-    const double p = parse_number("--pressures", item);
-    if (!(p > 0.0)) throw InputError(fmt::format("--pressures: {}: every target pressure must be > 0 [Pa] (2D: [N/m])", item));
-    plan.pressures.push_back(p);
-  }
+  plan.pressures = pressure_list("--pressures", o.pressures);
+  plan.pressures_2d = o.pressures_2d.empty() ? plan.pressures : pressure_list("--pressures-2d", o.pressures_2d);
   for (const auto& item : split_list("--alpha", o.alpha)) {
     const double a = parse_number("--alpha", item);
     if (!(a >= 0.0 && a <= 1.0)) throw InputError(fmt::format("--alpha: {}: must lie in [0, 1]", item));
@@ -95,11 +103,16 @@ SweepPlan plan_sweep(const SweepRequest& o, std::size_t cores) {
   if (o.N < 1) throw InputError(fmt::format("--N {}: need at least one grain", o.N));
   if (o.max_steps < 0) throw InputError(fmt::format("--max-steps {}: must be >= 1 (or 0: prepare's default)", o.max_steps));
   if (o.jobs < 0) throw InputError(fmt::format("--jobs {}: must be >= 1 (or 0: one per available core)", o.jobs));
-  if (!o.config.empty()) read_model(o.config, {}).config.finish();  // the same checks as prepare's, before anything runs
+  io::Model model = read_model(o.config, {});
+  model.config.finish();  // the same checks as prepare's, before anything runs
+  for (int dim : plan.dims)
+    for (double p : plan.of_dim(dim))
+      require_within_model(model, dim, p, BlowUpLimits{}.max_overlap_ratio,
+                           dim == 2 && !o.pressures_2d.empty() ? "pressures-2d" : "pressures");
   std::set<std::string> names;
   for (int dim : plan.dims)
     for (bool frictional : plan.friction)
-      for (double p : plan.pressures)
+      for (double p : plan.of_dim(dim))
         for (long long seed = 1; seed <= o.seeds; ++seed) {
           SweepRun r;
           r.dim = dim;
@@ -186,7 +199,7 @@ void read_run(SweepRun& r, const std::filesystem::path& dir, const RunEnd& outco
 nlohmann::json sweep_settings_json(const SweepRequest& o, const SweepPlan& plan) {
   nlohmann::json friction = nlohmann::json::array();
   for (bool f : plan.friction) friction.push_back(f ? "on" : "off");
-  return {{"pressures", plan.pressures}, {"seeds", o.seeds},   {"dims", plan.dims},
+  return {{"pressures", plan.pressures}, {"pressures_2d", plan.pressures_2d}, {"seeds", o.seeds}, {"dims", plan.dims},
           {"friction", friction},         {"N", o.N},           {"relaxer", o.relaxer},
           {"protocol", o.protocol},       {"jobs", plan.jobs},  {"config", o.config},
           {"max_steps", o.max_steps},

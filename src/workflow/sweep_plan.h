@@ -18,14 +18,15 @@ namespace granpack {
 // Lists as comma-separated text, as given (validated by plan_sweep).
 struct SweepRequest {
   std::string pressures, dims = "3", friction = "off", alpha = "0,1", relaxer = "fire", protocol = "servo", config;
+  std::string pressures_2d;  // the 2D runs' pressures [N/m]; empty: `pressures`
   long long seeds = 3, N = 500, jobs = 0;  // jobs 0: the available cores
   long long max_steps = 0;                  // 0: prepare's default budget
   std::string executor = "local";           // where the runs go (recorded for --resume)
 };
 // A key per member; a key missing from a sweep_options.json takes the
 // request's default (sweeps from before --executor ran locally).
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SweepRequest, pressures, dims, friction, alpha, relaxer, protocol, config, seeds,
-                                                N, jobs, max_steps, executor)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SweepRequest, pressures, pressures_2d, dims, friction, alpha, relaxer, protocol,
+                                                config, seeds, N, jobs, max_steps, executor)
 
 // DIR/sweep_options.json: what `sweep --resume DIR` continues with (the
 // config file by its absolute path).
@@ -34,16 +35,19 @@ SweepRequest sweep_request_from(const std::string& dir);  // InputError naming t
 
 // The validated plan: every list parsed, nothing started.
 struct SweepPlan {
-  std::vector<double> pressures, alphas;
+  std::vector<double> pressures, pressures_2d, alphas;  // pressures_2d: of the 2D runs
   std::vector<int> dims;
   std::vector<bool> friction;
   std::vector<SweepRun> runs;  // name, dim, frictional, p_target, seed
+  const std::vector<double>& of_dim(int dim) const { return dim == 2 ? pressures_2d : pressures; }
   std::size_t jobs = 1;
 };
 
 
-// Every list parsed and every run named; InputError naming the option.
-// `cores`: the runs at a time when the request says 0.
+// Every list parsed and every run named; InputError naming the option,
+// also for a pressure beyond the model in its dimension
+// (workflow/prepare_job.h require_within_model). `cores`: the runs at a time
+// when the request says 0.
 SweepPlan plan_sweep(const SweepRequest& request, std::size_t cores);
 
 // The `granpack prepare` command line of a run writing into `dir`.
