@@ -149,3 +149,36 @@ TEST_F(BadInput, SoundAndModesRefuseWhatTheyCannotMeasure) {
 
 }  // namespace
 }  // namespace granpack
+
+namespace granpack {
+namespace {
+
+// A 2D packing written as a dump or data file reads back as 2D without
+// --dim (every grain at z = 0; granpack's data file says so in its title),
+// never silently as a 3D one; --dim still decides where it is given.
+TEST(DimensionFromTheFile, TwoDimensionalFilesReadBackAsTwoDimensional) {
+  const auto dir = testing::scratch_dir("dimension_from_the_file");
+  const std::string packing = std::string(GRANPACK_TEST_DATA) + "/2d_frictionless/packing.h5";
+  for (const char* ext : {"dump", "data"}) {
+    const auto file = dir / (std::string("c2d.") + ext);
+    ASSERT_EQ(testing::run_granpack("convert --in '" + packing + "' --out '" + file.string() + "'", dir).exit_code, 0);
+    const auto back = dir / (std::string("back_") + ext + ".h5");
+    const auto r = testing::run_granpack("convert --in '" + file.string() + "' --out '" + back.string() + "'", dir);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const io::LoadedState original = io::read_state_file(packing), read = io::read_state_file(back);
+    EXPECT_EQ(read.system.dim(), 2) << ext;
+    EXPECT_EQ(read.system.size(), original.system.size()) << ext;
+    EXPECT_NEAR(read.system.cell().volume(), original.system.cell().volume(), 1e-12 * original.system.cell().volume()) << ext;
+  }
+  // A 3D packing stays 3D; a 2D file asked as 3D is read as asked.
+  const std::string packing3d = std::string(GRANPACK_TEST_DATA) + "/3d_frictionless/packing.h5";
+  ASSERT_EQ(testing::run_granpack("convert --in '" + packing3d + "' --out '" + (dir / "c3d.dump").string() + "'", dir).exit_code, 0);
+  ASSERT_EQ(testing::run_granpack("convert --in '" + (dir / "c3d.dump").string() + "' --out '" + (dir / "b3.h5").string() + "'", dir).exit_code, 0);
+  EXPECT_EQ(io::read_state_file(dir / "b3.h5").system.dim(), 3);
+  ASSERT_EQ(testing::run_granpack("convert --in '" + (dir / "c2d.dump").string() + "' --dim 3 --out '" + (dir / "as3.h5").string() + "'",
+                                  dir).exit_code, 0);
+  EXPECT_EQ(io::read_state_file(dir / "as3.h5").system.dim(), 3);
+}
+
+}  // namespace
+}  // namespace granpack

@@ -30,7 +30,7 @@ void run_convert(const ConvertOptions& o) {
 void add_convert_command(CLI::App& app) {
   auto options = std::make_shared<ConvertOptions>();
   auto* cmd = app.add_subcommand("convert", "Convert packing.h5 <-> LAMMPS dump; also to LAMMPS data (.data) and VTK (.vtk)");
-  options->input.add_to(*cmd, "2 or 3: dimension of a LAMMPS dump");
+  options->input.add_to(*cmd, "2 or 3: the dimension of a LAMMPS dump or data file (default: the file's own: 2D where every grain has z = 0)");
   cmd->add_option("--out", options->out, "output file; format from extension: .h5 .dump .lammpstrj .data .vtk")->required();
   cmd->callback([options] { run_convert(*options); });
 }

@@ -60,7 +60,7 @@ void run_forces(const ForcesOptions& o) {
 void add_forces_command(CLI::App& app) {
   auto options = std::make_shared<ForcesOptions>();
   auto* cmd = app.add_subcommand("forces", "Static contact forces, stress and Z of a configuration (packing.h5 or LAMMPS dump)");
-  options->input.add_to(*cmd, "2 or 3: dimension of a LAMMPS dump (a state file knows its own)");
+  options->input.add_to(*cmd, "2 or 3: the dimension of a LAMMPS dump or data file (default: the file's own: 2D where every grain has z = 0)");
   cmd->add_option("--out", options->out, "output directory (summary.json, grains.csv, contacts.csv)")->required();
   options->equilibrium.add_to(*cmd);
   cmd->callback([options] { run_forces(*options); });

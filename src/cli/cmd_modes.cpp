@@ -22,18 +22,11 @@ namespace {
 using json = nlohmann::json;
 
 struct ModesCliOptions {
-  std::string in, out, method = "automatic";
-  std::optional<double> alpha;
-  int count = 200, bins = 40;
+  std::string in, out;
+  ModesRequest request;
   bool force = false, plots = true;
   EquilibriumOptions equilibrium;
 };
-
-ModesMethod method_of(const std::string& name) {
-  if (name == "dense") return ModesMethod::dense;
-  if (name == "lanczos") return ModesMethod::lanczos;
-  return ModesMethod::automatic;
-}
 
 void run_modes(const ModesCliOptions& o) {
   io::LoadedState loaded = io::read_state_file(o.in);
@@ -41,11 +34,7 @@ void run_modes(const ModesCliOptions& o) {
   const JudgedPacking judged = judge_packing(packing, loaded.record, o.in, o.equilibrium.tolerances, o.force,
                                              "its modes would be those of a state that moves");
   fmt::print("{}\n", verdict_line("modes", judged.verdict));
-  ModesOptions mo;
-  mo.alpha = o.alpha;
-  mo.method = method_of(o.method);
-  mo.count = o.count;
-  const ModesReport report = modes_report(packing, mo, o.bins);
+  const ModesReport report = modes_report(packing, o.request);
   const VibrationalModes& modes = report.modes;
 
   RunOutput out(o.out, "modes");
@@ -93,15 +82,15 @@ void add_modes_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("modes", "Vibrational modes and density of states of a packing (docs/modes.md)");
   cmd->add_option("--in", o->in, "packing.h5 at equilibrium")->required();
   cmd->add_option("--out", o->out, "output directory (summary.json, modes.csv, dos.csv, dos.png)")->required();
-  cmd->add_option("--method", o->method,
+  cmd->add_option("--method", o->request.method,
                   "dense (the whole spectrum), lanczos (the lowest --count modes), or automatic (dense up to 3000 degrees "
                   "of freedom)")
       ->check(CLI::IsMember({"automatic", "dense", "lanczos"}))
       ->capture_default_str();
-  cmd->add_option("--count", o->count, "lanczos: modes above the zero modes")->check(CLI::Range(1, 100000))->capture_default_str();
-  cmd->add_option("--alpha", o->alpha, "tangential stiffness scale in [0, 1] (default: the packing's law)")
+  cmd->add_option("--count", o->request.count, "lanczos: modes above the zero modes")->check(CLI::Range(1, 100000))->capture_default_str();
+  cmd->add_option("--alpha", o->request.alpha, "tangential stiffness scale in [0, 1] (default: the packing's law)")
       ->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--bins", o->bins, "bins of the density of states")->check(CLI::Range(1, 10000))->capture_default_str();
+  cmd->add_option("--bins", o->request.bins, "bins of the density of states")->check(CLI::Range(1, 10000))->capture_default_str();
   cmd->add_flag("--force", o->force, "compute on a packing that is not at equilibrium (recorded in summary.json)");
   cmd->add_flag("!--no-plots", o->plots, "skip the figure");
   o->equilibrium.add_to(*cmd);

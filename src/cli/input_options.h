@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
 
 #include "cli/model_options.h"
@@ -12,7 +13,7 @@ namespace granpack::cli {
 
 struct PackingInputOptions {
   std::string in;
-  int dim = 3;  // of a dump or data file
+  std::optional<int> dim;  // of a dump or data file; unset: the file's own
   ModelOptions model;
 
   void add_to(CLI::App& cmd, const std::string& dim_help);

@@ -126,21 +126,12 @@ py::dict moduli(const Packing& p, const std::vector<double>& alphas, const std::
   return out;
 }
 
-ModesMethod modes_method(const std::string& name) {
-  if (name == "dense") return ModesMethod::dense;
-  if (name == "lanczos") return ModesMethod::lanczos;
-  if (name == "automatic") return ModesMethod::automatic;
-  throw InputError(fmt::format("method = '{}': must be 'automatic', 'dense' or 'lanczos'", name));
-}
-
 py::dict modes(const Packing& p, const std::optional<double>& alpha, const std::string& method, int count, int bins, bool force) {
-  if (alpha && !(*alpha >= 0.0 && *alpha <= 1.0)) throw InputError(fmt::format("alpha = {}: must lie in [0, 1]", *alpha));
-  if (count < 1) throw InputError(fmt::format("count = {}: must be >= 1", count));
-  if (bins < 1) throw InputError(fmt::format("bins = {}: must be >= 1", bins));
-  ModesOptions mo;
-  mo.alpha = alpha;
-  mo.method = modes_method(method);
-  mo.count = count;
+  ModesRequest request;
+  request.alpha = alpha;
+  request.method = method;
+  request.count = count;
+  request.bins = bins;
   System packing = p.state.system;
   nlohmann::json summary;
   ModesReport report;
@@ -148,7 +139,7 @@ py::dict modes(const Packing& p, const std::optional<double>& alpha, const std::
     const py::gil_scoped_release release;
     const JudgedPacking judged = judge_packing(packing, p.state.record, p.source, {}, force,
                                                "its modes would be those of a state that moves");
-    report = modes_report(packing, mo, bins);
+    report = modes_report(packing, request);
     summary = judged_packing_json(p.source, judged);
     summary.update(modes_json(report));
   }
@@ -219,8 +210,8 @@ void bind_measurements(py::module_& m) {
         "(polish=False: measured as given). Raises ConvergenceError for a packing without a rigid, balanced network "
         "(force=True measures it anyway), one that did not come to rest, or a strain step that did not relax (its "
         "`result` holds the report).");
-  m.def("modes", &modes, py::arg("packing"), py::arg("alpha") = py::none(), py::arg("method") = "automatic",
-        py::arg("count") = 200, py::arg("bins") = 40, py::arg("force") = false,
+  m.def("modes", &modes, py::arg("packing"), py::arg("alpha") = py::none(), py::arg("method") = ModesRequest{}.method,
+        py::arg("count") = ModesRequest{}.count, py::arg("bins") = ModesRequest{}.bins, py::arg("force") = false,
         "Vibrational modes (docs/modes.md), as `granpack modes` reports them: a dict with omega2 [1/s^2] and participation "
         "(numpy arrays, one per mode, ascending), dos (bins x 4: omega_low, omega_high [rad/s], density, Debye density "
         "[s]), omega_star, the zero and unstable modes. method: 'dense' (whole spectrum), 'lanczos' (the lowest `count`), "

@@ -27,6 +27,9 @@ namespace granpack {
 
 namespace {
 
+// The dimension of the generated packing (3 unless asked).
+int generated_dim(const BenchRequest& o) { return o.dim.value_or(3); }
+
 // Above this many grains the packing is a tiling of a smaller one
 // (core/tiling.h): compressing a million grains from a gas would take hours.
 constexpr std::size_t kLargestCompressed = 20000;
@@ -40,11 +43,11 @@ int tiles_per_edge(std::size_t n, int dim) {
 
 // Grains of the compressed packing that the generated one tiles.
 std::size_t generated_base(const BenchRequest& o) {
-  return static_cast<std::size_t>(std::llround(static_cast<double>(o.N) / std::pow(tiles_per_edge(o.N, o.dim), o.dim)));
+  return static_cast<std::size_t>(std::llround(static_cast<double>(o.N) / std::pow(tiles_per_edge(o.N, generated_dim(o)), generated_dim(o))));
 }
 
 System compressed_bench_packing(const BenchRequest& o, double pressure, const io::Model& model, std::size_t n, double& dt) {
-  System system = make_gas_system(model, n, o.dim, o.dim == 3 ? 0.3 : 0.5, o.seed, ContactLaw::frictionless(model.material));
+  System system = make_gas_system(model, n, generated_dim(o), generated_dim(o) == 3 ? 0.3 : 0.5, o.seed, ContactLaw::frictionless(model.material));
   dt = model_time_step(model, system);
   // A quick, loose preparation: the benchmark only needs a dense, loaded
   // contact network (`granpack prepare` makes equilibrium packings).
@@ -75,12 +78,12 @@ System compressed_bench_packing(const BenchRequest& o, double pressure, const io
 // (into tile_measures): measuring a million grains would take 600 MB.
 System build_bench_packing(const BenchRequest& o, double pressure, const io::Model& model, double& dt,
                            std::optional<PackingMeasures>& tile_measures) {
-  const int k = tiles_per_edge(o.N, o.dim);
+  const int k = tiles_per_edge(o.N, generated_dim(o));
   System base = compressed_bench_packing(o, pressure, model, generated_base(o), dt);
   if (k == 1) return base;
   prime_forces(base);
   tile_measures = measure_packing(base);
-  TiledPacking tiled = tile_packing(base.cell(), base.particles(), {k, k, o.dim == 3 ? k : 1});
+  TiledPacking tiled = tile_packing(base.cell(), base.particles(), {k, k, generated_dim(o) == 3 ? k : 1});
   return System(tiled.cell, std::move(tiled.particles), base.law(), base.neighbors().skin());
 }
 
@@ -141,8 +144,8 @@ std::uint64_t state_digest(const System& system) {
 std::string generated_source(const BenchRequest& o, double pressure, std::size_t n) {
   const std::string made = fmt::format("generated: N={} p={} seed={}", generated_base(o), pressure, o.seed);
   if (n == generated_base(o)) return made;
-  const int k = tiles_per_edge(o.N, o.dim);
-  return fmt::format("{}, tiled {} x {}{} to N = {}", made, k, k, o.dim == 3 ? fmt::format(" x {}", k) : "", n);
+  const int k = tiles_per_edge(o.N, generated_dim(o));
+  return fmt::format("{}, tiled {} x {}{} to N = {}", made, k, k, generated_dim(o) == 3 ? fmt::format(" x {}", k) : "", n);
 }
 
 // A private directory under TMPDIR, removed with everything in it.
@@ -196,7 +199,7 @@ BenchStart write_start(const BenchRequest& o, double pressure, const std::filesy
 double default_bench_pressure(int dim) { return dim == 3 ? 1e6 : 200.0; }
 
 BenchResult run_bench(const BenchRequest& o, const std::optional<std::filesystem::path>& keep_dir) {
-  const double pressure = o.p.value_or(default_bench_pressure(o.dim));
+  const double pressure = o.p.value_or(default_bench_pressure(generated_dim(o)));
   const io::Model model = read_model(o.config, o.overrides);
   model.config.finish();
   if (o.steps == 0) throw InputError(option_value("steps", 0) + ": need at least one step");
@@ -205,7 +208,7 @@ BenchResult run_bench(const BenchRequest& o, const std::optional<std::filesystem
   if (!from_file) {
     if (o.N < 2) throw InputError(fmt::format("{}: need at least 2 grains", option_value("N", o.N)));
     if (!(pressure > 0.0)) throw InputError(fmt::format("{}: must be > 0 [Pa; N/m in 2D]", option_value("p", pressure)));
-    require_memory(option_value("N", o.N), system_memory(static_cast<double>(o.N), o.dim, model.dynamics.skin_fraction));
+    require_memory(option_value("N", o.N), system_memory(static_cast<double>(o.N), generated_dim(o), model.dynamics.skin_fraction));
   }
   // Only one System is held while timing (a million grains in 1 GiB): the
   // start is written to a state file and read back for each thread count.
@@ -226,7 +229,7 @@ BenchResult run_bench(const BenchRequest& o, const std::optional<std::filesystem
   std::optional<CompetingLoad> load;
   if (o.competing_load) load.emplace();
   for (const std::string& t : o.threads) {
-    System run = io::load_packing(start_file, {model.material, model.law, model.dynamics.skin_fraction, o.dim, {}}).system;  // its law is the run's
+    System run = io::load_packing(start_file, {model.material, model.law, model.dynamics.skin_fraction, std::nullopt, {}}).system;  // its law is the run's
     result.timings.push_back(time_run(run, start.dt, o.steps, t));
     const std::uint64_t digest = state_digest(run);
     if (!first_digest) first_digest = digest;

@@ -26,7 +26,7 @@ namespace granpack {
 struct BenchRequest {
   std::string in;                   // time this packing; empty: generate one
   std::size_t N = 10000;            // grains of the generated packing
-  int dim = 3;
+  std::optional<int> dim;           // unset: 3 for a generated packing, the file's own for --in
   std::optional<double> p;          // pressure of the generated packing [Pa] (2D: N/m); unset: the dimension's default
   std::uint64_t steps = 2000, seed = 1;
   std::vector<std::string> threads{"1", "2", "auto"};  // each a count or "auto" (the governor's choice)
@@ -49,7 +49,7 @@ struct BenchTiming {
 
 struct BenchResult {
   std::size_t N = 0;
-  int dim = 3;
+  std::optional<int> dim;           // unset: 3 for a generated packing, the file's own for --in
   std::string law, source;  // source: the input, or how the packing was generated
   bool tiled = false;       // the generated packing is a tiling of a compressed one
   PackingMeasures measures;  // of the start (a tiling: of its tile)

@@ -10,8 +10,28 @@
 
 namespace granpack {
 
-ModesReport modes_report(const System& packing, const ModesOptions& options, int bins) {
-  if (bins < 1) throw InputError(fmt::format("{}: must be >= 1", option_value("bins", bins)));
+namespace {
+
+ModesOptions modes_options(const ModesRequest& q) {
+  ModesOptions o;
+  if (q.method == "dense") o.method = ModesMethod::dense;
+  else if (q.method == "lanczos") o.method = ModesMethod::lanczos;
+  else if (q.method == "automatic") o.method = ModesMethod::automatic;
+  else throw InputError(fmt::format("{}: must be 'automatic', 'dense' or 'lanczos'", option_value("method", fmt::format("'{}'", q.method))));
+  if (q.count < 1 || q.count > 100000) throw InputError(fmt::format("{}: must lie in [1, 100000]", option_value("count", q.count)));
+  if (q.bins < 1 || q.bins > 10000) throw InputError(fmt::format("{}: must lie in [1, 10000]", option_value("bins", q.bins)));
+  if (q.alpha && !(*q.alpha >= 0.0 && *q.alpha <= 1.0))
+    throw InputError(fmt::format("{}: must lie in [0, 1]", option_value("alpha", *q.alpha)));
+  o.count = q.count;
+  o.alpha = q.alpha;
+  return o;
+}
+
+}  // namespace
+
+ModesReport modes_report(const System& packing, const ModesRequest& request) {
+  const ModesOptions options = modes_options(request);
+  const int bins = request.bins;
   ModesReport r;
   r.bins = bins;
   LinearResponseOptions lo;

@@ -6,12 +6,21 @@
 
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "dynamics/system.h"
 #include "response/vibrational_modes.h"
 
 namespace granpack {
+
+// What a modes run is asked for. Names as on the command line (`granpack modes --help`).
+struct ModesRequest {
+  std::string method = "automatic";  // automatic | dense | lanczos
+  int count = 200;                   // lanczos: modes above the zero modes, 1..100000
+  int bins = 40;                     // of the density of states, 1..10000
+  std::optional<double> alpha;       // tangential stiffness scale in [0, 1]; none: the packing's law
+};
 
 struct ModesReport {
   VibrationalModes modes;
@@ -22,8 +31,8 @@ struct ModesReport {
   int bins = 40;
 };
 
-// bins >= 1 (InputError otherwise).
-ModesReport modes_report(const System& packing, const ModesOptions& options, int bins);
+// Validates the request (InputError naming the option) and computes.
+ModesReport modes_report(const System& packing, const ModesRequest& request);
 
 // The summary fields (method, counts, zero and unstable modes, Debye, omega*).
 nlohmann::json modes_json(const ModesReport& report);

@@ -9,10 +9,10 @@
 
 namespace granpack {
 
-InputPacking read_packing_input(const std::string& path, int dump_dim, const std::string& config_path,
+InputPacking read_packing_input(const std::string& path, std::optional<int> dump_dim, const std::string& config_path,
                                 const io::ModelOverrides& overrides) {
-  if (dump_dim != 2 && dump_dim != 3)
-    throw InputError(fmt::format("{}: must be 2 or 3 (the dimension of a LAMMPS dump or data file)", option_value("dim", dump_dim)));
+  if (dump_dim && *dump_dim != 2 && *dump_dim != 3)
+    throw InputError(fmt::format("{}: must be 2 or 3 (the dimension of a LAMMPS dump or data file)", option_value("dim", *dump_dim)));
   io::Model model = read_model(config_path, overrides);
   model.config.finish();
   const bool from_state = io::is_hdf5_file(path);

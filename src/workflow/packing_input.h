@@ -6,6 +6,7 @@
 // state file keeps its own forces and law (the overrides change the law).
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "io/packing_input.h"
@@ -18,8 +19,9 @@ struct InputPacking {
   io::Model model;  // of the configuration, with the overrides (finished: unknown keys refused)
 };
 
-// `dump_dim`: the dimension of a dump or data file (a state file knows its own).
-InputPacking read_packing_input(const std::string& path, int dump_dim, const std::string& config_path,
+// `dump_dim`: the dimension of a dump or data file; unset: the file's own
+// (io/packing_input.h dump_dimension). A state file knows its own.
+InputPacking read_packing_input(const std::string& path, std::optional<int> dump_dim, const std::string& config_path,
                                 const io::ModelOverrides& overrides);
 
 }  // namespace granpack

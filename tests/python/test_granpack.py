@@ -243,3 +243,50 @@ def test_prepare_out_of_budget_raises_convergence_error_with_the_last_state():
     last = caught.value.result
     assert not last["converged"] and last["equilibrium"]["verdict"] == "not at equilibrium"
     assert last["packing"].N == 150 and last["steps"] <= 3000
+
+
+def granpack_cli_run(*args, cwd):
+    """The command's exit code and its output (stdout and stderr)."""
+    run = subprocess.run([os.environ["GRANPACK_BIN"], *args], cwd=cwd, capture_output=True, text=True)
+    return run.returncode, run.stdout + run.stderr
+
+
+def test_prepare_outcomes_are_the_command_lines(tmp_path):
+    # One run, two front ends: the same refusal, blow-up, spent budget and
+    # converged 2D packing (the same library path, workflow/prepare_job.h).
+    # A 2D pressure beyond the model (the old default 1e5, read as N/m):
+    code, text = granpack_cli_run("prepare", "--dim", "2", "--N", "300", "--p", "1e5", "--out", str(tmp_path / "high"),
+                                  cwd=tmp_path)
+    assert code == 2 and "beyond the model" in text and not (tmp_path / "high").exists()
+    with pytest.raises(ValueError, match=r"p = 100000: beyond the model"):
+        granpack.prepare(N=300, dim=2, p=1e5)
+    # The overlap guard tripped by a step far too large (the damped dynamics):
+    # the same step of the same trajectory.
+    args = dict(N=200, p=1e5, seed=3, relaxer="damped", time_step=9e-7)
+    code, text = granpack_cli_run("prepare", "--N", "200", "--p", "1e5", "--seed", "3", "--relaxer", "damped",
+                                  "--time-step", "9e-7", "--out", str(tmp_path / "blow"), cwd=tmp_path)
+    assert code == 1 and "blow-up at step" in text
+    step = text.split("blow-up at step ")[1].split(":")[0]
+    with pytest.raises(granpack.ConvergenceError, match="blow-up at step " + step + ":"):
+        granpack.prepare(**args)
+    # A wall-time budget spent before equilibrium: not converged, with the last state.
+    code, text = granpack_cli_run("prepare", "--N", "2000", "--max-time", "0.5", "--out", str(tmp_path / "slow"), cwd=tmp_path)
+    assert code == 1 and "wall-time budget --max-time 0.5 s spent" in text
+    with pytest.raises(granpack.ConvergenceError, match=r"wall-time budget max_time = 0.5 s spent") as caught:
+        granpack.prepare(N=2000, max_time=0.5)
+    assert not caught.value.result["converged"] and caught.value.result["packing"].N == 2000
+    # The default 2D run: 20 N/m, amorphous, the same bits.
+    granpack_cli("prepare", "--dim", "2", "--N", "300", "--seed", "2", "--out", str(tmp_path / "d2"), cwd=tmp_path)
+    cli = json.loads((tmp_path / "d2" / "summary.json").read_text())
+    py = granpack.prepare(N=300, dim=2, seed=2)
+    assert cli["p_target"] == py["p_target"] == 20.0
+    assert cli["structure"] == py["structure"] == "amorphous"
+    assert np.array_equal(py["packing"].positions, granpack.read(str(tmp_path / "d2" / "packing.h5")).positions)
+
+
+def test_a_two_dimensional_dump_reads_back_as_two_dimensional(tmp_path):
+    planar = granpack.read(os.path.join(DATA, "2d_frictionless", "packing.h5"))
+    planar.write(str(tmp_path / "c2d.dump"))
+    back = granpack.read(str(tmp_path / "c2d.dump"))  # no dim: the file's own (every grain at z = 0)
+    assert back.dim == 2 and back.N == planar.N
+    assert granpack.read(str(tmp_path / "c2d.dump"), dim=3).dim == 3  # as asked
