@@ -550,6 +550,36 @@ def finite_size_rows(run):
     return out
 
 
+def structure_section(run):
+    """Every packing's structure as prepare measured it (docs/analysis.md "Structure")."""
+    rows = []
+    for sweep in ("sweep3d", "sweep2d", "finite_size", "sweep_friction"):
+        for r in (run.sweeps.get(sweep) or {}).get("runs", []):
+            rows.append((sweep, r["name"], run.prepare_summary(sweep, r["name"])))
+    rows.append(("uniaxial", "uniaxial", run.uniaxial))
+    folder = run.path("sound_packings")
+    for name in sorted(os.listdir(folder)) if os.path.isdir(folder) else []:
+        rows.append(("sound_packings", name, read_json(os.path.join(folder, name, "summary.json"))))
+    rows = [(sweep, name, s) for sweep, name, s in rows if s and "order" in s]
+    if not rows:
+        return []
+    crystalline = [name for _, name, s in rows if s["structure"] == "crystalline"]
+    order = rows[0][2]["order"]
+    md = ["", "## Structure of the packings", "",
+          f"{len(rows)} packings, {len(rows) - len(crystalline)} amorphous"
+          + (f", crystalline: {', '.join(crystalline)}" if crystalline else "") + ". A packing is crystalline above a "
+          f"crystal-like fraction of {order['crystalline_above']:g} (ten Wolde's bond criterion on psi6 in 2D, q6 in 3D, "
+          f"neighbours within {order['neighbour_reach']:g} (R_i + R_j); docs/analysis.md \"Structure\"); the global order is "
+          "|<psi6>| in 2D, Q6 in 3D, of order N^(-1/2) without long-range order.", "",
+          "| sweep | packing | structure | crystal-like fraction | global order | mean local order |",
+          "| --- | --- | --- | --- | --- | --- |"]
+    for sweep, name, s in rows:
+        o = s["order"]
+        md.append(f"| {sweep} | {name} | {s['structure']} | {o['crystal_like_fraction']:.3f} | {o['global_order']:.3f} | "
+                  f"{o['mean_local_order']:.3f} |")
+    return md
+
+
 def write_report(rep, rows):
     run = rep.run
     sc = run.scale
@@ -608,6 +638,7 @@ def write_report(rep, rows):
     for label, a, b, dev in finite_size_rows(run):
         md.append(f"| {label} | {fmt_num(a[0], a[1])} | {fmt_num(b[0], b[1])} | "
                   f"{'%+.1f' % dev if dev is not None else '-'} |")
+    md += structure_section(run)
     md += ["", "## Figures", ""]
     for name, cap in rep.figures:
         md += [f"### {name}", "", f"![{name}](figures/{name}.png)", "", cap, f"Data: figures/{name}.csv" if

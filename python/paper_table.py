@@ -78,7 +78,12 @@ NOTES = {
     "Z_100kPa": "the paper quotes 6.14 without an uncertainty; sigma is granpack's seed-to-seed error only",
     "p0_2d": "the 2D fit's scale and offset are strongly correlated and depend on the pressure range of the run",
     "p1_2d": "the 2D fit's scale and offset are strongly correlated and depend on the pressure range of the run",
-    "phi_c_2d": "phi_c depends on the preparation (FIRE, compression protocol) and on N",
+    "phi_c_2d": "granpack's 2D grains are a 50:50 mixture of diameter ratio 1.4, whose jamming point O'Hern et al. "
+                "(2003) put at phi about 0.84; the paper does not state its 2D size distribution (docs/physics.md "
+                "\"Grains\"), and phi_c depends on it",
+    "b_2d": "the exponent of phi(p) rests on the same distribution and on the run's pressure range (docs/physics.md "
+            "\"Grains\"); not explained further",
+    "a_2d": "fitted over the run's pressure range on the 1.4 mixture (docs/physics.md \"Grains\"); not explained further",
     "affine_vs_emt": "the paper says 'about 10 %'; granpack's sigma alone is compared",
     "single_particle_mu0": "the paper reads about 100 MPa off its Fig. 12",
     "emt_K_prefactor_alpha0": "EMT prefactors depend on the packing's phi and Z, which differ slightly from the paper's",

@@ -4,12 +4,15 @@
 // bounds allow for the finite-size scatter of N ~ 500.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "dynamics/time_step.h"
 #include "measure/packing_measures.h"
 #include "workflow/model_system.h"
 #include "workflow/prepare_job.h"
+#include "measure/structure.h"
 #include "protocol/preparation.h"
 #include "test_support.h"
 
@@ -170,6 +173,40 @@ TEST(Prepare, FrictionLowersCoordinationAndPackingFraction) {
   ASSERT_TRUE(f1.result.converged) << f1.result.diagnosis;
   EXPECT_LT(f1.measures.coordination.Z_nonrattler, f0.measures.coordination.Z_nonrattler);
   EXPECT_LT(f1.measures.packing_fraction, f0.measures.packing_fraction);
+}
+
+}  // namespace
+}  // namespace granpack
+
+namespace granpack {
+namespace {
+
+// The 2D range (docs/preparation.md "Pressures"): the default grains (the
+// 1.4 mixture) prepared at the ends of 2 - 2e4 N/m and a decade below, both
+// laws, converge amorphous with every overlap inside the blow-up limit
+// (bench/prepare_grid.py measures the grid over seeds and sizes). 300
+// grains: the crystal-like fraction of an amorphous 2D packing of 300 to
+// 500 grains was measured up to 0.058 (bench/results/2026-12-25-structure.md).
+TEST(Prepare, TwoDimensionalDefaultGrainsConvergeAmorphousOverTheRange) {
+  io::Model model = read_model("", io::ModelOverrides{});
+  model.config.finish();
+  for (const char* friction : {"off", "on"})
+    for (const double p : {1.0, 2e4}) {
+      PrepareRequest request;
+      request.N = 300;
+      request.dim = 2;
+      request.p = p;
+      request.friction = friction;
+      PreparationPlan plan = plan_preparation(request, model, BlowUpLimits{});
+      const PreparationResult r =
+          run_preparation(plan.system, plan.request, plan.settings, plan.record, BlowUpLimits{}, {}).result;
+      SCOPED_TRACE(fmt::format("friction {} p {} N/m", friction, p));
+      ASSERT_TRUE(r.converged) << r.diagnosis;
+      const PackingMeasures m = measure_packing(plan.system);
+      const Structure st = measure_structure(plan.system, m.coordination.is_rattler);
+      EXPECT_FALSE(st.crystalline()) << st.crystal_like_fraction;
+      EXPECT_LT(m.max_overlap_ratio, BlowUpLimits{}.max_overlap_ratio);
+    }
 }
 
 }  // namespace
