@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Runs `granpack prepare` over seeds and summarises the spread.
-Results: docs/performance.md "Seed spread" and
+Results: bench/results/2026-12-17-preparation.md "Seed spread" and
 docs/preparation.md "Enthalpy path and damped servo: the states they give".
 
     bench/prepare_seeds.py [--seeds 1-10] [--granpack PATH] [--out DIR]

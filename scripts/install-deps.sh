@@ -14,7 +14,7 @@ set -euo pipefail
 # libomp-dev: OpenMP for clang (the fuzz build's find_package(OpenMP)).
 # libopenblas0-openmp: takes over libblas.so.3 / liblapack.so.3 (Debian
 # alternatives), so CHOLMOD's supernodal factorisation runs on OpenBLAS
-# instead of the reference BLAS (the linear response, docs/performance.md).
+# instead of the reference BLAS (the linear response, docs/performance.md "Moduli").
 packages=(
   cmake g++ make pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -36,7 +36,8 @@ Steps simulate(ThreadGovernor& g, std::uint64_t steps, const std::function<doubl
   return r;
 }
 
-// A quiet machine: two threads 1.7x faster (docs/performance.md measures 1.6-1.9x at N = 10^4).
+// A quiet machine: two threads 1.7x faster (1.6-1.9x measured at N = 10^4,
+// bench/results/2026-12-22-threads-under-load.md).
 double quiet(int threads, std::uint64_t) { return threads == 2 ? 1.0e-3 : 1.7e-3; }
 // One competing process: most two-thread steps are quick, but every eighth
 // waits out a 6 ms time slice: mean 1.31 ms, against 1.0 ms on one thread.
