@@ -5,15 +5,18 @@
 
 Reads only DIR's CSV and JSON (docs/reproduce.md lists them) and writes
 DIR/figures/<name>.png with the data behind each as DIR/figures/<name>.csv,
-DIR/report.md and DIR/report.html (which embeds the PNGs by relative path).
+DIR/report.md (the PNGs by relative path) and DIR/report.html (one
+self-contained file: the PNGs embedded, a table of contents).
 A figure whose data the run does not have is left out, and the report says
 why. The paper's numbers are in paper_table.PAPER; every other number comes
 from the run's files.
 """
+import base64
 import csv
 import html
 import math
 import os
+import re
 import shutil
 import sys
 
@@ -238,8 +241,9 @@ def fig_mu13(rep, name, sweep, dim, field, unit):
     ax.set_xlabel(f"p [{unit}]")
     ax.set_ylabel(f"{field} / p^(1/3) [{unit}^(2/3)]")
     ax.legend(fontsize=7)
-    rep.save(fig, name, f"{field} / p^(1/3) versus p ({dim}D), alpha = 1: EMT is a horizontal line; the corrected EMT "
-             "uses Z(p), phi(p). " + moduli_caption(run, sweep), STAT_HEADER, stat_rows(scaled))
+    paper_figure = ("Fig. 5" if dim == 3 else "Fig. 13") + ("a" if field == "K" else "b")
+    rep.save(fig, name, f"{field} / p^(1/3) versus p ({dim}D, {paper_figure}), alpha = 1: EMT is a horizontal line; the "
+             "corrected EMT uses Z(p), phi(p). " + moduli_caption(run, sweep), STAT_HEADER, stat_rows(scaled))
 
 
 def fig_kovermu(rep):
@@ -329,7 +333,7 @@ def fig_velocities(rep):
                      "speeds are those along the pulse of a finite sample." if pulses else " No sound pulses were run.")
     rep.save(fig, "velocities", "Sound speeds v_p = sqrt((K + 4mu/3)/rho), v_s = sqrt(mu/rho), rho = phi rho_g "
              "(Eqs. (1), (2)) from the moduli at alpha = 1, from EMT, and from pulses through long packings; the "
-             "dotted line is the slope p^(1/4) of the experiments on glass beads." + pulse_caption + " "
+             "dotted line is the slope p^(1/4) of the experiments on glass beads (Fig. 2)." + pulse_caption + " "
              + moduli_caption(run), STAT_HEADER + ["speed", "source"], rows)
 
 
@@ -594,8 +598,11 @@ def write_report(rep, rows):
     md += ["## Stages", "", "| stage | status | jobs | failed | wall time of its last run [s] |", "| --- | --- | --- | --- | --- |"]
     for sid in run.plan["stages"]:
         st = run.stages.get(sid) or {}
+        if sid == "figures":  # this stage: the report is its last step
+            md.append(f"| {sid} | completed (wrote this report) | 1 | 0 | - |")
+            continue
         status = ("unavailable: " + st["unavailable"]) if st.get("unavailable") else (
-            "completed" if st.get("completed") else ("running now" if sid == "figures" else "not finished"))
+            "completed" if st.get("completed") else "not finished")
         md.append(f"| {sid} | {status} | {st.get('jobs', '-')} | {len(st.get('failed_jobs', []))} | "
                   f"{st['wall_s']:.1f} |" if "wall_s" in st else f"| {sid} | {status} | - | - | - |")
     if summary and summary.get("scale", {}).get("name") == sc["name"]:
@@ -615,8 +622,9 @@ def write_report(rep, rows):
     dis = [r for r in rows if r["verdict"].startswith("disagree")]
     md += ["", "### Disagreements", ""]
     md += [f"- **{r['quantity']}**: paper {fmt_num(r['paper'], r['paper_sigma'])}, granpack "
-           f"{fmt_num(r['granpack'], r['granpack_sigma'])} -> {r['verdict']}."
-           + (f" {r['comment'][0].upper() + r['comment'][1:]}." if r["comment"] else "") for r in dis] or ["- none at 2 sigma."]
+           f"{fmt_num(r['granpack'], r['granpack_sigma'])} -> {r['verdict']}. "
+           + (f"{r['comment'][0].upper() + r['comment'][1:]}." if r["comment"] else "Not explained.") for r in dis] or [
+               "- none at 2 sigma."]
     md += ["", f"How to read these: granpack's uncertainties are standard errors over {sc['seeds']} seed(s) (a two-seed "
            "standard error is itself uncertain by about 70 %) or fit sigmas, at N = " + str(sc["N"]) + "; where the paper "
            "quotes no uncertainty the deviation uses granpack's alone, so 'disagree' there means 'differs by more than "
@@ -639,17 +647,70 @@ def write_report(rep, rows):
         md.append(f"| {label} | {fmt_num(a[0], a[1])} | {fmt_num(b[0], b[1])} | "
                   f"{'%+.1f' % dev if dev is not None else '-'} |")
     md += structure_section(run)
-    md += ["", "## Figures", ""]
+    md += ["", "## Figures", "", "Each figure with the paper's figure and equations it stands for, and the rows of "
+           "the table above that concern them.", ""]
     for name, cap in rep.figures:
-        md += [f"### {name}", "", f"![{name}](figures/{name}.png)", "", cap, f"Data: figures/{name}.csv" if
-               os.path.exists(os.path.join(rep.dir, name + ".csv")) else "", ""]
+        refs = paper_references(cap)
+        md += [f"### {name}" + (f": {compact_references(refs)}" if refs else ""), "", f"![{name}](figures/{name}.png)", "", cap,
+               f"Data: figures/{name}.csv" if os.path.exists(os.path.join(rep.dir, name + ".csv")) else "", ""]
+        mine = [r for r in rows if set(refs) & set(paper_references(r["where"]))]
+        if mine:
+            md += ["| quantity | paper | granpack | agree / disagree |", "| --- | --- | --- | --- |"]
+            md += [f"| {r['quantity']} | {fmt_num(r['paper'], r['paper_sigma'])} | "
+                   f"{fmt_num(r['granpack'], r['granpack_sigma']) if r['granpack'] is not None else '-'} | {r['verdict']} |"
+                   for r in mine] + [""]
     md += ["## Figures not produced", ""]
     md += [f"- {n}: {why}" for n, why in rep.absent] or ["- none"]
     est = paper_estimate(run)
     md += ["", "## Wall time of --scale paper (an estimate, not a measurement)", "", est, ""]
+    md[1:1] = [""] + table_of_contents(md)
     with open(run.path("report.md"), "w") as f:
         f.write("\n".join(md) + "\n")
     write_html(run, md)
+
+
+def paper_references(text):
+    """The paper's figures and equations a text names: "Fig. 3a", "Figs. 4-7" (each), "Eq. (29)", "Eqs. (53)-(60)"."""
+    refs = []
+    for first, last, panel in re.findall(r"Figs?\. (\d+)(?:-(\d+))?([a-c]?)", text):
+        refs += [f"Fig. {n}{panel if not last else ''}" for n in range(int(first), int(last or first) + 1)]
+    for group in re.findall(r"Eqs?\. ((?:\([A-E]?\d+\)(?:, |-)?)+)", text):
+        numbers = re.findall(r"\(([A-E]?\d+)\)", group)
+        if "-" in group and len(numbers) == 2 and numbers[0].isdigit() and numbers[1].isdigit():
+            numbers = [str(n) for n in range(int(numbers[0]), int(numbers[1]) + 1)]
+        refs += [f"Eq. ({n})" for n in numbers]
+    return list(dict.fromkeys(refs))
+
+
+def compact_references(refs):
+    """"Fig. 12, Eqs. (53)-(60)": the references with runs of equation numbers as ranges."""
+    figures = [r for r in refs if r.startswith("Fig.")]
+    numbers = [r[5:-1] for r in refs if r.startswith("Eq.")]
+    runs = []
+    for n in numbers:
+        if runs and n.isdigit() and runs[-1][1].isdigit() and int(n) == int(runs[-1][1]) + 1:
+            runs[-1][1] = n
+        else:
+            runs.append([n, n])
+    equations = [f"({a})" if a == b else f"({a})-({b})" for a, b in runs]
+    eq = ("Eq. " if len(numbers) == 1 else "Eqs. ") + ", ".join(equations) if equations else ""
+    return ", ".join(figures + ([eq] if eq else []))
+
+
+def anchor(title):
+    """The id of a heading: lower case, words joined by '-' (as the HTML's ids)."""
+    return re.sub(r"[^a-z0-9]+", "-", title.lower()).strip("-")
+
+
+def table_of_contents(md):
+    """A list of links to the report's sections and figures."""
+    toc = ["## Contents", ""]
+    for line in md:
+        level = len(line) - len(line.lstrip("#"))
+        if line.startswith("#") and 2 <= level <= 3:
+            title = line.lstrip("#").strip()
+            toc.append(("  " if level == 3 else "") + f"- [{title}](#{anchor(title)})")
+    return toc + [""]
 
 
 def write_html(run, md_lines):
@@ -673,7 +734,8 @@ def write_html(run, md_lines):
         if in_table:
             out.append("</table>")
             in_table = False
-        if line.startswith("- "):
+        if line.lstrip().startswith("- "):
+            line = line.lstrip()
             if not in_list:
                 out.append("<ul>")
                 in_list = True
@@ -684,10 +746,13 @@ def write_html(run, md_lines):
             in_list = False
         if line.startswith("#"):
             level = len(line) - len(line.lstrip("#"))
-            out.append(f"<h{level}>{inline(line.lstrip('#').strip())}</h{level}>")
+            title = line.lstrip("#").strip()
+            out.append(f"<h{level} id='{anchor(title)}'>{inline(title)}</h{level}>")
         elif line.startswith("!["):
             alt, src = line[2:].split("](")
-            out.append(f"<img src='{html.escape(src.rstrip(')'))}' alt='{html.escape(alt)}'>")
+            with open(run.path(src.rstrip(")")), "rb") as png:  # embedded: the page is one file
+                data = base64.b64encode(png.read()).decode("ascii")
+            out.append(f"<img src='data:image/png;base64,{data}' alt='{html.escape(alt)}'>")
         elif line:
             out.append(f"<p>{inline(line)}</p>")
     if in_table:
@@ -701,6 +766,7 @@ def write_html(run, md_lines):
 
 def inline(text):
     t = html.escape(text)
+    t = re.sub(r"\[([^\]]+)\]\(#([a-z0-9-]+)\)", r"<a href='#\2'>\1</a>", t)  # the contents' links
     parts = t.split("**")
     return "".join(f"<b>{p}</b>" if k % 2 else p for k, p in enumerate(parts))
 

@@ -42,7 +42,7 @@ TEST(SweepCli, TinySweepWritesTableRunsAndFits) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
 
   // Every run ran, in its own folder, through prepare.
-  for (const char* name : {"3d_off_p100000_s1", "3d_off_p100000_s2", "3d_off_p1e06_s1", "3d_off_p1e06_s2"}) {
+  for (const char* name : {"3d_off_p1e05_s1", "3d_off_p1e05_s2", "3d_off_p1e06_s1", "3d_off_p1e06_s2"}) {
     const fs::path summary = out / "runs" / name / "summary.json";
     ASSERT_TRUE(fs::exists(summary)) << name << "\n" << r.output;
     const auto j = read_json(summary);

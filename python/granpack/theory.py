@@ -38,7 +38,7 @@ def scema(p=None, phi=None, alpha=1.0, contacts=((6.0, 1.0),), dim=None, radius=
     """Self-consistent EMA over the contacts per grain, Eqs. (39)-(44):
     contacts is the distribution as (Z, fraction) pairs (normalised), or the
     packing's."""
-    return _theory("scema", dict(p=p, phi=phi, alpha=alpha, contacts=[tuple(c) for c in contacts], dim=dim, radius=radius,
+    return _theory("scema", dict(p=p, phi=phi, alpha=alpha, contacts=contacts, dim=dim, radius=radius,
                                  mu_g=mu_g, nu_g=nu_g, rho_g=rho_g), packing)
 
 
@@ -47,7 +47,7 @@ def single_particle(p=None, phi=None, alphas=(0.0, 0.25, 0.5, 0.75, 1.0), contac
     """Single-particle relaxation, Eqs. (53)-(60), at each alpha: on a seeded
     synthetic contact set (grains x contacts_per_grain, directions 'random'
     or 'spread') or on the packing's non-rattlers, beside EMT."""
-    return _theory("single_particle", dict(p=p, phi=phi, alphas=list(alphas), contacts_per_grain=contacts_per_grain,
+    return _theory("single_particle", dict(p=p, phi=phi, alphas=alphas, contacts_per_grain=contacts_per_grain,
                                            grains=grains, directions=directions, seed=seed, dim=dim, radius=radius,
                                            mu_g=mu_g, nu_g=nu_g, rho_g=rho_g), packing)
 

@@ -89,12 +89,12 @@ void write_tables(const PackingAnalysis& a, RunOutput& out) {
 }
 
 void run_analyze(AnalyzeOptions o) {
+  RunOutput out(o.out, "analyze");
   io::LoadedState loaded = io::read_state_file(o.in);
   System& packing = loaded.system;
   o.request.tolerances = o.equilibrium.tolerances;
   const auto t0 = std::chrono::steady_clock::now();
   const PackingAnalysis a = analyze_packing(packing, loaded.record, o.in, o.request);
-  RunOutput out(o.out, "analyze");
   write_tables(a, out);
   if (a.chains) write_chains(packing, *a.chains, a.summary["chains"]["spanning"].get<std::size_t>(), out);
   json summary = a.summary;

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "cli/commands.h"
+#include "cli/parse_errors.h"
 #include "cli/model_options.h"
 #include "cli/run_output.h"
 #include "core/error.h"
@@ -41,6 +42,7 @@ void print_bench(const BenchRequest& r, const BenchResult& b) {
 
 void run_bench(BenchOptions o, const CLI::App& cmd) {
   if (cmd.count("--p") > 0) o.request.p = o.pressure;
+  if (cmd.count("--threads") == 0 && global_threads()) o.request.threads = {*global_threads()};
   o.request.config = o.model.config_path;
   o.request.overrides = o.model.overrides();
   std::optional<RunOutput> out;
@@ -61,14 +63,18 @@ void add_bench_command(CLI::App& app) {
   BenchRequest& r = options->request;
   auto* cmd = app.add_subcommand("bench", "Particle-steps per second of the Hertz-Mindlin dynamics, per thread count");
   auto* in = cmd->add_option("--in", r.in, "time this packing (packing.h5 or LAMMPS dump) instead of building one");
-  cmd->add_option("--N", r.N, "grains of the generated packing (above 20000: a compressed one tiled k x k x k)")->excludes(in);
+  cmd->add_option("--N", r.N, "grains of the generated packing (above 20000: a compressed one tiled k x k x k)")
+      ->transform(whole_number())
+      ->excludes(in);
   cmd->add_option("--p", options->pressure,
                   "pressure of the generated packing [Pa; N/m in 2D] (default 1e6 Pa; 2D: 200 N/m, 1 MPa on 0.2 mm grains)")
       ->excludes(in);
   cmd->add_option("--seed", r.seed, "seed of the generated packing")->excludes(in);
   cmd->add_option("--dim", r.dim, "2 or 3")->check(CLI::IsMember({2, 3}));
-  cmd->add_option("--steps", r.steps, "timed steps per thread count");
-  cmd->add_option("--threads", r.threads, "thread counts to time, each a count or auto (default 1,2,auto)")->delimiter(',');
+  cmd->add_option("--steps", r.steps, "timed steps per thread count")->transform(whole_number())->capture_default_str();
+  cmd->add_option("--threads", r.threads,
+                  "thread counts to time, each a count or auto (default 1,2,auto; after `granpack --threads T`, T alone)")
+      ->delimiter(',');
   cmd->add_flag("--competing-load", r.competing_load, "time with one other CPU-bound process running (a spinning child process)");
   cmd->add_flag("--json", options->json, "print one JSON object {\"particle_steps_per_s\": ...} on stdout");
   cmd->add_option("--out", options->out, "also write packing.h5, packing.data (for bench/peers/lammps), summary.json");

@@ -40,12 +40,12 @@ std::string contacts_csv(const Particles& p, const std::vector<ContactRecord>& c
 }
 
 void run_forces(const ForcesOptions& o) {
+  RunOutput out(o.out, "forces");
   InputPacking in = o.input.read();
   System& system = in.state.system;
   const ForcesReport report = forces_report(system, in.state.record, o.input.in, o.equilibrium.tolerances);
   const PackingMeasures& m = report.measures;
 
-  RunOutput out(o.out, "forces");
   io::write_text_atomically(out.file("grains.csv"), grains_csv(system.particles()));
   io::write_text_atomically(out.file("contacts.csv"), contacts_csv(system.particles(), report.contacts));
   out.write_summary(report.summary);

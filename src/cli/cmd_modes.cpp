@@ -24,11 +24,12 @@ using json = nlohmann::json;
 struct ModesCliOptions {
   std::string in, out;
   ModesRequest request;
-  bool force = false, plots = true;
+  bool force = false, no_plots = false;
   EquilibriumOptions equilibrium;
 };
 
 void run_modes(const ModesCliOptions& o) {
+  RunOutput out(o.out, "modes");
   io::LoadedState loaded = io::read_state_file(o.in);
   System& packing = loaded.system;
   const JudgedPacking judged = judge_packing(packing, loaded.record, o.in, o.equilibrium.tolerances, o.force,
@@ -37,7 +38,6 @@ void run_modes(const ModesCliOptions& o) {
   const ModesReport report = modes_report(packing, o.request);
   const VibrationalModes& modes = report.modes;
 
-  RunOutput out(o.out, "modes");
   std::string csv = "index,omega2_1_s2,omega_rad_s,frequency_Hz,participation\n";
   for (Eigen::Index k = 0; k < modes.eigenvalues.size(); ++k) {
     const double w = std::sqrt(std::max(modes.eigenvalues(k), 0.0));
@@ -55,7 +55,7 @@ void run_modes(const ModesCliOptions& o) {
   json summary = judged_packing_json(o.in, judged);
   summary.update(modes_json(report));
   out.write_summary(summary);
-  if (o.plots) {
+  if (!o.no_plots) {
     const std::string cmd =
         fmt::format("'{}' '{}/python/plot_modes.py' '{}'", GRANPACK_PYTHON, GRANPACK_SOURCE_DIR, out.dir().string());
     if (std::system(cmd.c_str()) != 0) throw std::runtime_error(fmt::format("plotting failed: {}", cmd));
@@ -92,7 +92,7 @@ void add_modes_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--bins", o->request.bins, "bins of the density of states")->check(CLI::Range(1, 10000))->capture_default_str();
   cmd->add_flag("--force", o->force, "compute on a packing that is not at equilibrium (recorded in summary.json)");
-  cmd->add_flag("!--no-plots", o->plots, "skip the figure");
+  cmd->add_flag("--no-plots", o->no_plots, "skip the figure");
   o->equilibrium.add_to(*cmd);
   cmd->callback([o] { run_modes(*o); });
 }

@@ -23,6 +23,7 @@
 
 #include "cli/checkpointer.h"
 #include "cli/commands.h"
+#include "cli/parse_errors.h"
 #include "cli/equilibrium_options.h"
 #include "cli/run_output.h"
 #include "cli/signals.h"
@@ -79,6 +80,7 @@ void print_polish(const RestPolish& p, const std::string& skipped) {
 void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
   const ModuliRequest& request = o.request;
   request.validate();
+  RunOutput out(o.out, "moduli", resumed ? LogStart::Continued : LogStart::Fresh);
   io::LoadedState loaded = io::read_state_file(o.in);
   System& packing = loaded.system;
   require_moduli_memory(packing, o.in, request);
@@ -91,7 +93,6 @@ void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
 
   parse_cadence(o.robustness.checkpoint_every);
   StepMonitor monitor(o.robustness.limits());
-  RunOutput out(o.out, "moduli");
   const ScopedStepMonitor monitoring(monitor);
   const StopSignals signals;
   json options = options_json(o);
@@ -150,11 +151,13 @@ void add_moduli_command(CLI::App& app) {
   auto o = std::make_shared<ModuliOptions>();
   auto* cmd = app.add_subcommand("moduli", "Elastic moduli of a packing: strain steps (paper) and/or exact linear response (docs/physics.md)");
   cmd->add_option("--in", o->in, "packing.h5 of an equilibrium state");
-  cmd->add_option("--out", o->out, "output directory (summary.json, traces.csv, log.jsonl)");
-  cmd->add_option("--alpha", o->request.alphas, "tangential stiffness scale(s) in [0, 1], e.g. 0,0.5,1")->delimiter(',');
-  cmd->add_option("--method", o->request.method, "dynamic (strain steps), linear (exact static response) or both")
+  cmd->add_option("--out", o->out, "output directory (summary.json, log.jsonl; the strain steps also traces.csv)");
+  add_number_list(*cmd, "--alpha", o->request.alphas, "tangential stiffness scale(s) in [0, 1], e.g. 0,0.5,1 (default 1)");
+  cmd->add_option("--method", o->request.method,
+                  "dynamic (strain steps, the paper's), linear (exact static response) or both (default dynamic; "
+                  "granpack.moduli in Python defaults to linear at alpha 0,1)")
       ->check(CLI::IsMember({"dynamic", "linear", "both"}));
-  cmd->add_option("--strain", o->request.strains, "strain amplitude(s) d of the steps, e.g. 1e-4,1e-5,1e-6")->delimiter(',');
+  add_number_list(*cmd, "--strain", o->request.strains, "strain amplitude(s) d of the steps, e.g. 1e-4,1e-5,1e-6 (default 1e-6)");
   cmd->add_option("--tangential", o->request.tangential,
                   "tangential law of the strain steps (dynamic): mindlin (no slip, the paper's) or microslip "
                   "(Mindlin-Deresiewicz, Appendix A)")
@@ -171,7 +174,9 @@ void add_moduli_command(CLI::App& app) {
   cmd->add_option("--damping", o->request.damping, "global damping gamma of the relaxation [1/s] (default 2 omega_min, the critical damping of the network's slowest mode; the step is 0.2 / omega_max: docs/physics.md \"Time step and damping of the strain-step relaxation\")");
   cmd->add_option("--relative-tolerance", o->request.relative_tolerance,
                   "relaxed when the unbalanced-force ratio is below this times its value right after the step");
-  cmd->add_option("--max-steps", o->request.max_steps, "step budget of each relaxation");
+  cmd->add_option("--max-steps", o->request.max_steps, "step budget of each relaxation")
+      ->transform(whole_number())
+      ->capture_default_str();
   o->robustness.add_to(*cmd, "moduli");
   cmd->callback([o, cmd] {
     if (!o->robustness.resume.empty()) {

@@ -11,6 +11,7 @@
 
 #include "cli/checkpointer.h"
 #include "cli/commands.h"
+#include "cli/parse_errors.h"
 #include "cli/model_options.h"
 #include "cli/run_output.h"
 #include "cli/signals.h"
@@ -75,10 +76,7 @@ void finish_prepare(const PrepareOptions& o, const PreparationSettings& s, io::R
   RunOutput out(o.out, "prepare");
   const StopSignals signals;
   RunCheckpointer checkpoints(o.out, "prepare", parse_cadence(o.robustness.checkpoint_every), record, options_json(o, s));
-  if (resume) {
-    checkpoints.resumed_at(system, generation);
-    std::filesystem::remove(out.dir() / "log.jsonl");  // the resumed run replays its trajectory into it
-  }
+  if (resume) checkpoints.resumed_at(system, generation);  // its log starts anew: the resumed run replays its trajectory into it
   checkpoints.set_wall_budget(request.max_time);
   const auto t0 = std::chrono::steady_clock::now();
   PreparationRun run;
@@ -125,8 +123,8 @@ void add_prepare_command(CLI::App& app) {
   auto o = std::make_shared<PrepareOptions>();
   auto* cmd = app.add_subcommand("prepare", "Random gas -> jammed packing at a target pressure (docs/preparation.md)");
   cmd->add_option("--out", o->out, "output directory (packing.h5, summary.json, trajectory.csv, log.jsonl)");
-  cmd->add_option("--N", o->request.N, "number of grains");
-  cmd->add_option("--dim", o->request.dim, "2 or 3")->check(CLI::IsMember({2, 3}));
+  cmd->add_option("--N", o->request.N, "number of grains")->transform(whole_number())->capture_default_str();
+  cmd->add_option("--dim", o->request.dim, "2 or 3")->check(CLI::IsMember({2, 3}))->capture_default_str();
   cmd->add_option("--p", o->request.p,
                   "target pressure p_t [Pa] (2D: a line pressure [N/m]); default 1e5 Pa, in 2D 20 N/m (docs/preparation.md "
                   "\"Pressures\": 3D's 10 kPa - 100 MPa are 2 - 2e4 N/m in 2D)");
@@ -142,10 +140,9 @@ void add_prepare_command(CLI::App& app) {
                   "damped (the paper's damped dynamics and servo); default fire")
       ->check(CLI::IsMember({"damped", "fire"}));
   cmd->add_option("--seed", o->request.seed, "seed of the random gas");
-  cmd->add_option("--aspect", o->request.aspect,
-                  "side ratios of the cell, one per dimension (e.g. 8,1,1: an elongated sample for pulse experiments; "
-                  "default a cube)")
-      ->delimiter(',');
+  add_number_list(*cmd, "--aspect", o->request.aspect,
+                  "side ratios of the cell, one per dimension (e.g. 24,1,1: an elongated sample for pulse experiments; "
+                  "default a cube)");
   cmd->add_option("--initial-phi", o->request.initial_phi, "packing fraction of the gas (default 0.3 in 3D, 0.5 in 2D)");
   cmd->add_option("--compression-rate", o->request.compression_rate,
                   "strain rate of the compression [1/s]; with fire, the cap on the cell's strain rate (default 1e-5 per model "
@@ -161,7 +158,9 @@ void add_prepare_command(CLI::App& app) {
                   "fire: isotropic (the cell keeps its shape, p -> p_t) or relaxed (every strain component free: "
                   "sigma -> p_t I, no shear stress)")
       ->check(CLI::IsMember({"isotropic", "relaxed"}));
-  cmd->add_option("--max-steps", o->request.max_steps, "step budget over all stages");
+  cmd->add_option("--max-steps", o->request.max_steps, "step budget over all stages")
+      ->transform(whole_number())
+      ->capture_default_str();
   cmd->add_option("--max-time", o->request.max_time,
                   "wall-time budget [s] (0: none): when spent, the run writes a checkpoint and its last state and exits 1 "
                   "(continue with --resume)");

@@ -5,7 +5,10 @@
 // DIR/report.md and DIR/report.html from the stages' JSON and CSV.
 // Resumable: each finished stage leaves DIR/stages/<id>.json (written
 // atomically, "completed": true) and is skipped by a rerun into the same
-// DIR (--out DIR or --resume DIR); inside an unfinished stage, jobs whose
+// DIR (--out DIR or --resume DIR). A stage that ran after one that did not
+// finish is not marked completed either, since its jobs may come from that
+// stage's outputs (the pulses run through the long packings that
+// converged): a resume plans it again. Inside an unfinished stage, jobs whose
 // output summary exists are skipped too, and a sweep, prepare or moduli
 // job that was interrupted continues with its own --resume
 // (reproduce_plan.h continuing_arguments). DIR/summary.json: the scale, every
@@ -217,7 +220,7 @@ void run_reproduce(const ReproduceOptions& o, bool has_analyze) {
   const fs::path script = fs::path(GRANPACK_SOURCE_DIR) / "python" / "figures.py";
   const std::vector<Stage> stages = reproduce_stages(scale, has_analyze, python, script);
 
-  RunOutput out(dir, "reproduce");
+  RunOutput out(dir, "reproduce", earlier.is_null() ? LogStart::Fresh : LogStart::Continued);
   json ids = json::array();
   for (const Stage& s : stages) ids.push_back(s.id);
   io::write_text_atomically(out.file("plan.json"),
@@ -227,6 +230,7 @@ void run_reproduce(const ReproduceOptions& o, bool has_analyze) {
   const auto t0 = Clock::now();
   json statuses = json::array();
   std::vector<std::string> problems;
+  std::string unfinished_before;  // the first stage that did not finish, if any
   for (std::size_t i = 0; i < stages.size(); ++i) {
     const Stage& stage = stages[i];
     const std::string head = fmt::format("reproduce [{}/{}]", i + 1, stages.size());
@@ -245,6 +249,11 @@ void run_reproduce(const ReproduceOptions& o, bool has_analyze) {
     } else {
       const StageReport r = run_stage(stage, dir, head, python, executor);
       m = r.marker;
+      if (!unfinished_before.empty() && r.completed) {
+        m["completed"] = false;
+        m["after_unfinished_stage"] = unfinished_before;
+      }
+      if (!r.completed && unfinished_before.empty()) unfinished_before = stage.id;
       io::write_text_atomically(marker, m.dump(2) + "\n");
       status = r.completed ? "ran" : "not finished";
       if (!r.completed || !m["failed_jobs"].empty())

@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include "cli/commands.h"
+#include "cli/parse_errors.h"
 #include "cli/equilibrium_options.h"
 #include "cli/run_output.h"
 #include "core/error.h"
@@ -25,7 +26,7 @@ struct SoundOptions {
   std::string in, out;
   SoundRequest request;
   std::string friction = "1e6";  // a number, or "packing"
-  bool force = false, plots = true;
+  bool force = false, no_plots = false;
   EquilibriumOptions equilibrium;
 };
 
@@ -53,6 +54,7 @@ void run_sound(SoundOptions o) {
       throw InputError(fmt::format("--pulse-friction {}: must be a number > 0 or 'packing'", o.friction));
     }
   }
+  RunOutput out(o.out, "sound");
   io::LoadedState loaded = io::read_state_file(o.in);
   System& packing = loaded.system;
   const SoundSettings s = sound_settings(o.request, loaded.record.material.density);
@@ -60,7 +62,6 @@ void run_sound(SoundOptions o) {
       judge_packing(packing, loaded.record, o.in, o.equilibrium.tolerances, o.force, "a pulse needs a packing at rest");
   fmt::print("{}\n", verdict_line("sound", judged.verdict));
 
-  RunOutput out(o.out, "sound");
   const SoundExperiment e = sound_experiment(packing, s, [&](const std::string& what, double f) {
     out.progress(fmt::format("sound: {}: {:.0f} %", what, 100.0 * f));
   });
@@ -95,7 +96,7 @@ void run_sound(SoundOptions o) {
     summary["pulses"][k]["waveforms"] = fmt::format("waveforms_{}.csv", pulse_name(e.pulses[k]));
   out.write_summary(summary);
 
-  if (o.plots) {
+  if (!o.no_plots) {
     const std::string cmd = fmt::format("'{}' '{}/python/plot_sound.py' '{}'", GRANPACK_PYTHON, GRANPACK_SOURCE_DIR,
                                         out.dir().string());
     if (std::system(cmd.c_str()) != 0) throw std::runtime_error(fmt::format("plotting failed: {}", cmd));
@@ -115,10 +116,9 @@ void add_sound_command(CLI::App& app) {
   cmd->add_option("--polarisation", o->request.polarisation, "longitudinal, transverse or both")
       ->check(CLI::IsMember({"longitudinal", "transverse", "both"}))
       ->capture_default_str();
-  cmd->add_option("--strain", o->request.strains,
-                  "peak strain of the pulse; a list repeats the pulse (the smallest must lie inside the linear window)")
-      ->delimiter(',')
-      ->capture_default_str();
+  add_number_list(*cmd, "--strain", o->request.strains,
+                  "peak strain of the pulse; a list repeats the pulse (the smallest must lie inside the linear window; "
+                  "default 1e-7)");
   cmd->add_option("--wavelength", o->request.wavelength, "dominant wavelength of the pulse [mean grain diameters]")
       ->capture_default_str();
   cmd->add_option("--slab", o->request.slab, "thickness of the source and recording slabs [mean grain diameters]")
@@ -132,7 +132,7 @@ void add_sound_command(CLI::App& app) {
                   "Coulomb limit make every amplitude nonlinear); frictional laws only")
       ->capture_default_str();
   cmd->add_flag("--force", o->force, "run on a packing that is not at equilibrium (recorded in summary.json)");
-  cmd->add_flag("!--no-plots", o->plots, "skip the figures");
+  cmd->add_flag("--no-plots", o->no_plots, "skip the figures");
   o->equilibrium.add_to(*cmd);
   cmd->callback([o] { run_sound(*o); });
 }

@@ -17,6 +17,7 @@
 
 #include "cli/checkpointer.h"
 #include "cli/commands.h"
+#include "cli/parse_errors.h"
 #include "cli/executor_jobs.h"
 #include "cli/run_output.h"
 #include "core/error.h"
@@ -133,14 +134,12 @@ void run_sweep(const SweepOptions& o) {
   const SweepRequest& request = o.request;
   const Executor executor = parse_executor(request.executor);
   const SweepPlan plan = plan_sweep(request, available_cores());
-  if (std::filesystem::exists(o.out) && !std::filesystem::is_directory(o.out))
-    throw InputError(fmt::format("--out {}: exists and is not a directory", o.out));
   const std::filesystem::path root(o.out);
   const bool existed = std::filesystem::exists(root);
+  RunOutput out(root, "sweep", o.resume.empty() ? LogStart::Fresh : LogStart::Continued);
   PendingRuns pending = pending_runs(o, plan);
   std::vector<SweepRun>& runs = pending.runs;
   if (o.resume.empty()) io::write_text_atomically(root / "sweep_options.json", options_json(o).dump(2) + "\n");
-  RunOutput out(root, "sweep");
   out.log({{"event", "start"}, {"runs", runs.size()}, {"jobs", plan.jobs}});
   const std::string where = executor.kind == Executor::Kind::Local  ? fmt::format("{} at a time", plan.jobs)
                             : executor.kind == Executor::Kind::Dask ? "on " + request.executor
@@ -202,16 +201,25 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--resume", o->resume,
                   "continue the stopped sweep in this directory: finished runs are kept, checkpointed ones resumed "
                   "(prepare --resume), the others run again; takes no other option but --executor");
-  cmd->add_option("--seeds", o->request.seeds, "seeds per pressure (seed values 1..S)");
+  cmd->add_option("--seeds", o->request.seeds, "seeds per pressure (seed values 1..S)")
+      ->transform(whole_number())
+      ->capture_default_str();
   cmd->add_option("--dims", o->request.dims, "dimensions, comma-separated: 2 and/or 3");
   cmd->add_option("--friction", o->request.friction, "friction during preparation, comma-separated: off and/or on");
   cmd->add_option("--alpha", o->request.alpha, "tangential stiffness scales for the moduli (recorded only; moduli come later)");
-  cmd->add_option("--N", o->request.N, "grains per packing");
+  cmd->add_option("--N", o->request.N, "grains per packing")->transform(whole_number())->capture_default_str();
   cmd->add_option("--relaxer", o->request.relaxer, "fire (default: enthalpy minimisation, docs/preparation.md) or damped")->check(CLI::IsMember({"damped", "fire"}));
   cmd->add_option("--protocol", o->request.protocol, "servo or relax (see granpack prepare)")->check(CLI::IsMember({"servo", "relax"}));
-  cmd->add_option("--jobs", o->request.jobs, "runs at a time (default: the available cores), each with OMP_NUM_THREADS=1");
+  cmd->add_option("--jobs", o->request.jobs, "runs at a time (default: the available cores), each with OMP_NUM_THREADS=1")
+      ->transform(whole_number())
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            return std::stoll(text) >= 1 ? std::string() : text + ": must be >= 1 (leave it out for one run per core)";
+          },
+          "N >= 1"));
   cmd->add_option("--config", o->request.config, "TOML model file passed to every prepare run");
-  cmd->add_option("--max-steps", o->request.max_steps, "step budget of each prepare run (default: prepare's)");
+  cmd->add_option("--max-steps", o->request.max_steps, "step budget of each prepare run (default: prepare's)")
+      ->transform(whole_number());
   cmd->add_option("--executor", o->request.executor,
                   "where the runs go: local (processes here, the default) or dask://HOST:PORT (a Dask scheduler; on MPI: "
                   "mpirun -n K /usr/bin/python3 -m mpi4py.futures -m granpack.sweep ..., docs/python.md); with --resume: "

@@ -5,8 +5,13 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
 
 namespace granpack::cli {
+
+// `granpack --threads T`'s T, where it was given (bench then times T alone).
+std::optional<std::string>& global_threads();
 
 void add_prepare_command(CLI::App& app);
 void add_forces_command(CLI::App& app);

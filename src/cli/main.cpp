@@ -7,10 +7,18 @@
 #include <exception>
 
 #include "cli/commands.h"
+#include "cli/parse_errors.h"
+#include "cli/signals.h"
 #include "core/error.h"
 #include "workflow/thread_options.h"
 
+std::optional<std::string>& granpack::cli::global_threads() {
+  static std::optional<std::string> threads;
+  return threads;
+}
+
 int main(int argc, char** argv) {
+  granpack::cli::stop_with_parent();
   CLI::App app{"granpack: jammed packings of Hertz-Mindlin spheres, their elastic moduli and the theories of "
                "Makse, Gland, Johnson & Schwartz, PRE 70, 061302 (2004)",
                "granpack"};
@@ -20,7 +28,10 @@ int main(int argc, char** argv) {
   granpack::apply_thread_policy(granpack::default_thread_policy());
   app.add_option_function<std::string>(
          "--threads",
-         [](const std::string& text) { granpack::apply_thread_policy(granpack::parse_thread_policy(text, "--threads")); },
+         [](const std::string& text) {
+           granpack::apply_thread_policy(granpack::parse_thread_policy(text, "--threads"));
+           granpack::cli::global_threads() = text;
+         },
          "threads of the step loops: auto (default: up to the cores, the count measured fastest, "
          "docs/performance.md \"Threads under load\") or a fixed count")
       ->type_name("auto|N");
@@ -35,6 +46,11 @@ int main(int argc, char** argv) {
   granpack::cli::add_sweep_command(app);
   granpack::cli::add_reproduce_command(app);
   granpack::cli::add_analyze_command(app);
+  app.failure_message(granpack::cli::parse_error_message);
+  if (const auto unknown = granpack::cli::unknown_command(app, argc, argv)) {
+    fmt::print(stderr, "{}\n", *unknown);
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

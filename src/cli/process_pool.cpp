@@ -14,6 +14,10 @@
 #include <map>
 #include <thread>
 
+#include <fmt/format.h>
+
+#include "cli/signals.h"
+
 extern char** environ;
 
 namespace granpack::cli {
@@ -93,7 +97,9 @@ int exit_code_of(int status) {
 std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const PoolSettings& settings, const JobFinished& on_finish) {
   std::vector<JobOutcome> outcomes(jobs.size());
   for (std::size_t k = 0; k < jobs.size(); ++k) outcomes[k].index = k;
-  std::vector<std::string> env = child_environment(settings.environment);
+  std::vector<std::string> overrides = settings.environment;
+  overrides.push_back(fmt::format("{}={}", kParentPidVariable, getpid()));  // the pool runs in the thread that spawns (cli/signals.h)
+  std::vector<std::string> env = child_environment(overrides);
   std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running;
   const std::size_t slots = settings.slots > 0 ? settings.slots : 1;
   std::size_t next = 0;

@@ -10,8 +10,11 @@
 
 namespace granpack::cli {
 
-RunOutput::RunOutput(std::filesystem::path dir, std::string command)
-    : dir_(std::move(dir)), command_(std::move(command)), terminal_(::isatty(STDERR_FILENO) == 1) {}
+RunOutput::RunOutput(std::filesystem::path dir, std::string command, LogStart start)
+    : dir_(std::move(dir)), command_(std::move(command)), log_start_(start), terminal_(::isatty(STDERR_FILENO) == 1) {
+  if (std::filesystem::exists(dir_) && !std::filesystem::is_directory(dir_))
+    throw InputError(fmt::format("--out {}: exists and is not a directory", dir_.string()));
+}
 
 std::filesystem::path RunOutput::file(const std::string& name) {
   std::error_code ec;
@@ -22,7 +25,7 @@ std::filesystem::path RunOutput::file(const std::string& name) {
 
 void RunOutput::log(nlohmann::json record) {
   if (!log_.is_open()) {
-    log_.open(file("log.jsonl"), std::ios::app);
+    log_.open(file("log.jsonl"), log_start_ == LogStart::Fresh ? std::ios::trunc : std::ios::app);
     if (!log_) throw InputError(fmt::format("{}: cannot write log.jsonl", dir_.string()));
   }
   record["command"] = command_;

@@ -2,7 +2,10 @@
 // summary.json (named fields, SI units), log.jsonl (one JSON object per line
 // as the run goes), and, on a terminal, a progress line. The directory is
 // created only when the first file is written, after all input has been
-// checked, so bad input leaves nothing behind.
+// checked, so bad input leaves nothing behind. A --out that exists and is
+// not a directory is refused when the RunOutput is made, which every command
+// does before it computes anything. A fresh run starts log.jsonl anew; a
+// continued one (a resume) appends to it.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -13,9 +16,11 @@
 
 namespace granpack::cli {
 
+enum class LogStart { Fresh, Continued };
+
 class RunOutput {
  public:
-  RunOutput(std::filesystem::path dir, std::string command);
+  RunOutput(std::filesystem::path dir, std::string command, LogStart start = LogStart::Fresh);
   const std::filesystem::path& dir() const { return dir_; }
   std::filesystem::path file(const std::string& name);  // creates dir_ on first use
 
@@ -30,6 +35,7 @@ class RunOutput {
   std::filesystem::path dir_;
   std::string command_;
   std::ofstream log_;
+  LogStart log_start_;
   bool terminal_;
 };
 

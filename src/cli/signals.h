@@ -18,4 +18,13 @@ class StopSignals {
 
 const char* signal_name(int sig);
 
+// The variable through which a job pool (cli/process_pool.h) names itself
+// to its children, and what a child does with it: asks the kernel for
+// SIGTERM when its parent dies (a `kill -9` of `reproduce` or `sweep` then
+// stops their jobs too, which checkpoint as on any SIGTERM, instead of
+// running on as orphans beside a resume), and stops at once where the
+// parent is already gone.
+inline constexpr const char* kParentPidVariable = "GRANPACK_PARENT_PID";
+void stop_with_parent();
+
 }  // namespace granpack::cli

@@ -26,6 +26,13 @@ class NotAtEquilibrium : public InputError {
   using InputError::InputError;
 };
 
+// An input file that is not there: bad input (exit 2) to the command line,
+// FileNotFoundError in Python.
+class MissingFile : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // "<file>: <message>", unless the message already starts with the file: for
 // readers passing on a check that does not know which file it is checking.
 inline std::string in_file(const std::string& file, const std::string& message) {

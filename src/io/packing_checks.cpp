@@ -5,6 +5,8 @@
 #include <Eigen/SVD>
 #include <cmath>
 
+#include "core/error.h"
+
 namespace granpack::io {
 
 std::string cell_problem(int dim, const Mat3& H) {
@@ -36,6 +38,21 @@ std::string grain_problem(const Cell& cell, double radius, const Vec3& x) {
       return fmt::format("position ({:.6g}, {:.6g}, {:.6g}) lies outside the cell (reduced coordinate {} = {:.6g}, allowed [{}, {}])",
                          x.x(), x.y(), x.z(), k, s[k], kReducedMin, kReducedMax);
   return {};
+}
+
+void require_packing_file(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  const std::string name = path.string();
+  if (!fs::exists(path)) throw MissingFile(fmt::format("{}: no such file", name));
+  if (fs::is_directory(path)) {
+    const fs::path inside = path / "packing.h5";
+    throw InputError(fmt::format("{}: a directory, not a packing file (packing.h5, a LAMMPS dump or data file){}", name,
+                                 fs::exists(inside) ? fmt::format("; its packing is {}", inside.string()) : ""));
+  }
+  if (path.extension() == ".vtk")
+    throw InputError(fmt::format("{}: a VTK file, which granpack writes for viewing (ParaView) but does not read; read the "
+                                 "packing.h5 or LAMMPS file it was written from",
+                                 name));
 }
 
 }  // namespace granpack::io

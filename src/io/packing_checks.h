@@ -4,6 +4,7 @@
 // grain) in front. A refused file exits 2 (InputError).
 #pragma once
 
+#include <filesystem>
 #include <string>
 
 #include "core/cell.h"
@@ -26,5 +27,10 @@ std::string cell_problem(int dim, const Mat3& H);
 // Radius finite and > 0, position finite, inside the cell as above, and in
 // 2D in the plane z = 0.
 std::string grain_problem(const Cell& cell, double radius, const Vec3& position);
+
+// Before a packing file is read: MissingFile where `path` is not there;
+// InputError where it is a directory (naming its packing.h5, where there is
+// one) or a VTK file (a format granpack writes for viewing, not one it reads).
+void require_packing_file(const std::filesystem::path& path);
 
 }  // namespace granpack::io

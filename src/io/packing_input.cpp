@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "io/lammps_data.h"
 #include "io/lammps_dump.h"
+#include "io/packing_checks.h"
 
 namespace granpack::io {
 
@@ -70,7 +71,7 @@ int dump_dimension(const std::filesystem::path& path, bool data) {
 }
 
 LoadedState load_packing(const std::filesystem::path& path, const PackingModel& model) {
-  if (!std::filesystem::exists(path)) throw InputError(fmt::format("--in {}: no such file", path.string()));
+  require_packing_file(path);
   if (is_hdf5_file(path)) {
     LoadedState state = read_state_file(path);
     state.system.set_law(with_overrides(state.system.law(), model.law_overrides));  // no overrides: the same law

@@ -287,6 +287,11 @@ static LoadedState read_state(const std::filesystem::path& path) {
 }
 
 LoadedState read_state_file(const std::filesystem::path& path) {
+  require_packing_file(path);
+  if (!is_hdf5_file(path))
+    throw InputError(fmt::format("{}: not a granpack state file (packing.h5); `granpack convert --in {} --out packing.h5` "
+                                 "(in Python granpack.read(path).write('packing.h5')) makes one from a LAMMPS dump or data file",
+                                 path.string(), path.string()));
   try {
     return read_state(path);
   } catch (const InputError& e) {

@@ -40,12 +40,21 @@ PulseGeometry pulse_geometry(const System& packing, const PulseSettings& s) {
   g.direction = cell.inverse().row(0).transpose().normalized();
   g.polarisation = s.polarisation == Polarisation::longitudinal ? g.direction : Vec3(cell.matrix().col(1).normalized());
   const double first = std::max(0.5 * s.wavelength, s.slab), last = 0.5 * g.length - 1.25 * s.wavelength;
-  if (!(last - first >= 2.0 * s.wavelength))
+  if (!(last - first >= 2.0 * s.wavelength)) {
+    // Advice that works for this packing: the same cross-section, long
+    // enough (side ratios A,1,1 with A the length over the width, and the
+    // grains in proportion to the length).
+    const int d = packing.dim();
+    const double needed = 2.0 * (first + 3.25 * s.wavelength);
+    const double aspect = std::ceil(needed / cell.perpendicular_width(1));
+    const double grains = std::ceil(static_cast<double>(packing.size()) * needed / g.length);
     throw InputError(fmt::format(
         "sample too short for the pulse: length {:.4g} m along the propagation holds the planes between {:.4g} m and "
         "{:.4g} m from the source, which must span at least two wavelengths ({:.4g} m); the length must be at least "
-        "{:.4g} m (prepare an elongated cell, e.g. --aspect 8,1,1, or choose a shorter wavelength)",
-        g.length, first, std::max(last, first), 2.0 * s.wavelength, 2.0 * (first + 3.25 * s.wavelength)));
+        "{:.4g} m: prepare it with --N {:g} --aspect {:g},{} (this cross-section, long enough), or choose a shorter "
+        "wavelength",
+        g.length, first, std::max(last, first), 2.0 * s.wavelength, needed, grains, aspect, d == 3 ? "1,1" : "1"));
+  }
   for (int k = 0; k < s.planes; ++k) g.distance.push_back(first + (last - first) * k / (s.planes - 1));
   return g;
 }

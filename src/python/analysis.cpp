@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "workflow/analyze_job.h"
+#include "python/arguments.h"
 #include "python/columns.h"
 #include "python/json_to_python.h"
 #include "python/packing.h"
@@ -37,8 +38,10 @@ py::dict zeta_arrays(const std::vector<ZetaRow>& rows) {
   return out;
 }
 
-py::dict analyze(const Packing& p, bool zeta, bool chains, const std::optional<std::string>& chain_axis, double alpha,
+py::dict analyze(const py::object& packing_or_path, bool zeta, bool chains, const std::optional<std::string>& chain_axis, double alpha,
                  double strain, std::size_t points, bool force, double max_unbalanced) {
+  const py::object held = packing_argument(packing_or_path);
+  const Packing& p = held.cast<const Packing&>();
   AnalyzeRequest request;
   request.zeta = zeta;
   request.chains = chains;
@@ -61,7 +64,6 @@ py::dict analyze(const Packing& p, bool zeta, bool chains, const std::optional<s
     for (const char* column : {"k", "count", "f_over_mean", "P"})
       if (t.contains(column)) t[column] = np.attr("asarray")(t[column]);
   }
-  out["fabric"]["tensor"] = np.attr("asarray")(out["fabric"]["tensor"]);
   if (zeta) out["zeta"]["table"] = zeta_arrays(a.zeta);
   if (a.chains) {
     out["chains"]["segments"] = segment_arrays(a.chains->chains);
@@ -77,7 +79,7 @@ void bind_analysis(py::module_& m) {
         py::arg("chain_axis") = py::none(), py::arg("alpha") = AnalyzeRequest{}.alpha, py::arg("strain") = AnalyzeRequest{}.strain,
         py::arg("points") = AnalyzeRequest{}.points, py::arg("force") = false,
         py::arg("max_unbalanced") = AnalyzeRequest{}.max_unbalanced,
-        "The microstructure of a packing, as `granpack analyze` reports it (docs/analysis.md): a dict with Z, "
+        "The microstructure of a packing (a granpack.Packing or the path of a packing file), as `granpack analyze` reports it (docs/analysis.md): a dict with Z, "
         "Z_nonrattler, contacts_per_grain (k, count), force_distribution (f_over_mean, P: the normal-force density), "
         "fabric (tensor, anisotropy), the verdict under 'equilibrium'; numpy arrays for the tables. zeta=True: the "
         "zeta-network of Eq. (52) from the exact linear response at alpha, with 'zeta' holding mu_full [Pa] (2D: N/m), "

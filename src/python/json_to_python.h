@@ -1,5 +1,5 @@
 // A report (nlohmann::json, the same one the command line writes to
-// summary.json) as Python dicts and lists.
+// summary.json) as Python dicts and lists, with its tensors as numpy arrays.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -7,8 +7,9 @@
 
 namespace granpack::python {
 
-inline pybind11::object to_python(const nlohmann::json& j) {
-  return pybind11::module_::import("json").attr("loads")(j.dump());
-}
+// The report as Python objects; the values of the tensor keys (stress, the
+// fabric tensor, and the moduli's Voigt matrices B, C, B_affine, C_affine), wherever they sit,
+// become float ndarrays (null entries NaN).
+pybind11::object to_python(const nlohmann::json& j);
 
 }  // namespace granpack::python

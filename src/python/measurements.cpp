@@ -13,6 +13,7 @@
 #include "workflow/moduli_report.h"
 #include "workflow/moduli_job.h"
 #include "workflow/sound_job.h"
+#include "python/arguments.h"
 #include "python/convergence.h"
 #include "python/json_to_python.h"
 #include "python/packing.h"
@@ -54,27 +55,17 @@ std::function<void(const std::string&, double)> python_progress(const py::object
   };
 }
 
-// The rows of a Voigt matrix in a report as a numpy array (NaN for null).
-py::array_t<double> rows_to_numpy(const nlohmann::json& rows) {
-  const auto n = static_cast<py::ssize_t>(rows.size());
-  py::array_t<double> a({n, n});
-  auto v = a.mutable_unchecked<2>();
-  for (py::ssize_t i = 0; i < n; ++i)
-    for (py::ssize_t j = 0; j < n; ++j) {
-      const nlohmann::json& x = rows.at(static_cast<std::size_t>(i)).at(static_cast<std::size_t>(j));
-      v(i, j) = x.is_number() ? x.get<double>() : NAN;
-    }
-  return a;
-}
-
-py::dict moduli(const Packing& p, const std::vector<double>& alphas, const std::string& method, bool force, bool polish,
-                double max_unbalanced, const std::vector<double>& strains, const std::string& tangential,
+py::dict moduli(const py::object& packing_or_path, const py::object& alpha, const std::string& method, bool force, bool polish,
+                double max_unbalanced, const py::object& strain, const std::string& tangential,
                 double friction_coefficient, double damping, double relative_tolerance, std::uint64_t max_steps,
                 const py::object& progress) {
+  const py::object held = packing_argument(packing_or_path);
+  const Packing& p = held.cast<const Packing&>();
+  const std::vector<double> alphas = number_list_argument(alpha, "alpha");
   ModuliRequest request;
   request.method = method;
   request.alphas = alphas;
-  request.strains = strains;
+  request.strains = number_list_argument(strain, "strain");
   request.tangential = tangential;
   request.friction = friction_coefficient;
   request.damping = damping;
@@ -108,15 +99,6 @@ py::dict moduli(const Packing& p, const std::vector<double>& alphas, const std::
     failure = polish_failure(start);
   }
   py::dict out = to_python(summary);
-  // The tensors as numpy arrays in place of their JSON rows.
-  for (const char* m : {"dynamic", "linear"}) {
-    if (!summary.contains(m)) continue;
-    for (const auto& [key, entry] : summary[m].items()) {
-      py::dict row = out[m][py::str(key)];
-      for (const char* tensor : {"B", "C", "B_affine", "C_affine"})
-        if (entry.contains(tensor)) row[tensor] = rows_to_numpy(entry[tensor]);
-    }
-  }
   if (failure) throw PhysicsError(*failure);
   if (!tally.all_converged)
     raise_not_converged(fmt::format("a strain-step relaxation did not reach its tolerance within max_steps = {}; raise "
@@ -126,7 +108,9 @@ py::dict moduli(const Packing& p, const std::vector<double>& alphas, const std::
   return out;
 }
 
-py::dict modes(const Packing& p, const std::optional<double>& alpha, const std::string& method, int count, int bins, bool force) {
+py::dict modes(const py::object& packing_or_path, const std::optional<double>& alpha, const std::string& method, int count, int bins, bool force) {
+  const py::object held = packing_argument(packing_or_path);
+  const Packing& p = held.cast<const Packing&>();
   ModesRequest request;
   request.alpha = alpha;
   request.method = method;
@@ -156,12 +140,14 @@ py::dict modes(const Packing& p, const std::optional<double>& alpha, const std::
   return out;
 }
 
-py::dict sound(const Packing& p, const std::string& polarisation, const std::vector<double>& strains, double wavelength,
+py::dict sound(const py::object& packing_or_path, const std::string& polarisation, const py::object& strain, double wavelength,
                double slab, int planes, const std::optional<double>& alpha, const std::optional<double>& pulse_friction,
                bool force, const py::object& progress) {
+  const py::object held = packing_argument(packing_or_path);
+  const Packing& p = held.cast<const Packing&>();
   SoundRequest request;
   request.polarisation = polarisation;
-  request.strains = strains;
+  request.strains = number_list_argument(strain, "strain");
   request.wavelength = wavelength;
   request.slab = slab;
   request.planes = planes;
@@ -200,14 +186,16 @@ void bind_measurements(py::module_& m) {
         py::arg("friction_coefficient") = ModuliRequest{}.friction, py::arg("damping") = ModuliRequest{}.damping,
         py::arg("relative_tolerance") = ModuliRequest{}.relative_tolerance, py::arg("max_steps") = ModuliRequest{}.max_steps,
         py::arg("progress") = py::none(),
-        "Elastic moduli of a packing, as `granpack moduli` reports them: method 'linear' (the exact linear response, "
+        "Elastic moduli of a packing (a granpack.Packing or the path of a packing file), as `granpack moduli` reports them: method 'linear' (the exact linear response, "
         "docs/linear_response.md), 'dynamic' (the paper's strain steps, docs/physics.md) or 'both'. A dict with 'linear' "
-        "and/or 'dynamic' keyed by alpha (str(alpha)), each with K, mu [Pa] (2D: N/m), K_over_mu, poisson, v_p, v_s "
+        "and/or 'dynamic' keyed by alpha as the summary writes it ('1', '0.5', '0.3333333333333333': the shortest text "
+        "that reads back as the number), each with K, mu [Pa] (2D: N/m), K_over_mu, poisson, v_p, v_s "
         "[m/s], and the Voigt tensors (B, B_affine; linear also C, C_affine; 6 x 6, 3 x 3 in 2D) as numpy arrays. The "
         "strain steps take strain (the amplitudes d), tangential ('mindlin' or 'microslip'), friction_coefficient, "
         "damping [1/s] (0: the default), relative_tolerance and max_steps (per relaxation); progress(record) gets each "
         "step's log record. A frictionless packing is first polished to rest at fixed cell for the linear response "
-        "(polish=False: measured as given). Raises ConvergenceError for a packing without a rigid, balanced network "
+        "(polish=False: measured as given). The defaults are not the command's (dynamic at alpha 1, the paper's method): "
+        "here the exact linear response at alpha 0 and 1, which is faster and needs no strain amplitude. Raises ConvergenceError for a packing without a rigid, balanced network "
         "(force=True measures it anyway), one that did not come to rest, or a strain step that did not relax (its "
         "`result` holds the report).");
   m.def("modes", &modes, py::arg("packing"), py::arg("alpha") = py::none(), py::arg("method") = ModesRequest{}.method,

@@ -1,7 +1,8 @@
 // The compiled part of the Python package granpack (python/granpack,
-// docs/python.md). Errors: bad input raises ValueError naming the argument;
-// a packing that is not at equilibrium, or a run that does not converge,
-// raises granpack.ConvergenceError with the diagnosis.
+// docs/python.md). Errors: bad input raises ValueError naming the argument
+// (a file that is not there FileNotFoundError, an argument of the wrong type
+// TypeError); a packing that is not at equilibrium, or a run that does not
+// converge, raises granpack.ConvergenceError with the diagnosis.
 #include <pybind11/pybind11.h>
 
 #include "core/error.h"
@@ -26,6 +27,8 @@ PYBIND11_MODULE(_granpack, m) {
       PyErr_SetString(convergence.ptr(), x.what());
     } catch (const granpack::PhysicsError& x) {
       PyErr_SetString(convergence.ptr(), x.what());
+    } catch (const granpack::MissingFile& x) {
+      PyErr_SetString(PyExc_FileNotFoundError, x.what());
     } catch (const granpack::InputError& x) {
       PyErr_SetString(PyExc_ValueError, x.what());
     }

@@ -40,9 +40,6 @@ py::array_t<double> vectors(const std::vector<Vec3>& v, int dim, py::handle owne
   return view(v.empty() ? nullptr : v.front().data(), v.size(), static_cast<std::size_t>(dim), sizeof(Vec3), owner);
 }
 
-Packing read(const std::filesystem::path& path, const std::optional<int>& dim, const std::optional<std::string>& config) {
-  return {read_packing_input(path.string(), dim, config.value_or(""), {}).state, path.string()};
-}
 
 py::dict contacts(const Packing& p) {
   const std::vector<ContactRecord> c = static_contacts(p.state.system);
@@ -59,6 +56,10 @@ py::dict contacts(const Packing& p) {
 }
 
 }  // namespace
+
+Packing read_packing(const std::string& path, const std::optional<int>& dim, const std::optional<std::string>& config) {
+  return {read_packing_input(path, dim, config.value_or(""), {}).state, path};
+}
 
 void bind_packing(py::module_& m) {
   py::class_<Packing>(m, "Packing",
@@ -129,7 +130,11 @@ void bind_packing(py::module_& m) {
       .def("__repr__", [](const Packing& p) {
         return fmt::format("<granpack.Packing N={} dim={} from '{}'>", p.state.system.size(), p.state.system.dim(), p.source);
       });
-  m.def("read", &read, py::arg("path"), py::arg("dim") = py::none(), py::arg("config") = py::none(),
+  m.def(
+      "read", [](const std::filesystem::path& path, const std::optional<int>& dim, const std::optional<std::string>& config) {
+        return read_packing(path.string(), dim, config);
+      },
+      py::arg("path"), py::arg("dim") = py::none(), py::arg("config") = py::none(),
         "Reads packing.h5, a LAMMPS text dump, or a LAMMPS data file (atom_style sphere; a path ending in .data or .lmp). "
         "A dump or data file carries no law: it comes from `config` (a TOML file; default glass), with the material (a "
         "data file's density is its own); `dim` says whether it is a 2D packing (default: the file's own: 2D where every "

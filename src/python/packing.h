@@ -6,6 +6,7 @@
 
 #include <pybind11/pybind11.h>
 
+#include <optional>
 #include <string>
 
 #include "io/state_file.h"
@@ -16,6 +17,9 @@ struct Packing {
   io::LoadedState state;
   std::string source;  // the file it was read from (named in messages)
 };
+
+// granpack.read: a packing file of any format (workflow/packing_input.h).
+Packing read_packing(const std::string& path, const std::optional<int>& dim, const std::optional<std::string>& config);
 
 void bind_packing(pybind11::module_& m);
 

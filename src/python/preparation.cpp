@@ -13,6 +13,7 @@
 #include "workflow/prepare_job.h"
 #include "python/columns.h"
 #include "python/convergence.h"
+#include "python/arguments.h"
 #include "python/json_to_python.h"
 #include "python/packing.h"
 
@@ -36,8 +37,8 @@ py::dict trajectory_arrays(const std::vector<TrajectoryPoint>& points) {
   return out;
 }
 
-py::dict prepare(std::size_t n, const std::optional<double>& p, int dim, bool friction, const std::string& protocol, const std::string& relaxer,
-                 const std::string& cell, std::uint64_t seed, const std::vector<double>& aspect, double initial_phi,
+py::dict prepare(long long n, const std::optional<double>& p, int dim, bool friction, const std::string& protocol, const std::string& relaxer,
+                 const std::string& cell, std::uint64_t seed, const py::object& aspect, double initial_phi,
                  double compression_rate, double pressure_tolerance, double force_tolerance, std::uint64_t max_steps,
                  double time_step, double max_time, double max_overlap, const std::optional<std::string>& config,
                  const std::optional<double>& alpha, const std::optional<double>& friction_coefficient,
@@ -51,7 +52,7 @@ py::dict prepare(std::size_t n, const std::optional<double>& p, int dim, bool fr
   request.relaxer = relaxer;
   request.cell = cell;
   request.seed = seed;
-  request.aspect = aspect;
+  request.aspect = number_list_argument(aspect, "aspect");
   request.initial_phi = initial_phi;
   request.compression_rate = compression_rate;
   request.pressure_tolerance = pressure_tolerance;

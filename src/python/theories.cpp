@@ -5,9 +5,11 @@
 
 #include <functional>
 #include <map>
+#include <type_traits>
 
 #include "core/error.h"
 #include "workflow/theory_job.h"
+#include "python/arguments.h"
 #include "python/json_to_python.h"
 #include "python/packing.h"
 
@@ -17,11 +19,31 @@ namespace py = pybind11;
 
 namespace {
 
-using Setter = std::function<void(TheoryRequest&, const py::handle&)>;
+using Setter = std::function<void(TheoryRequest&, const py::handle& value, const std::string& name)>;
+
+template <class T>
+const char* expected();
+template <>
+const char* expected<int>() { return "a whole number"; }
+template <>
+const char* expected<bool>() { return "True or False"; }
+template <>
+const char* expected<unsigned long long>() { return "a whole number >= 0"; }
+template <>
+const char* expected<std::string>() { return "a string"; }
+template <>
+const char* expected<std::vector<std::pair<double, double>>>() { return "a sequence of (number, number) pairs"; }
 
 template <class T, class Field>
 Setter set(Field field) {
-  return [field](TheoryRequest& r, const py::handle& v) { r.*field = v.cast<T>(); };
+  return [field](TheoryRequest& r, const py::handle& v, const std::string& name) {
+    if constexpr (std::is_same_v<T, double>)
+      r.*field = number_argument(v, name);
+    else if constexpr (std::is_same_v<T, std::vector<double>>)
+      r.*field = number_list_argument(v, name);
+    else
+      r.*field = cast_argument<T>(v, name, expected<T>());
+  };
 }
 
 // The request's fields by their Python names (granpack.theory's arguments).
@@ -72,7 +94,7 @@ py::object theory(const std::string& name, const py::dict& arguments, const py::
     const std::string k = py::str(key);
     const auto s = setters().find(k);
     if (s == setters().end()) throw InputError(fmt::format("{}: no such argument of granpack.theory.{}", k, name));
-    s->second(r, value);
+    s->second(r, value, k);
   }
   if (!packing.is_none()) {
     const Packing& p = packing.cast<const Packing&>();

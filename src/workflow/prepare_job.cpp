@@ -46,7 +46,7 @@ void validate_request(PrepareRequest& o) {
   if (!o.p) o.p = default_pressure(o.dim);
   if (!(*o.p > 0.0))
     throw InputError(fmt::format("{}: the target pressure must be > 0 [Pa] (2D: [N/m])", option_value("p", *o.p)));
-  if (o.N == 0) throw InputError(option_value("N", 0) + ": need at least one grain");
+  if (o.N < 1) throw InputError(option_value("N", o.N) + ": need at least one grain");
   if (o.protocol != "servo" && o.protocol != "relax" && o.protocol != "uniaxial")
     throw InputError(fmt::format("{}: must be servo, relax or uniaxial", option_value("protocol", o.protocol)));
   if (o.friction != "on" && o.friction != "off")
@@ -179,7 +179,7 @@ PreparationPlan plan_preparation(PrepareRequest o, const io::Model& model, const
   ContactLaw law = frictional ? model.law : ContactLaw::frictionless(model.material);
   if (frictional && !law.has_tangential()) law.tangential = TangentialLaw::Mindlin;
   const Vec3 aspect = aspect_of(o);
-  PreparationPlan plan{o, PreparationSettings{}, make_gas_system(model, o.N, o.dim, o.initial_phi, o.seed, law, aspect), {}};
+  PreparationPlan plan{o, PreparationSettings{}, make_gas_system(model, static_cast<std::size_t>(o.N), o.dim, o.initial_phi, o.seed, law, aspect), {}};
   PreparationSettings& s = plan.settings;
   s.target_pressure = *o.p;
   s.protocol = o.protocol == "relax" ? PrepProtocol::Relax : PrepProtocol::Servo;  // uniaxial + fire: a servo on sigma_zz
@@ -234,7 +234,7 @@ PreparationResult prepare(System& system, const PrepareRequest& request, const P
         if (!report) return;
         report({{"step", t.step}, {"stage", t.stage}, {"p", t.pressure}, {"phi", t.phi}, {"Z", t.Z},
                 {"Z_nonrattler", t.Z_nonrattler}, {"unbalanced_force_ratio", t.unbalanced_force_ratio}},
-               fmt::format("prepare: step {} [{}] p = {:.4g} (target {:.4g}), phi = {:.4f}, Z = {:.3f}, unbalanced {:.2e}", t.step,
+               fmt::format("prepare: step {} [{}] p = {:.4g} (target {:.4g}), phi = {:.4f}, Z_nr = {:.3f}, unbalanced {:.2e}", t.step,
                            t.stage, t.pressure, *request.p, t.phi, t.Z_nonrattler, t.unbalanced_force_ratio));
       },
       sink, resume);

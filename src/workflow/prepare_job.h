@@ -25,7 +25,7 @@ namespace granpack {
 // What a preparation is asked for. Zeros (and an unset p) mean "the
 // default", filled in by plan_preparation. Names as on the command line (`granpack prepare --help`).
 struct PrepareRequest {
-  std::size_t N = 10000;
+  long long N = 10000;  // signed, so that a negative count is refused, not wrapped
   int dim = 3;
   std::optional<double> p;  // p_t [Pa] (2D: N/m); uniaxial: sigma_zz (2D: sigma_yy); unset: default_pressure(dim)
   std::string protocol = "servo";  // servo | relax | uniaxial

@@ -1,6 +1,7 @@
 #include "workflow/reproduce_plan.h"
 
 #include "workflow/seed_tables.h"
+#include "workflow/sweep_plan.h"
 
 #include <fmt/format.h>
 
@@ -113,7 +114,7 @@ std::optional<fs::path> converged_uniaxial_packing(const fs::path& dir) {
   return dir / "uniaxial" / "packing.h5";
 }
 
-std::string sound_name(double p) { return fmt::format("p{:.0e}", p); }
+std::string sound_name(double p) { return fmt::format("p{}", pressure_label(p)); }
 
 // The long packings of the sound pulses, seed 1.
 std::vector<StageJob> sound_packing_jobs(const fs::path& dir, const ReproduceScale& s) {

@@ -54,14 +54,20 @@ std::vector<double> pressure_list(const std::string& key, const std::string& tex
   return out;
 }
 
-// "1e+06" -> "1e06": names of run folders.
-std::string pressure_label(double p) {
-  std::string s = fmt::format("{:g}", p);
-  s.erase(std::remove(s.begin(), s.end(), '+'), s.end());
-  return s;
-}
-
 }  // namespace
+
+std::string pressure_label(double p) {
+  std::string mantissa = fmt::format("{:.5e}", p);  // "2.50000e+05": six digits, as the names' uniqueness check says
+  const std::size_t e = mantissa.find('e');
+  std::string exponent = mantissa.substr(e + 1);
+  mantissa.erase(e);
+  if (mantissa.find('.') != std::string::npos) {
+    mantissa.erase(mantissa.find_last_not_of('0') + 1);
+    if (mantissa.back() == '.') mantissa.pop_back();
+  }
+  if (exponent.front() == '+') exponent.erase(0, 1);
+  return mantissa + "e" + exponent;
+}
 
 nlohmann::json sweep_request_json(SweepRequest r) {
   if (!r.config.empty()) r.config = std::filesystem::absolute(r.config).string();

@@ -43,6 +43,10 @@ struct SweepPlan {
   std::size_t jobs = 1;
 };
 
+// A pressure in folder names (sweep runs, reproduce's sound packings), one
+// form for all: "1e04", "2.5e05", "2e01", "5e-01" (six significant digits
+// at most).
+std::string pressure_label(double p);
 
 // Every list parsed and every run named; InputError naming the option,
 // also for a pressure beyond the model in its dimension

@@ -254,18 +254,25 @@ json single_particle_report(const TheoryRequest& given) {
 json acoustics_report(const TheoryRequest& given) {
   const TheoryRequest o = resolved(given);
   th::require_positive("rho_g", o.rho_g, "grain density, kg/m^3");
-  const bool from_moduli = o.K >= 0 || o.mu >= 0, from_speeds = o.vp >= 0 || o.vs >= 0;
+  const bool from_moduli = o.K || o.mu, from_speeds = o.vp || o.vs;
   if (from_moduli == from_speeds)
     throw InputError(fmt::format("acoustics: give either {} and {}, or {} and {} (not both, not neither)", option("K"), option("mu"),
                                  option("v-p"), option("v-s")));
+  // One of a pair alone: name the one that is missing, not a placeholder value.
+  const auto require_pair = [](const std::optional<double>& a, const char* name_a, const std::optional<double>& b, const char* name_b) {
+    if (a.has_value() != b.has_value())
+      throw InputError(fmt::format("acoustics: {} needs {} as well", option(a ? name_a : name_b), option(a ? name_b : name_a)));
+  };
   json out{{"theory", "acoustics"}, {"phi", *o.phi}, {"rho_g", o.rho_g}};
   if (from_moduli) {
-    const th::SoundSpeeds v = th::sound_speeds(o.K, o.mu, *o.phi, o.rho_g);
-    out.update({{"K", o.K}, {"mu", o.mu}, {"v_p", v.p_wave}, {"v_s", v.s_wave}, {"v_p_over_v_s", v.ratio},
+    require_pair(o.K, "K", o.mu, "mu");
+    const th::SoundSpeeds v = th::sound_speeds(*o.K, *o.mu, *o.phi, o.rho_g);
+    out.update({{"K", *o.K}, {"mu", *o.mu}, {"v_p", v.p_wave}, {"v_s", v.s_wave}, {"v_p_over_v_s", v.ratio},
                 {"rho", v.density}});
   } else {
-    const th::Moduli mm = th::moduli_from_sound_speeds(o.vp, o.vs, *o.phi, o.rho_g);
-    out.update({{"v_p", o.vp}, {"v_s", o.vs}, {"K", mm.bulk}, {"mu", mm.shear}, {"v_p_over_v_s", o.vp / o.vs},
+    require_pair(o.vp, "v-p", o.vs, "v-s");
+    const th::Moduli mm = th::moduli_from_sound_speeds(*o.vp, *o.vs, *o.phi, o.rho_g);
+    out.update({{"v_p", *o.vp}, {"v_s", *o.vs}, {"K", mm.bulk}, {"mu", mm.shear}, {"v_p_over_v_s", *o.vp / *o.vs},
                 {"rho", *o.phi * o.rho_g}});
   }
   return out;

@@ -38,7 +38,7 @@ struct TheoryRequest {
   std::string directions = "random";
   unsigned long long seed = 1;
   std::vector<double> alphas{0.0, 0.25, 0.5, 0.75, 1.0};       // single-particle
-  double K = -1, mu = -1, vp = -1, vs = -1;                     // acoustics: < 0 unset
+  std::optional<double> K, mu, vp, vs;                         // acoustics: a pair of them
   std::optional<TheoryInputs> packing;  // emt, scema, single-particle: instead of the numbers
   std::string source;                   // the packing's file (named in the report)
 };

@@ -180,12 +180,43 @@ def test_bad_input_raises_value_error_naming_the_argument(packing, tmp_path):
         granpack.sound(packing)
     with pytest.raises(ValueError, match="unknown extension"):
         packing.write(str(tmp_path / "x.xyz"))
-    with pytest.raises(ValueError, match="no-such-file"):
-        granpack.read(str(tmp_path / "no-such-file.h5"))
     with pytest.raises(ValueError, match="threads = 0"):
         granpack.set_threads(0)
     granpack.set_threads(1)
     granpack.set_threads("auto")
+
+
+def test_python_users_get_the_exceptions_and_types_they_expect(packing, tmp_path):
+    # Scalars where a list is allowed, numpy scalars among them: the same
+    # result as the one-item list.
+    one = granpack.moduli(packing, alpha=[1])
+    for alpha in (1, 1.0, np.float64(1)):
+        assert granpack.moduli(packing, alpha=alpha)["linear"]["1"]["K"] == one["linear"]["1"]["K"]
+    assert granpack.moduli(packing, alpha=np.array([0.0, 1.0]))["linear"].keys() == {"0", "1"}
+    # Keys as the docstring says: the shortest text that reads back as alpha.
+    assert set(granpack.moduli(packing, alpha=[0.5, 1 / 3])["linear"]) == {"0.5", repr(1 / 3)}
+    # A path is a packing.
+    assert granpack.moduli(PACKING, alpha=1)["linear"]["1"]["K"] == one["linear"]["1"]["K"]
+    # Wrong types: TypeError with a plain message naming the argument.
+    with pytest.raises(TypeError, match=r"^p = '1e5': expected a number$"):
+        granpack.theory.emt(p="1e5")
+    with pytest.raises(TypeError, match=r"^alpha = 'one': expected a number or a sequence of numbers$"):
+        granpack.moduli(packing, alpha="one")
+    with pytest.raises(TypeError, match=r"^packing = 3: expected a granpack.Packing"):
+        granpack.moduli(3)
+    # Files: FileNotFoundError for one that is not there, a plain word for a directory.
+    with pytest.raises(FileNotFoundError, match="no-such-file.h5: no such file"):
+        granpack.read(str(tmp_path / "no-such-file.h5"))
+    with pytest.raises(ValueError, match="a directory, not a packing file"):
+        granpack.read(str(tmp_path))
+    # Tensors are arrays.
+    m = packing.measures()
+    assert isinstance(m["stress"], np.ndarray) and m["stress"].shape == (3, 3)
+    assert np.isclose(np.trace(m["stress"]) / 3, m["p"], rtol=1e-12)  # p = tr(sigma)/3 (docs/conventions.md)
+    assert isinstance(one["linear"]["1"]["C"], np.ndarray)
+    # N = -5: the library's refusal, not a pybind TypeError.
+    with pytest.raises(ValueError, match=r"N = -5: need at least one grain"):
+        granpack.prepare(N=-5)
 
 
 def test_a_packing_out_of_balance_raises_convergence_error(packing, tmp_path):

@@ -138,8 +138,24 @@ TEST_F(ReproduceTiny, WritesEveryFigureAndATableRowPerPaperNumber) {
     if (f.rfind("chains", 0) != 0) {
       EXPECT_TRUE(fs::exists(dir_ / "figures" / (f + ".csv"))) << f;
     }
-    EXPECT_NE(html.find("figures/" + f + ".png"), std::string::npos) << f << " not embedded in report.html";
+    // One self-contained page: the PNG inside it, not a link to the file.
+    EXPECT_NE(html.find("' alt='" + f + "'>"), std::string::npos) << f << " not in report.html";
   }
+  EXPECT_EQ(html.find("src='figures/"), std::string::npos) << "report.html links to a file instead of embedding it";
+  EXPECT_NE(html.find("<img src='data:image/png;base64,"), std::string::npos);
+  // A table of contents, a stage table that is true once the report is
+  // written, and no disagreement left without a word on why.
+  EXPECT_NE(md.find("## Contents\n\n- [Stages](#stages)"), std::string::npos);
+  EXPECT_NE(html.find("<a href='#paper-vs-granpack'>"), std::string::npos);
+  EXPECT_NE(md.find("| figures | completed (wrote this report) |"), std::string::npos);
+  EXPECT_EQ(md.find("running now"), std::string::npos);
+  const std::string disagreements = md.substr(md.find("### Disagreements"), md.find("How to read these") - md.find("### Disagreements"));
+  std::istringstream lines(disagreements);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("- **", 0) == 0) {
+      EXPECT_NE(line.find("->"), std::string::npos) << line;
+      EXPECT_GT(line.size() - line.find(". ", line.find("->")), 4u) << "no reason given: " << line;
+    }
   if (!analyze.value("completed", false)) {  // the report says why Figs. 10 and 11 are missing
     EXPECT_NE(md.find("zeta: the analyze stage is not available"), std::string::npos);
   }
@@ -156,7 +172,7 @@ TEST_F(ReproduceTiny, WritesEveryFigureAndATableRowPerPaperNumber) {
   EXPECT_LE(uniaxial.at("pressure_deviation").get<double>(), uniaxial.at("pressure_tolerance").get<double>());
   // The sound stage: pulses of both polarisations through the long packing,
   // inside the linear window, and drawn in the velocities figure.
-  const json sound = read_json(dir_ / "sound" / "p1e+06" / "summary.json");
+  const json sound = read_json(dir_ / "sound" / "p1e06" / "summary.json");
   ASSERT_EQ(sound.at("pulses").size(), 2u);
   for (const auto& pulse : sound.at("pulses")) EXPECT_TRUE(pulse.at("linear").get<bool>()) << pulse.dump();
   EXPECT_NE(read_text(dir_ / "figures" / "velocities.csv").find("pulse"), std::string::npos);

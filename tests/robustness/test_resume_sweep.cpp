@@ -11,7 +11,7 @@ namespace {
 using nlohmann::json;
 using testing::file_text;
 
-const char* kRuns[] = {"3d_off_p100000_s1", "3d_off_p100000_s2"};
+const char* kRuns[] = {"3d_off_p1e05_s1", "3d_off_p1e05_s2"};
 
 TEST(ResumeSweep, StoppedSweepResumesToTheSameResults) {
   const auto scratch = testing::scratch_dir("resume_sweep");
