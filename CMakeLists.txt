@@ -29,6 +29,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CHOLMOD REQUIRED)
+find_package(UMFPACK REQUIRED)  # the non-symmetric tangent of frictional packings (response/sparse_lu.h)
 find_package(LAPACK REQUIRED)
 find_package(Spectra REQUIRED)
 include(FindMatplotlibPython)
@@ -71,7 +72,7 @@ add_library(granpack_lib STATIC ${GRANPACK_LIB_SOURCES})
 # builds it twice). sparse_cholesky.cpp holds CHOLMOD's state in an
 # anonymous-namespace type that may not join a batch.
 set_target_properties(granpack_lib PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-set_source_files_properties(src/response/sparse_cholesky.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+set_source_files_properties(src/response/sparse_cholesky.cpp src/response/sparse_lu.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # Position-independent, so that the Python module (a shared object) can link
 # it; -fno-semantic-interposition keeps GCC inlining the library's own
 # functions as it does without -fPIC.
@@ -87,7 +88,7 @@ target_compile_definitions(granpack_lib PUBLIC
   GRANPACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(granpack_lib PUBLIC
   OpenMP::OpenMP_CXX Eigen3::Eigen GSL::gsl fmt::fmt nlohmann_json::nlohmann_json
-  tomlplusplus::tomlplusplus CLI11::CLI11 CHOLMOD::CHOLMOD Spectra::Spectra LAPACK::LAPACK ${HDF5_C_LIBRARIES})
+  tomlplusplus::tomlplusplus CLI11::CLI11 CHOLMOD::CHOLMOD UMFPACK::UMFPACK Spectra::Spectra LAPACK::LAPACK ${HDF5_C_LIBRARIES})
 target_include_directories(granpack_lib SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 
 if(GRANPACK_FUZZ)

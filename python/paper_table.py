@@ -76,6 +76,12 @@ NOTES = {
     "K_alpha_ratio": "the paper gives no number ('nearly independent'); at alpha = 0 the non-affine relaxation also "
                      "lowers K here",
     "Z_100kPa": "the paper quotes 6.14 without an uncertainty; sigma is granpack's seed-to-seed error only",
+    "p0_3d": "the fit's scale is strongly correlated with its offset and exponent and depends on the pressure range of "
+             "the run; the exponent a is the comparable number",
+    "p1_3d": "the fit's scale is strongly correlated with its offset and exponent and depends on the pressure range of "
+             "the run; the exponent b is the comparable number",
+    "phi_c_3d": "the grains are the paper's (docs/physics.md \"Grains\"), the preparation is not (enthalpy "
+                "minimisation against its damped servo), and phi_c depends on the preparation; not explained further",
     "p0_2d": "the 2D fit's scale and offset are strongly correlated and depend on the pressure range of the run",
     "p1_2d": "the 2D fit's scale and offset are strongly correlated and depend on the pressure range of the run",
     "phi_c_2d": "granpack's 2D grains are a 50:50 mixture of diameter ratio 1.4, whose jamming point O'Hern et al. "
@@ -146,8 +152,8 @@ def granpack_values(run):
     """key -> (value, sigma, where it comes from, note) for every key of PAPER."""
     out = {}
 
-    def put(key, value, sigma, source, note=""):
-        out[key] = (value, sigma, source, note)
+    def put(key, value, sigma, source, note="", comment=""):
+        out[key] = (value, sigma, source, note, comment)
 
     # Fits of Z(p), phi(p) (granpack sweep, GSL, weighted by the seeds' SEs).
     for dim, sweep in ((3, "sweep3d"), (2, "sweep2d")):
@@ -222,8 +228,14 @@ def granpack_values(run):
         p_md = run.at_reference("p")[0]
         # the corrected-EMT curve at the measured reference pressure (log interpolation)
         kc = interpolate_log(corr, p_md)
+        k_affine = run.at_reference(lin(1.0, "K_affine"))[0]
+        # K_MD / K_cEMT = (K_MD / K_affine) (K_affine / K_cEMT): the relaxation, and the affine modulus against EMT's.
+        why = (f"EMT is an affine theory: the packings' own affine K (MD AM) lies {100 * (1 - k_affine / kc):.0f} % below "
+               f"the corrected EMT here, and the relaxation lowers K by a further {100 * (1 - k_md[0] / k_affine):.0f} % "
+               f"(K_MD / K_MD AM = {k_md[0] / k_affine:.3f}); the paper states the agreement from its Fig. 5a without a number"
+               if k_md[0] and k_affine and kc else "")
         put("K_over_corrected_emt", k_md[0] / kc if k_md[0] and kc else None,
-            k_md[1] / kc if k_md[1] and kc else None, "moduli vs theory emt --corrected with the run's fits")
+            k_md[1] / kc if k_md[1] and kc else None, "moduli vs theory emt --corrected with the run's fits", comment=why)
     else:
         put("K_over_corrected_emt", None, None, "theory emt --corrected", "no own fit of Z(p), phi(p)")
     return out
@@ -245,9 +257,10 @@ def table_rows(run):
     values = granpack_values(run)
     rows = []
     for key, (quantity, paper, psig, kind, where) in PAPER.items():
-        ours, osig, source, note = values[key]
+        ours, osig, source, note, computed_comment = values[key]
         text, dev = verdict(kind, paper, psig, ours, osig)
         rows.append({"key": key, "quantity": quantity, "where": where, "kind": kind, "paper": paper,
                      "paper_sigma": psig, "granpack": ours, "granpack_sigma": osig, "source": source,
-                     "note": note, "verdict": text, "deviation_sigma": dev, "comment": NOTES.get(key, "")})
+                     "note": note, "verdict": text, "deviation_sigma": dev,
+                     "comment": computed_comment or NOTES.get(key, "")})
     return rows

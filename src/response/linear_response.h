@@ -13,6 +13,16 @@
 //   4. C = (A - f^T H^-1 f) / V, A / V the affine part, and
 //      B = C + prestress correction (voigt.h), the stress–strain
 //      coefficients a strain step measures (mu_B = mu_C - p/2, K_B = K_C + 2p/3).
+// With the packing's own springs (`springs = own`, a frictional packing
+// whose stored tangential forces are part of its state; docs/
+// linear_response.md "Frictional packings"): the contacts keep their
+// tangential forces and the law's k_t, alpha and mu_f; the exact tangent
+// of the pair kernel (response/stiffness.h) is non-symmetric, so H is
+// factorised by LU (UMFPACK) and B is the stress change itself,
+// dsigma/de with the relaxation, not C plus a correction: there is no
+// energy (the incremental spring stores none), so C and C_affine are NaN.
+// Contacts at the Coulomb limit ("mobilised") answer as sticking in B and
+// as sliding (their loading branch) in B_sliding.
 // A matrix that cannot be factorised (floppy network, unremoved rattler,
 // unstable prestressed mode) or is numerically singular is reported in
 // `status` and `message`; C and B are then NaN (the affine parts stay valid).
@@ -29,7 +39,16 @@
 
 namespace granpack {
 
+enum class Springs {
+  fresh,  // F_t = 0 and alpha k_t, mu_f large: the paper's moduli protocol
+  own,    // the packing's own tangential forces, k_t, alpha and mu_f
+};
+const char* to_string(Springs s);
+
 struct LinearResponseOptions {
+  Springs springs = Springs::fresh;
+  // own springs: a contact is mobilised when |F_t| >= (1 - this) mu_f F_n.
+  double mobilised_tolerance = 1e-6;
   // Tangential stiffness scale in [0, 1]; default: the law's alpha (0 if it
   // has no tangential part). alpha = 0 uses translations only.
   std::optional<double> alpha;
@@ -46,7 +65,7 @@ struct LinearResponseOptions {
 enum class ResponseStatus {
   ok,
   no_rigid_network,       // no grains or no contacts left once rattlers are removed
-  not_positive_definite,  // Cholesky broke down: singular (floppy) or indefinite (unstable)
+  not_positive_definite,  // Cholesky broke down: singular (floppy) or indefinite (unstable); own springs: LU singular
   ill_conditioned,        // factorised, but the pivot ratio says numerically singular
 };
 const char* to_string(ResponseStatus s);
@@ -59,6 +78,7 @@ struct LinearResponse {
   int dim = 3;
   double alpha = 0.0;
   bool rotations = false;
+  Springs springs = Springs::fresh;
   double volume = 0.0;  // [m^3] (2D: [m^2])
   // Voigt tensors (voigt.h conventions) [Pa] (2D: [N/m]). C: second
   // derivative of the energy density (relaxed); B: stress–strain
@@ -67,8 +87,15 @@ struct LinearResponse {
   VoigtMatrix C, C_affine, B, B_affine;
   Moduli C_moduli, C_affine_moduli, B_moduli, B_affine_moduli;
   bool has_negative_modulus = false;  // B_moduli.has_negative (flagged, not hidden)
+  // Own springs: the size of the antisymmetric parts, |M - M^T|_F / |M|_F,
+  // of the network's H and of B (0 for fresh springs, up to round-off);
+  // the mobilised contacts of the network, and B with them sliding.
+  double stiffness_antisymmetry = 0.0, B_antisymmetry = 0.0;
+  std::size_t mobilised_contacts = 0;
+  VoigtMatrix B_sliding;  // empty without mobilised contacts
+  Moduli B_sliding_moduli;
 
-  Mat3 stress = Mat3::Zero();  // prestress, Love–Weber with F_t = 0, compressive positive
+  Mat3 stress = Mat3::Zero();  // prestress, Love–Weber (with F_t for own springs, else F_t = 0), compressive positive
   double pressure = 0.0;
 
   // Network
@@ -79,8 +106,9 @@ struct LinearResponse {
   std::size_t network_grains = 0, network_contacts = 0, dofs = 0;
   std::string rattler_rule;
   double removed_force_ratio = 0.0;       // max F_n over removed contacts / mean F_n
-  double unbalanced_force_ratio = 0.0;    // mean |F| over network grains / mean F_n (F_t = 0)
-  double ignored_tangential_ratio = 0.0;  // max |F_t| / F_n of the input history (not used)
+  double unbalanced_force_ratio = 0.0;    // mean |F| over network grains / mean F_n (with the springs used)
+  double torque_ratio = 0.0;              // own springs: mean |tau| / R over network grains / mean F_n
+  double ignored_tangential_ratio = 0.0;  // fresh springs: max |F_t| / F_n of the input history (not used)
 
   // Solver
   double pivot_ratio = 0.0;

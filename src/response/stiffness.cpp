@@ -14,6 +14,30 @@ Mat3 cross_matrix(const Vec3& n) {  // [n]x v = n x v
   return m;
 }
 
+// The contact's Jacobians (header): the changes of the force on i and of
+// n x F_t per dd and per dphi.
+struct ContactJacobian {
+  Mat3 force_d, force_phi, torque_d, torque_phi;
+};
+
+ContactJacobian contact_jacobian(const ContactStiffness& c) {
+  const Vec3& n = c.normal;
+  const double r = c.branch.norm();
+  const Mat3 P = Mat3::Identity() - n * n.transpose();
+  const Mat3 nx = cross_matrix(n);
+  const Vec3& ft = c.tangential_force;
+  Mat3 T_d = c.k_tangential * P - (n * ft.transpose()) / r;
+  Mat3 T_phi = c.k_tangential * nx;
+  if (c.sliding && ft.squaredNorm() > 0.0) {
+    const Vec3 t = ft.normalized();
+    const Mat3 Q = Mat3::Identity() - t * t.transpose();
+    T_d = Q * T_d - (c.friction * c.k_normal) * (t * n.transpose());
+    T_phi = Q * T_phi;
+  }
+  const Mat3 M_n = c.k_normal * (n * n.transpose()) - c.geometric() * P;
+  return {M_n + T_d, T_phi, -cross_matrix(ft) * P / r + nx * T_d, nx * T_phi};
+}
+
 }  // namespace
 
 Mat3 ContactStiffness::translational() const {
@@ -41,31 +65,46 @@ std::vector<ContactStiffness> linearise_contacts(const System& system, const std
   return out;
 }
 
+bool is_mobilised(const ContactRecord& record, double friction, double mobilised_tolerance) {
+  return record.normal_force > 0.0 && record.tangential_force.norm() >= (1.0 - mobilised_tolerance) * friction * record.normal_force;
+}
+
+std::vector<ContactStiffness> linearise_own_springs(const System& system, const std::vector<ContactRecord>& records,
+                                                    double mobilised_tolerance, bool slide_mobilised) {
+  const ContactLaw& law = system.law();
+  std::vector<ContactStiffness> out = linearise_contacts(system, records, law.has_tangential() ? law.alpha : 0.0);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    out[k].tangential_force = records[k].tangential_force;
+    out[k].friction = law.friction;
+    out[k].sliding = slide_mobilised && is_mobilised(records[k], law.friction, mobilised_tolerance);
+  }
+  return out;
+}
+
 ContactBlock contact_hessian(const ContactStiffness& c) {
-  const Mat3 K = c.translational();
-  const Mat3 A = c.k_tangential * cross_matrix(c.normal);  // k_T [n]x
-  const Mat3 P = c.k_tangential * (Mat3::Identity() - c.normal * c.normal.transpose());
+  const ContactJacobian J = contact_jacobian(c);
   ContactBlock H = ContactBlock::Zero();
-  // blocks: 0 = u_i, 1 = phi_i, 2 = u_j, 3 = phi_j. dd = u_j - u_i, phi = phi_i + phi_j.
+  // blocks: 0 = u_i, 1 = phi_i, 2 = u_j, 3 = phi_j; dd = u_j - u_i, dphi = phi_i + phi_j; H = -dG/dq.
   const int u_i = 0, p_i = 3, u_j = 6, p_j = 9;
-  H.block<3, 3>(u_i, u_i) = K;
-  H.block<3, 3>(u_j, u_j) = K;
-  H.block<3, 3>(u_i, u_j) = -K;
-  H.block<3, 3>(u_j, u_i) = -K;
+  H.block<3, 3>(u_i, u_i) = J.force_d;
+  H.block<3, 3>(u_i, u_j) = -J.force_d;
+  H.block<3, 3>(u_j, u_i) = -J.force_d;
+  H.block<3, 3>(u_j, u_j) = J.force_d;
   for (int p : {p_i, p_j}) {
-    H.block<3, 3>(u_j, p) = A;  // k_T dd.[n]x.phi
-    H.block<3, 3>(u_i, p) = -A;
-    H.block<3, 3>(p, u_j) = A.transpose();
-    H.block<3, 3>(p, u_i) = -A.transpose();
-    for (int p2 : {p_i, p_j}) H.block<3, 3>(p, p2) = P;  // 1/2 k_T |P phi|^2 ([n]x^T [n]x = P)
+    H.block<3, 3>(u_i, p) = -J.force_phi;
+    H.block<3, 3>(u_j, p) = J.force_phi;
+    H.block<3, 3>(p, u_i) = J.torque_d;
+    H.block<3, 3>(p, u_j) = -J.torque_d;
+    for (int p2 : {p_i, p_j}) H.block<3, 3>(p, p2) = -J.torque_phi;
   }
   return H;
 }
 
 ContactVector affine_force(const ContactStiffness& c, const Mat3& strain) {
+  const ContactJacobian J = contact_jacobian(c);
   const Vec3 ed = strain * c.branch;
-  const Vec3 f = c.translational() * ed;
-  const Vec3 g = c.k_tangential * c.normal.cross(ed);  // -dE/dphi = -k_T [n]x^T e d = k_T n x (e d)
+  const Vec3 f = J.force_d * ed;
+  const Vec3 g = J.torque_d * ed;
   ContactVector v;
   for (int a = 0; a < 3; ++a) {  // element-wise: GCC 12 misreads Eigen's AVX-512 comma initialiser here
     v(a) = f(a);
@@ -74,6 +113,11 @@ ContactVector affine_force(const ContactStiffness& c, const Mat3& strain) {
     v(9 + a) = g(a);
   }
   return v;
+}
+
+Vec3 force_change_on_i(const ContactStiffness& c, const Vec3& dd, const Vec3& dphi) {
+  const ContactJacobian J = contact_jacobian(c);
+  return J.force_d * dd + J.force_phi * dphi;
 }
 
 DofMap DofMap::build(int dim, bool rotations, std::size_t grains, const std::vector<bool>& removed, bool pin) {

@@ -170,7 +170,9 @@ ModuliTally measure_moduli(const System& packing, const ModuliRequest& r, const 
     }
     if (r.linear()) {
       const auto t0 = std::chrono::steady_clock::now();
-      const LinearResponse lr = linear_response(packing, {alpha});
+      LinearResponseOptions lo;
+      lo.alpha = alpha;
+      const LinearResponse lr = linear_response(packing, lo);
       tally.linear[key] = linear_json(lr, start.phi, start.grain_density, seconds_since(t0));
       if (report.note) {
         if (!lr.ok()) report.note(fmt::format("moduli: alpha {}: linear response {}: {}", alpha, to_string(lr.status), lr.message));

@@ -15,8 +15,11 @@
 #include "measure/contacts.h"
 #include "response/stiffness.h"
 #include "response/voigt.h"
+#include "kernel_differences.h"
 
 using namespace granpack;
+using granpack::testing::engine_forces;
+using granpack::testing::kernel_forces;
 
 namespace {
 
@@ -35,28 +38,6 @@ Vec3 random_unit(Random& rng) {
   }
 }
 
-// Generalised forces (f_i, tau_i / R_i, f_j, tau_j / R_j) of one contact
-// from the pair kernel after the displacement q = (u_i, phi_i, u_j, phi_j),
-// fresh spring, one "step" of length 1 s carrying the whole motion.
-ContactVector kernel_forces(const ContactLaw& law, double Ri, double Rj, const Vec3& d0, const ContactVector& q) {
-  const Vec3 ui = q.segment<3>(0), pi = q.segment<3>(3), uj = q.segment<3>(6), pj = q.segment<3>(9);
-  const Vec3 d = d0 + uj - ui;
-  PairMotion m;
-  m.translation = uj - ui;
-  m.rotation = pi + pj;  // R_i w_i + R_j w_j with w = theta / (1 s)
-  m.dt = 1.0;
-  Vec3 ft = Vec3::Zero();
-  const PairForce f = contact_force(law, Ri, Rj, d.normalized(), d.norm(), m, ft);
-  ContactVector out;
-  for (int a = 0; a < 3; ++a) {
-    out(a) = f.on_i(a);
-    out(3 + a) = f.n_cross_ft(a);
-    out(6 + a) = -f.on_i(a);
-    out(9 + a) = f.n_cross_ft(a);
-  }
-  return out;
-}
-
 // A random overlapping gas: arbitrary contact geometry, overlaps from 0 to ~R.
 System overlapping_gas(int dim, std::uint64_t seed, double alpha) {
   GasSpec spec;
@@ -68,38 +49,6 @@ System overlapping_gas(int dim, std::uint64_t seed, double alpha) {
   System s(g.cell, std::move(g.particles), law_with_alpha(alpha), 1e-5);
   s.compute_forces(StepIncrement{});
   return s;
-}
-
-// Generalised forces of the engine (forces, torque / R) after moving every
-// grain by q (DofMap of all grains, no pin) and straining the cell by e.
-Eigen::VectorXd engine_forces(const System& reference, const DofMap& dofs, const Eigen::VectorXd& q, const Mat3& e) {
-  System s = reference;
-  s.clear_history();
-  auto& p = s.particles();
-  for (std::size_t g = 0; g < s.size(); ++g) {
-    Vec3 u = Vec3::Zero(), phi = Vec3::Zero();
-    for (int c = 0; c < 6; ++c) {
-      const int k = dofs.index[g][c];
-      if (k < 0) continue;
-      (c < 3 ? u(c) : phi(c - 3)) = q(k);
-    }
-    p.position[g] = (Mat3::Identity() + e) * (p.position[g] + u);
-    p.velocity[g] = u;  // dt = 1 s: the step's motion is u and R w = phi
-    p.omega[g] = phi / p.radius[g];
-  }
-  s.cell().deform(e);
-  StepIncrement inc;
-  inc.dt = 1.0;  // no damping in the law: dt only scales the motion
-  inc.strain = e;
-  inc.has_strain = !e.isZero(0.0);
-  const std::uint64_t builds = s.neighbor_builds();
-  s.compute_forces(inc);
-  EXPECT_EQ(s.neighbor_builds(), builds) << "a list rebuild would reorder the grains";
-  Eigen::VectorXd out = Eigen::VectorXd::Zero(dofs.count);
-  for (std::size_t g = 0; g < s.size(); ++g)
-    for (int c = 0; c < 6; ++c)
-      if (dofs.index[g][c] >= 0) out(dofs.index[g][c]) = c < 3 ? p.force[g](c) : p.torque[g](c - 3) / p.radius[g];
-  return out;
 }
 
 double min_overlap(const System& s) {
