@@ -9,7 +9,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -110,6 +112,45 @@ inline nlohmann::json without_wall_times(nlohmann::json j) {
     for (auto& [key, value] : j.items()) value = without_wall_times(value);
   }
   return j;
+}
+
+// How close two JSON documents must be (expect_close_json): numbers within
+// a relative `tolerance`, those under `residual_keys` (residuals of a
+// relaxation and differences, which keep fewer digits) within
+// `residual_tolerance`; keys in `added_keys` the older document may lack
+// (fields a later version added).
+struct Closeness {
+  double tolerance = 0.0, residual_tolerance = 0.0;
+  std::vector<std::string> residual_keys, added_keys;
+};
+
+// For runs that share their physics but not every rounding: a checkpoint
+// of an older program carries its time step to the last bit, and a resumed
+// run keeps it.
+inline void expect_close_json(const nlohmann::json& older, const nlohmann::json& today, const Closeness& c,
+                              const std::string& where = "", bool residual = false) {
+  const auto listed = [](const std::vector<std::string>& keys, const std::string& key) {
+    return std::find(keys.begin(), keys.end(), key) != keys.end();
+  };
+  if (older.is_number() && today.is_number()) {
+    const double a = older.get<double>(), b = today.get<double>();
+    const double tolerance = residual ? c.residual_tolerance : c.tolerance;
+    EXPECT_LE(std::abs(a - b), tolerance * std::max(std::abs(a), std::abs(b))) << where << ": " << a << " vs " << b;
+  } else if (older.is_object() && today.is_object()) {
+    for (const auto& [key, value] : today.items()) {
+      if (!older.contains(key))
+        EXPECT_TRUE(listed(c.added_keys, key)) << where << "/" << key << " missing";
+      else
+        expect_close_json(older.at(key), value, c, where + "/" + key, residual || listed(c.residual_keys, key));
+    }
+    for (const auto& [key, value] : older.items()) EXPECT_TRUE(today.contains(key)) << where << "/" << key << " is gone";
+  } else if (older.is_array() && today.is_array()) {
+    ASSERT_EQ(older.size(), today.size()) << where;
+    for (std::size_t i = 0; i < older.size(); ++i)
+      expect_close_json(older[i], today[i], c, where + "/" + std::to_string(i), residual);
+  } else {
+    EXPECT_EQ(older, today) << where;
+  }
 }
 
 // No temporary file of an atomic write is left in `dir` (recursively).

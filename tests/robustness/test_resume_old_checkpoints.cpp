@@ -1,8 +1,9 @@
 // Checkpoints written by granpack 0.1.0 (tests/data/checkpoints_0.1.0,
 // README there) resume with today's code: each is continued with --resume
-// and must end exactly where today's uninterrupted run of the same command
-// ends (prepare: packing.h5, trajectory.csv, summary.json; moduli:
-// summary.json but its wall times, traces.csv, log.jsonl). The cases cover
+// and must end where today's uninterrupted run of the same command ends
+// (prepare: packing.h5, trajectory.csv, summary.json, to the bit; moduli:
+// summary.json but its wall times, traces.csv, log.jsonl, to the rounding
+// of the old time step, below). The cases cover
 // every part of the progress documents: a preparation inside FIRE's
 // enthalpy stages, inside a trial increment of the damped compression
 // (with its "accepted" extra state), inside the final relaxation at fixed
@@ -82,10 +83,32 @@ TEST_P(ResumeOldModuli, EndsInTheResultsOfTodaysUninterruptedRun) {
     }
   const auto resumed = testing::run_granpack("moduli --resume '" + dir.string() + "'", scratch);
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
-  EXPECT_EQ(testing::without_wall_times(json::parse(file_text(reference / "summary.json"))).dump(),
-            testing::without_wall_times(json::parse(file_text(dir / "summary.json"))).dump());
-  EXPECT_EQ(file_text(reference / "traces.csv"), file_text(dir / "traces.csv"));
-  EXPECT_EQ(file_text(reference / "log.jsonl"), file_text(dir / "log.jsonl"));
+  // Not to the bit: the checkpoint holds the relaxation's time step as
+  // 0.1.0 computed it from omega_max, and today's stiffness matrix (one
+  // general contact block for frictional and frictionless springs) rounds
+  // that omega one ulp apart. A resumed run keeps the old step. Measured,
+  // the moduli then differ by at most 7e-13 relative and the residuals of
+  // a relaxation (its final force ratio, the +d/-d difference) by 7e-10:
+  // tolerances 1e-10 and 1e-8 leave margins above 10, while a field read
+  // wrong would change the results at the strain's own scale (1e-6).
+  const testing::Closeness closeness{
+      .tolerance = 1e-10,
+      .residual_tolerance = 1e-8,
+      .residual_keys = {"force_ratio", "torque_ratio", "unbalanced_final", "torque_final", "plus_minus_difference"},
+      // fields added since 0.1.0, absent from the results it wrote
+      .added_keys = {"friction_coefficient", "mobilised_before", "mobilised_after", "mobilised_plus", "mobilised_minus"}};
+  testing::expect_close_json(testing::without_wall_times(json::parse(file_text(dir / "summary.json"))),
+                             testing::without_wall_times(json::parse(file_text(reference / "summary.json"))), closeness);
+  EXPECT_EQ(file_text(reference / "traces.csv"), file_text(dir / "traces.csv"));  // 10 digits
+  std::istringstream resumed_log(file_text(dir / "log.jsonl")), reference_log(file_text(reference / "log.jsonl"));
+  std::string resumed_line, reference_line;
+  std::size_t lines = 0;
+  while (std::getline(reference_log, reference_line)) {
+    ASSERT_TRUE(std::getline(resumed_log, resumed_line)) << "the resumed log ends after " << lines << " lines";
+    testing::expect_close_json(json::parse(resumed_line), json::parse(reference_line), closeness,
+                               "log line " + std::to_string(++lines));
+  }
+  EXPECT_FALSE(std::getline(resumed_log, resumed_line)) << "the resumed log is longer";
 }
 
 INSTANTIATE_TEST_SUITE_P(Phases, ResumeOldModuli, ::testing::Values("moduli_settle", "moduli_step", "moduli_second_alpha"),
