@@ -143,7 +143,8 @@ TEST_F(FirstHour, HelpShowsTheDefaults) {
   const auto moduli = run("moduli --help");
   EXPECT_TRUE(has(moduli, "default dynamic")) << moduli.output;
   EXPECT_TRUE(has(moduli, "granpack.moduli in Python defaults to linear")) << moduli.output;
-  EXPECT_TRUE(has(moduli, "(default 1)")) << moduli.output;
+  EXPECT_TRUE(has(moduli, "(default 1;")) << moduli.output;
+  EXPECT_TRUE(has(moduli, "--springs TEXT:{auto,fresh,own}=auto")) << moduli.output;
   EXPECT_TRUE(has(moduli, "(default 1e-6)")) << moduli.output;
   const auto modes = run("modes --help");
   EXPECT_FALSE(has(modes, "{false}")) << modes.output;

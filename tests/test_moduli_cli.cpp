@@ -107,6 +107,39 @@ TEST_F(ModuliCli, UnbalancedPackingIsRefusedWithoutForce) {
   EXPECT_NE(std::find(past.begin(), past.end(), "force_ratio_fresh_springs"), past.end()) << s["forced_past"];
 }
 
+// A packing held by friction (tests/data/3d_frictional) is measured with
+// its own springs by default: gated by its own force and torque balance,
+// which are the ratios prepare reported (forces.json: the same sums on the
+// same stored forces, so equal to round-off); its linear (stick) response
+// and its strain steps with mu_f raised are two independent routes to the
+// same moduli: measured 2e-5 (K) and 8e-4 (mu) apart, bound 1 %. Asked for
+// fresh springs it is refused, and the advice names the way that works.
+TEST_F(ModuliCli, APackingHeldByFrictionIsMeasuredWithItsOwnSprings) {
+  const std::string frictional = std::string(GRANPACK_TEST_DATA) + "/3d_frictional/packing.h5";
+  const json prepared = json::parse(std::ifstream(std::string(GRANPACK_TEST_DATA) + "/3d_frictional/forces.json"));
+  const fs::path out = dir / "own";
+  const auto r = testing::run_granpack("moduli --in '" + frictional + "' --method both --out '" + out.string() + "'", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json s = summary(out);
+  EXPECT_EQ(s["springs"], "own");
+  const json& criteria = prepared["equilibrium"]["criteria"];
+  EXPECT_NEAR(s["own_springs"]["force_ratio_own_springs"]["value"].get<double>(),
+              criteria["force_ratio"]["value"].get<double>(), 1e-12);
+  EXPECT_NEAR(s["own_springs"]["torque_ratio_own_springs"]["value"].get<double>(),
+              criteria["torque_ratio"]["value"].get<double>(), 1e-12);
+  for (const char* m : {"K", "mu"}) EXPECT_LT(std::abs(s["relative_difference"]["1"][m].get<double>()), 1e-2) << m;
+  // The second pass at the packing's own mu_f counts the contacts that slid.
+  EXPECT_TRUE(s["dynamic_own_friction"]["1"]["tests"][0].contains("mobilised_plus"));
+  EXPECT_GT(s["linear"]["1"]["mobilised_contacts"].get<int>(), 0);
+
+  const fs::path fresh = dir / "own_as_fresh";
+  const auto f = testing::run_granpack("moduli --in '" + frictional + "' --springs fresh --out '" + fresh.string() + "'", dir);
+  EXPECT_EQ(f.exit_code, 2) << f.output;
+  EXPECT_NE(f.output.find("force_ratio_fresh_springs"), std::string::npos) << f.output;
+  EXPECT_NE(f.output.find("held by friction"), std::string::npos) << f.output;
+  EXPECT_NE(f.output.find("--springs own"), std::string::npos) << f.output;
+}
+
 // A packing with a residue (FIRE alone to a force ratio of 1e-6: within the
 // equilibrium verdict's 1e-5) is polished at fixed cell before its linear
 // response, which then answers for a state at rest; summary.json says what

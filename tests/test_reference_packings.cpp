@@ -4,14 +4,17 @@
 // must measure the same on the same stored states:
 //   - every grain's state is read back, and the static measurements
 //     (stress, p, phi, phi_nr, Z, Z_nr, the torque ratio) match forces.json;
-//   - frictionless: the linear response's B and C at alpha 0 and 1 match
-//     moduli.json (the frictional ones store strain-step moduli, not rerun).
+//   - the linear response's B (and C) matches moduli.json: frictionless
+//     with fresh springs at alpha 0 and 1; frictional with its own springs
+//     (B only: no energy, so no C), and B with its mobilised contacts
+//     sliding.
 // They are regression references: a change that moves these numbers must
 // say why and regenerate them (tests/data/regenerate.sh). Tolerances: the
 // same arithmetic on the same inputs gives the same numbers up to the
 // order of sums (threads, library versions): 1e-12 relative on the
 // measurements, 1e-9 of the largest entry on the tensors (a factorisation
-// and a solve; the references' relative residuals are ~1e-15).
+// and a solve; the references' relative residuals are ~1e-15, 3e-12 for
+// the frictional LU).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -40,7 +43,6 @@ json read_json(const std::string& file) {
 double relative(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
 class ReferencePacking : public ::testing::TestWithParam<std::string> {};
-class FrictionlessReferencePacking : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ReferencePacking, StaticMeasurementsAreUnchanged) {
   const std::string dir = kData + "/" + GetParam();
@@ -64,22 +66,29 @@ TEST_P(ReferencePacking, StaticMeasurementsAreUnchanged) {
   }
 }
 
-TEST_P(FrictionlessReferencePacking, LinearResponseIsUnchanged) {
+TEST_P(ReferencePacking, LinearResponseIsUnchanged) {
   const std::string dir = kData + "/" + GetParam();
   const json ref = read_json(dir + "/moduli.json");
   io::LoadedState state = io::read_state_file(dir + "/packing.h5");
   prime_forces(state.system);
-  for (const char* key : {"0", "1"}) {
-    const json& lin = ref.at("linear").at(key);
+  const bool own = ref.at("springs") == "own";
+  for (const auto& [key, lin] : ref.at("linear").items()) {
     LinearResponseOptions o;
     o.alpha = lin.at("alpha").get<double>();
+    if (own) o.springs = Springs::own;
     const LinearResponse r = linear_response(state.system, o);
     ASSERT_TRUE(r.ok()) << r.message;
-    for (const auto& [name, tensor] : {std::pair{"B", &r.B}, std::pair{"C", &r.C}}) {
-      const double scale = tensor->cwiseAbs().maxCoeff();
-      for (int i = 0; i < tensor->rows(); ++i)
-        for (int j = 0; j < tensor->cols(); ++j)
-          EXPECT_NEAR((*tensor)(i, j), lin.at(name).at(i).at(j).get<double>(), 1e-9 * scale)
+    std::vector<std::pair<const char*, const json*>> tensors{{"B", &lin.at("B")}};
+    if (own)
+      tensors.emplace_back("B_sliding", &lin.at("sliding").at("B"));
+    else
+      tensors.emplace_back("C", &lin.at("C"));
+    for (const auto& [name, stored] : tensors) {
+      const VoigtMatrix& tensor = std::string(name) == "B" ? r.B : std::string(name) == "C" ? r.C : r.B_sliding;
+      const double scale = tensor.cwiseAbs().maxCoeff();
+      for (int i = 0; i < tensor.rows(); ++i)
+        for (int j = 0; j < tensor.cols(); ++j)
+          EXPECT_NEAR(tensor(i, j), stored->at(i).at(j).get<double>(), 1e-9 * scale)
               << GetParam() << " alpha " << key << " " << name << "(" << i << ", " << j << ")";
     }
     EXPECT_LT(relative(r.B_moduli.bulk, lin.at("K")), 1e-9);
@@ -89,8 +98,5 @@ TEST_P(FrictionlessReferencePacking, LinearResponseIsUnchanged) {
 
 INSTANTIATE_TEST_SUITE_P(TestsData, ReferencePacking,
                          ::testing::Values("3d_frictionless", "2d_frictionless", "3d_frictional", "2d_frictional"));
-// The frictional references' moduli are strain steps (about 10 s together):
-// kept for tests/data/regenerate.sh and for users, not rerun here.
-INSTANTIATE_TEST_SUITE_P(TestsData, FrictionlessReferencePacking, ::testing::Values("3d_frictionless", "2d_frictionless"));
 
 }  // namespace

@@ -41,6 +41,7 @@ using nlohmann::json;
 struct ModuliOptions {
   std::string in, out;
   ModuliRequest request;
+  bool alphas_given = false;  // --alpha on the command line (own springs refuse another alpha than the law's)
   bool force = false;
   bool no_polish = false;  // measure the linear response on the packing as given
   double max_unbalanced = ModuliStartSettings{}.max_unbalanced;
@@ -49,7 +50,8 @@ struct ModuliOptions {
 };
 
 // What a checkpoint must hold to finish the run as it was started (--out is the directory resumed).
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ModuliOptions, in, request, force, no_polish, max_unbalanced, equilibrium, robustness)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ModuliOptions, in, request, alphas_given, force, no_polish, max_unbalanced,
+                                                equilibrium, robustness)
 
 json options_json(ModuliOptions o) {
   o.in = std::filesystem::absolute(o.in).string();
@@ -77,15 +79,25 @@ void print_polish(const RestPolish& p, const std::string& skipped) {
              p.converged ? "" : fmt::format(": NOT at rest, {}", p.diagnosis));
 }
 
-void run_moduli(const ModuliOptions& o, ResumedRun* resumed = nullptr) {
-  const ModuliRequest& request = o.request;
-  request.validate();
+void run_moduli(ModuliOptions o, ResumedRun* resumed = nullptr) {
+  o.request.validate();
   RunOutput out(o.out, "moduli", resumed ? LogStart::Continued : LogStart::Fresh);
   io::LoadedState loaded = io::read_state_file(o.in);
   System& packing = loaded.system;
-  require_moduli_memory(packing, o.in, request);
-  const ModuliStart start = start_moduli(packing, loaded.record, o.in,
-                                         {o.equilibrium.tolerances, o.max_unbalanced, o.force, request.linear(), o.no_polish});
+  require_moduli_memory(packing, o.in, o.request);  // also primes the static forces
+  o.request = resolve_springs(o.request, packing, o.alphas_given);  // concrete, as the checkpoint stores it
+  const ModuliRequest& request = o.request;
+  ModuliStartSettings settings;
+  settings.tolerances = o.equilibrium.tolerances;
+  settings.own_springs = request.springs == "own";
+  settings.max_unbalanced = o.max_unbalanced;
+  settings.force = o.force;
+  settings.linear = request.linear();
+  settings.no_polish = o.no_polish;
+  const ModuliStart start = start_moduli(packing, loaded.record, o.in, settings);
+  if (settings.own_springs)
+    fmt::print("moduli: the packing's own springs (held by friction: its stored tangential forces, mu_f = {})\n",
+               packing.law().friction);
   fmt::print("{}\n", verdict_line("moduli", start.verdict));
   if (start.gate.forced) fmt::print("moduli: --force: measured although {} fail\n", fmt::join(start.gate.failed_names(), ", "));
   if (start.polish) print_polish(*start.polish, start.polish_skipped);
@@ -152,7 +164,14 @@ void add_moduli_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("moduli", "Elastic moduli of a packing: strain steps (paper) and/or exact linear response (docs/physics.md)");
   cmd->add_option("--in", o->in, "packing.h5 of an equilibrium state");
   cmd->add_option("--out", o->out, "output directory (summary.json, log.jsonl; the strain steps also traces.csv)");
-  add_number_list(*cmd, "--alpha", o->request.alphas, "tangential stiffness scale(s) in [0, 1], e.g. 0,0.5,1 (default 1)");
+  add_number_list(*cmd, "--alpha", o->request.alphas,
+                  "tangential stiffness scale(s) in [0, 1] of fresh springs, e.g. 0,0.5,1 (default 1; own springs: the law's)");
+  cmd->add_option("--springs", o->request.springs,
+                  "fresh (F_t = 0, alpha k_t: the paper's protocol), own (the packing's own tangential forces and law: a "
+                  "packing held by friction, docs/linear_response.md \"Frictional packings\") or auto (own where the "
+                  "packing is held by friction, else fresh)")
+      ->check(CLI::IsMember({"auto", "fresh", "own"}))
+      ->capture_default_str();
   cmd->add_option("--method", o->request.method,
                   "dynamic (strain steps, the paper's), linear (exact static response) or both (default dynamic; "
                   "granpack.moduli in Python defaults to linear at alpha 0,1)")
@@ -179,6 +198,7 @@ void add_moduli_command(CLI::App& app) {
       ->capture_default_str();
   o->robustness.add_to(*cmd, "moduli");
   cmd->callback([o, cmd] {
+    o->alphas_given = cmd->count("--alpha") > 0;
     if (!o->robustness.resume.empty()) {
       RobustnessOptions::refuse_other_options(*cmd);
       ResumedRun run = read_resumable(o->robustness.resume, "moduli");

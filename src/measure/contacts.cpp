@@ -25,4 +25,11 @@ std::vector<ContactRecord> contact_records(const System& system) {
   return out;
 }
 
+std::size_t mobilised_contacts(const System& system) {
+  if (!system.law().has_tangential()) return 0;
+  std::size_t n = 0;
+  for (const ContactRecord& c : contact_records(system)) n += is_mobilised(c, system.law().friction) ? 1 : 0;
+  return n;
+}
+
 }  // namespace granpack

@@ -25,4 +25,14 @@ struct ContactRecord {
 
 std::vector<ContactRecord> contact_records(const System& system);
 
+// A contact is mobilised, at its Coulomb limit, when |F_t| >= (1 - tolerance)
+// mu_f F_n: the stored force is capped there, so the tolerance only absorbs
+// round-off.
+inline constexpr double kMobilisedTolerance = 1e-6;
+inline bool is_mobilised(const ContactRecord& record, double friction, double tolerance = kMobilisedTolerance) {
+  return record.normal_force > 0.0 && record.tangential_force.norm() >= (1.0 - tolerance) * friction * record.normal_force;
+}
+// The mobilised contacts of the system at its law's mu_f (0 without tangential forces).
+std::size_t mobilised_contacts(const System& system);
+
 }  // namespace granpack

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "measure/contacts.h"
 #include "protocol/relaxation.h"
 
 namespace granpack {
@@ -65,12 +66,14 @@ System moduli_state(const System& packing, const ModuliLaw& moduli) {
   const double alpha = moduli.alpha;
   System state = packing;
   ContactLaw law = packing.law();
-  law.alpha = alpha;
-  law.tangential = alpha > 0.0 ? moduli.tangential : TangentialLaw::None;
+  if (!moduli.own_springs) {
+    law.alpha = alpha;
+    law.tangential = alpha > 0.0 ? moduli.tangential : TangentialLaw::None;
+  }
   law.friction = moduli.friction;
   law.validate();  // the requests have checked alpha and mu_f with their own names (workflow/)
   state.set_law(law);
-  state.clear_history();  // fresh springs: F_t = 0
+  if (!moduli.own_springs) state.clear_history();  // fresh springs: F_t = 0
   stop_grains(state);
   prime_forces(state);
   return state;
@@ -105,6 +108,7 @@ StrainStepResult strain_step(const System& state, const Mat3& strain, const Stra
   } else {
     r.strain = strain;
     r.stress_before = prime_forces(system).stress;
+    r.mobilised_before = mobilised_contacts(system);
 
     // The affine step: cell and grains map by (I + de); the springs see de d.
     const Mat3 map = Mat3::Identity() + strain;
@@ -153,6 +157,7 @@ StrainStepResult strain_step(const System& state, const Mat3& strain, const Stra
   r.unbalanced_final = final_ratio.force;
   r.torque_final = final_ratio.torque;
   r.stress_relaxed = at.last_stress;
+  r.mobilised_after = mobilised_contacts(system);
   if (r.trace.back().step != r.steps)
     r.trace.push_back({r.steps, static_cast<double>(r.steps) * s.time_step, r.stress_relaxed});
   return r;

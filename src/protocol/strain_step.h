@@ -42,10 +42,15 @@ struct ModuliLaw {
   double alpha = 1.0;
   TangentialLaw tangential = TangentialLaw::Mindlin;  // used when alpha > 0
   double friction = kModuliFriction;
+  // The packing's own springs (a packing held by friction): its stored
+  // tangential forces, its law's tangential part and alpha are kept; only
+  // mu_f is `friction` (large: the stick response; the law's: sliding
+  // allowed). alpha and tangential are then unused.
+  bool own_springs = false;
 };
 
-// The equilibrium state with the moduli law of step 1 (fresh springs,
-// velocities and spins zeroed, forces primed).
+// The equilibrium state with the moduli law of step 1 (fresh springs, or
+// the packing's own; velocities and spins zeroed, forces primed).
 System moduli_state(const System& packing, const ModuliLaw& law);
 inline System moduli_state(const System& packing, double alpha) { return moduli_state(packing, ModuliLaw{.alpha = alpha}); }
 
@@ -97,6 +102,9 @@ struct StrainStepResult {
   double torque_after_step = 0.0;      // torque ratio right after the affine step (0 without tangential forces)
   double torque_final = 0.0;           // torque ratio at the end
   double tolerance = 0.0;              // the ratio both had to reach
+  // Contacts at the Coulomb limit (measure/contacts.h) before the step and
+  // once relaxed: with a real mu_f, those the step made slide.
+  std::size_t mobilised_before = 0, mobilised_after = 0;
 };
 
 // Checkpoints inside a relaxation (io/checkpoint_sink.h): `at_check`

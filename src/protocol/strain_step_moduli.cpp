@@ -93,7 +93,7 @@ ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& s, con
       state = std::move(resume->live);
     }
   } else {
-    state = moduli_state(packing, {s.alpha, s.tangential, s.friction});
+    state = moduli_state(packing, {s.alpha, s.tangential, s.friction, s.own_springs});
     pr.settle_tolerance = std::max(s.step.relative_tolerance * ratio_after_step(*state, s.strains[out.headline] * tests[0].strain),
                                    s.step.force_tolerance);
   }
@@ -170,6 +170,8 @@ ElasticModuli elastic_moduli(const System& packing, const ModuliSettings& s, con
         tr.steps += r.steps;
         tr.force_ratio = std::max(tr.force_ratio, r.unbalanced_final);
         tr.torque_ratio = std::max(tr.torque_ratio, r.torque_final);
+        tr.mobilised_before = r.mobilised_before;
+        (sign > 0 ? tr.mobilised_plus : tr.mobilised_minus) = r.mobilised_after;
       }
       a.converged = a.converged && tr.converged;
       a.tests.push_back(tr);

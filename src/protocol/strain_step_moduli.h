@@ -39,6 +39,7 @@ struct ModuliSettings {
   double alpha = 1.0;
   TangentialLaw tangential = TangentialLaw::Mindlin;  // or Appendix A's microslip
   double friction = kModuliFriction;                  // mu_f during the steps
+  bool own_springs = false;  // the packing's own springs (strain_step.h ModuliLaw): alpha and tangential unused
   std::vector<double> strains{1e-6};  // amplitudes d > 0
   StrainStepSettings step;
   // Amplitudes whose K and mu, from +d and from -d alone, are within this
@@ -59,6 +60,8 @@ struct TestResult {
   bool converged = false;
   std::uint64_t steps = 0;                      // relaxation steps, +d and -d together
   double force_ratio = 0.0, torque_ratio = 0.0;  // at the end, the larger of +d and -d
+  // Contacts at the Coulomb limit before the steps and after each of +d, -d.
+  std::size_t mobilised_before = 0, mobilised_plus = 0, mobilised_minus = 0;
 };
 
 struct AmplitudeResult {

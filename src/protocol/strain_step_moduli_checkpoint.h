@@ -38,8 +38,10 @@ struct ModuliProgress : ModuliStage {
 void to_json(nlohmann::json& j, const StressSample& s);
 void from_json(const nlohmann::json& j, StressSample& s);
 
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(StrainStepResult, strain, stress_before, stress_affine, stress_relaxed, trace, converged,
-                                   steps, unbalanced_after_step, unbalanced_final, torque_after_step, torque_final, tolerance)
+// With defaults: checkpoints written before the mobilised counts read as 0.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(StrainStepResult, strain, stress_before, stress_affine, stress_relaxed, trace,
+                                                converged, steps, unbalanced_after_step, unbalanced_final, torque_after_step,
+                                                torque_final, tolerance, mobilised_before, mobilised_after)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RelaxationPoint, steps, next_sample, last_stress, window_start, window_stress,
                                    stress_settled)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ModuliStage, phase, settle_tolerance, settled, settle_steps, reference_stress, results,

@@ -58,13 +58,14 @@ std::function<void(const std::string&, double)> python_progress(const py::object
 py::dict moduli(const py::object& packing_or_path, const py::object& alpha, const std::string& method, bool force, bool polish,
                 double max_unbalanced, const py::object& strain, const std::string& tangential,
                 double friction_coefficient, double damping, double relative_tolerance, std::uint64_t max_steps,
-                const py::object& progress) {
+                const std::string& springs, const py::object& progress) {
   const py::object held = packing_argument(packing_or_path);
   const Packing& p = held.cast<const Packing&>();
-  const std::vector<double> alphas = number_list_argument(alpha, "alpha");
   ModuliRequest request;
   request.method = method;
-  request.alphas = alphas;
+  request.springs = springs;
+  if (!alpha.is_none()) request.alphas = number_list_argument(alpha, "alpha");
+  else request.alphas = {0.0, 1.0};  // fresh springs: both ends of Fig. 7
   request.strains = number_list_argument(strain, "strain");
   request.tangential = tangential;
   request.friction = friction_coefficient;
@@ -74,12 +75,15 @@ py::dict moduli(const py::object& packing_or_path, const py::object& alpha, cons
   request.validate();
   System packing = p.state.system;  // the polish moves grains: the Packing stays as read
   require_moduli_memory(packing, p.source, request);
+  request = resolve_springs(request, packing, !alpha.is_none());
+  const std::vector<double>& alphas = request.alphas;
   nlohmann::json summary;
   ModuliTally tally;
   std::optional<std::string> failure;
   {
     const py::gil_scoped_release release;
     ModuliStartSettings s;
+    s.own_springs = request.springs == "own";
     s.max_unbalanced = max_unbalanced;
     s.force = force;
     s.linear = request.linear();
@@ -180,12 +184,12 @@ py::dict sound(const py::object& packing_or_path, const std::string& polarisatio
 }  // namespace
 
 void bind_measurements(py::module_& m) {
-  m.def("moduli", &moduli, py::arg("packing"), py::arg("alpha") = std::vector<double>{0.0, 1.0}, py::arg("method") = "linear",
+  m.def("moduli", &moduli, py::arg("packing"), py::arg("alpha") = py::none(), py::arg("method") = "linear",
         py::arg("force") = false, py::arg("polish") = true, py::arg("max_unbalanced") = ModuliStartSettings{}.max_unbalanced,
         py::arg("strain") = ModuliRequest{}.strains, py::arg("tangential") = ModuliRequest{}.tangential,
         py::arg("friction_coefficient") = ModuliRequest{}.friction, py::arg("damping") = ModuliRequest{}.damping,
         py::arg("relative_tolerance") = ModuliRequest{}.relative_tolerance, py::arg("max_steps") = ModuliRequest{}.max_steps,
-        py::arg("progress") = py::none(),
+        py::arg("springs") = ModuliRequest{}.springs, py::arg("progress") = py::none(),
         "Elastic moduli of a packing (a granpack.Packing or the path of a packing file), as `granpack moduli` reports them: method 'linear' (the exact linear response, "
         "docs/linear_response.md), 'dynamic' (the paper's strain steps, docs/physics.md) or 'both'. A dict with 'linear' "
         "and/or 'dynamic' keyed by alpha as the summary writes it ('1', '0.5', '0.3333333333333333': the shortest text "
@@ -194,7 +198,10 @@ void bind_measurements(py::module_& m) {
         "strain steps take strain (the amplitudes d), tangential ('mindlin' or 'microslip'), friction_coefficient, "
         "damping [1/s] (0: the default), relative_tolerance and max_steps (per relaxation); progress(record) gets each "
         "step's log record. A frictionless packing is first polished to rest at fixed cell for the linear response "
-        "(polish=False: measured as given). The defaults are not the command's (dynamic at alpha 1, the paper's method): "
+        "(polish=False: measured as given). springs: 'fresh' (F_t = 0 at alpha k_t, the paper's), 'own' (a packing "
+        "held by friction, with its own tangential forces and law: its alpha, the non-symmetric tangent; 'linear' then "
+        "has 'sliding', and 'dynamic_own_friction' the strain steps at its mu_f) or 'auto' (own where the packing is "
+        "held by friction). alpha=None: 0 and 1 with fresh springs, the law's with its own. The defaults are not the command's (dynamic at alpha 1, the paper's method): "
         "here the exact linear response at alpha 0 and 1, which is faster and needs no strain amplitude. Raises ConvergenceError for a packing without a rigid, balanced network "
         "(force=True measures it anyway), one that did not come to rest, or a strain step that did not relax (its "
         "`result` holds the report).");

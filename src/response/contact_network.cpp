@@ -22,7 +22,7 @@ std::size_t ContactNetwork::network_grains() const {
   return static_cast<std::size_t>(std::count(removed.begin(), removed.end(), false));
 }
 
-ContactNetwork contact_network(const System& system, double alpha, double antiparallel_tolerance) {
+ContactNetwork contact_network(const System& system, double alpha, double antiparallel_tolerance, bool remove_rolling) {
   ContactNetwork net;
   const std::size_t n = system.size();
   net.dim = system.dim();
@@ -37,7 +37,8 @@ ContactNetwork contact_network(const System& system, double alpha, double antipa
   for (bool r : net.removed) net.rattlers += r ? 1 : 0;
 
   const int min_contacts = net.rotations ? 2 : net.dim + 1;
-  const bool rolling_rule = net.rotations && net.dim == 3;
+  const bool two_contact_modes = net.rotations && net.dim == 3;
+  const bool rolling_rule = two_contact_modes && remove_rolling;
   std::vector<int> count(n);
   std::vector<std::array<Vec3, 2>> outward(n);
   for (bool changed = true; changed;) {
@@ -63,10 +64,15 @@ ContactNetwork contact_network(const System& system, double alpha, double antipa
       }
     }
   }
-  if (rolling_rule)
-    for (std::size_t g = 0; g < n; ++g)
-      if (!net.removed[g] && count[g] == 2)
-        net.spin_axes.emplace_back(static_cast<std::uint32_t>(g), (outward[g][0] - outward[g][1]).normalized());
+  if (two_contact_modes)
+    for (std::size_t g = 0; g < n; ++g) {
+      if (net.removed[g] || count[g] != 2) continue;
+      const Vec3 axis = (outward[g][0] - outward[g][1]).normalized();
+      if ((outward[g][0] + outward[g][1]).norm() <= antiparallel_tolerance)
+        net.spin_axes.emplace_back(static_cast<std::uint32_t>(g), axis);
+      else
+        net.rolling_modes.push_back({static_cast<std::uint32_t>(g), Vec3(-axis.cross(outward[g][0])), axis});
+    }
   for (const ContactStiffness& c : net.contacts)
     if (!net.removed[c.i] && !net.removed[c.j]) net.kept.push_back(c);
   return net;

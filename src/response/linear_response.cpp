@@ -116,7 +116,8 @@ LinearResponse linear_response(const System& system, const LinearResponseOptions
   out.volume = system.cell().volume();
   out.grains = n;
 
-  const ContactNetwork net = contact_network(system, alpha, options.antiparallel_tolerance);
+  // Own springs keep the grains on two contacts (struts held by friction).
+  const ContactNetwork net = contact_network(system, alpha, options.antiparallel_tolerance, !own);
   const std::vector<ContactRecord>& records = net.records;
   // Own springs: every contact again with its stored force (sticking), and the network's.
   const std::vector<ContactStiffness> own_contacts =
@@ -160,6 +161,7 @@ LinearResponse linear_response(const System& system, const LinearResponseOptions
   out.rattlers = net.rattlers;
   out.rolling_removed = net.rolling;
   out.spin_regularised = net.spin_axes.size();
+  out.rolling_regularised = net.rolling_modes.size();
   std::vector<Vec3> net_force(n, Vec3::Zero()), net_torque(n, Vec3::Zero());  // torque / R
   for (const ContactStiffness& c : contacts) {
     const Vec3 on_i = -c.normal_force * c.normal + c.tangential_force;
@@ -203,18 +205,26 @@ LinearResponse linear_response(const System& system, const LinearResponseOptions
   out.dofs = static_cast<std::size_t>(dofs.count);
   const auto assemble = [&](const std::vector<ContactStiffness>& network) {
     Eigen::SparseMatrix<double> H = stiffness_matrix(network, dofs);
-    if (net.spin_axes.empty()) return H;
+    if (net.spin_axes.empty() && net.rolling_modes.empty()) return H;
+    // A stiffness k_reg m m^T along each free motion m of a grain (its
+    // contacts' mean k_t): no contact force changes along m, so the strain
+    // response is unchanged and H is no longer singular.
     std::vector<Eigen::Triplet<double>> t;
     std::vector<double> k_reg(n, 0.0);
     for (const ContactStiffness& c : network) {
       k_reg[c.i] += 0.5 * c.k_tangential;
       k_reg[c.j] += 0.5 * c.k_tangential;
     }
-    for (const auto& [g, m] : net.spin_axes) {
-      const Mat3 block = k_reg[g] * m * m.transpose();
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) t.emplace_back(dofs.index[g][3 + a], dofs.index[g][3 + b], block(a, b));
-    }
+    const auto pin_motion = [&](std::uint32_t g, const Eigen::Matrix<double, 6, 1>& m) {
+      const Eigen::Matrix<double, 6, 6> block = k_reg[g] * m * m.transpose() / m.squaredNorm();
+      const int first = m.head<3>().isZero() ? 3 : 0;  // a spin: the rotation block only
+      for (int a = first; a < 6; ++a)
+        for (int b = first; b < 6; ++b)
+          if (dofs.index[g][a] >= 0 && dofs.index[g][b] >= 0) t.emplace_back(dofs.index[g][a], dofs.index[g][b], block(a, b));
+    };
+    for (const auto& [g, axis] : net.spin_axes) pin_motion(g, (Eigen::Matrix<double, 6, 1>() << Vec3::Zero(), axis).finished());
+    for (const ContactNetwork::RollingMode& r : net.rolling_modes)
+      pin_motion(r.grain, (Eigen::Matrix<double, 6, 1>() << r.translation, r.rotation).finished());
     Eigen::SparseMatrix<double> reg(dofs.count, dofs.count);
     reg.setFromTriplets(t.begin(), t.end());
     return Eigen::SparseMatrix<double>(H + reg);

@@ -34,6 +34,7 @@
 #include <string>
 
 #include "dynamics/system.h"
+#include "measure/contacts.h"
 #include "response/stiffness.h"
 #include "response/voigt.h"
 
@@ -47,8 +48,8 @@ const char* to_string(Springs s);
 
 struct LinearResponseOptions {
   Springs springs = Springs::fresh;
-  // own springs: a contact is mobilised when |F_t| >= (1 - this) mu_f F_n.
-  double mobilised_tolerance = 1e-6;
+  // own springs: a contact is mobilised when |F_t| >= (1 - this) mu_f F_n (measure/contacts.h).
+  double mobilised_tolerance = kMobilisedTolerance;
   // Tangential stiffness scale in [0, 1]; default: the law's alpha (0 if it
   // has no tangential part). alpha = 0 uses translations only.
   std::optional<double> alpha;
@@ -103,6 +104,7 @@ struct LinearResponse {
   std::size_t rattlers = 0;           // by the coordination rule (`rattler_rule`)
   std::size_t rolling_removed = 0;    // two-contact grains removed as rolling (3D, rotations)
   std::size_t spin_regularised = 0;   // two antiparallel contacts: their free spin is pinned
+  std::size_t rolling_regularised = 0;  // own springs: two contacts kept as a strut, their free roll pinned
   std::size_t network_grains = 0, network_contacts = 0, dofs = 0;
   std::string rattler_rule;
   double removed_force_ratio = 0.0;       // max F_n over removed contacts / mean F_n

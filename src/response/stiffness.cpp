@@ -65,10 +65,6 @@ std::vector<ContactStiffness> linearise_contacts(const System& system, const std
   return out;
 }
 
-bool is_mobilised(const ContactRecord& record, double friction, double mobilised_tolerance) {
-  return record.normal_force > 0.0 && record.tangential_force.norm() >= (1.0 - mobilised_tolerance) * friction * record.normal_force;
-}
-
 std::vector<ContactStiffness> linearise_own_springs(const System& system, const std::vector<ContactRecord>& records,
                                                     double mobilised_tolerance, bool slide_mobilised) {
   const ContactLaw& law = system.law();

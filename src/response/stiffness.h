@@ -61,11 +61,10 @@ std::vector<ContactStiffness> linearise_contacts(const System& system, const std
 
 // The contacts of the records with the packing's own springs: its law's
 // k_t and alpha, its stored tangential forces and its mu_f. A contact is
-// mobilised when |F_t| >= (1 - mobilised_tolerance) mu_f F_n; with
+// mobilised (measure/contacts.h is_mobilised); with
 // `slide_mobilised` the mobilised ones answer as sliding contacts.
 std::vector<ContactStiffness> linearise_own_springs(const System& system, const std::vector<ContactRecord>& records,
                                                     double mobilised_tolerance, bool slide_mobilised);
-bool is_mobilised(const ContactRecord& record, double friction, double mobilised_tolerance);
 
 // DontAlign: these cross the library boundary (see theory/single_particle.h).
 using ContactBlock = Eigen::Matrix<double, 12, 12, Eigen::DontAlign>;

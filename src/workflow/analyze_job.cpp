@@ -140,8 +140,10 @@ PackingAnalysis analyze_packing(System& packing, const io::RunRecord& record, co
   a.verdict = recorded_verdict(packing, m, record, file, o.tolerances);
   // The zeta network is the linear response from fresh springs (F_t = 0).
   if (o.zeta)
-    a.gate = check_response_gate(file, a.verdict, current_unbalanced_force_ratio(moduli_state(packing, 0.0)), o.max_unbalanced,
-                                 o.force, "the zeta network uses the static linear response");
+    a.gate = check_response_gate(file, packing, a.verdict, false, o.max_unbalanced, o.force,
+                                 "the zeta network uses the static linear response",
+                                 "the zeta-network is the paper's construction on fresh springs (Eq. (52)); `granpack "
+                                 "moduli` measures such a packing with its own springs");
   const ForceDistribution fd = normal_force_distribution(records);
   const Fabric fabric = fabric_tensor(records, dim);
   json k = json::array(), count = json::array(), f = json::array(), P = json::array();

@@ -1,6 +1,7 @@
 #include "workflow/moduli_job.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <chrono>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "workflow/option_names.h"
 #include "protocol/relaxation_schedule.h"
 #include "protocol/strain_step.h"
+#include "workflow/packing_gates.h"
 
 namespace granpack {
 
@@ -89,6 +91,8 @@ void require_moduli_memory(System& packing, const std::string& file, const Modul
 void ModuliRequest::validate() const {
   if (method != "dynamic" && method != "linear" && method != "both")
     throw InputError(fmt::format("{}: must be dynamic, linear or both", option_value("method", method)));
+  if (springs != "auto" && springs != "fresh" && springs != "own")
+    throw InputError(fmt::format("{}: must be auto, fresh or own", option_value("springs", springs)));
   if (alphas.empty()) throw InputError(option("alpha") + ": give at least one tangential stiffness scale in [0, 1]");
   for (double a : alphas)
     if (!(a >= 0.0 && a <= 1.0)) throw InputError(fmt::format("{}: must lie in [0, 1]", option_value("alpha", a)));
@@ -108,6 +112,25 @@ void ModuliRequest::validate() const {
   if (max_steps == 0) throw InputError(option_value("max-steps", 0) + ": the step budget must be at least one step");
 }
 
+ModuliRequest resolve_springs(ModuliRequest r, const System& packing, bool alphas_given) {
+  r.validate();
+  if (r.springs == "auto") r.springs = held_by_friction(packing) ? "own" : "fresh";
+  if (r.springs == "fresh") return r;
+  const ContactLaw& law = packing.law();
+  if (!law.has_tangential())
+    throw InputError(fmt::format("{}: the packing's law has no tangential forces: it has no springs of its own "
+                                 "(fresh springs measure it at any {})",
+                                 option_value("springs", "own"), option("alpha")));
+  if (alphas_given && (r.alphas.size() != 1 || r.alphas[0] != law.alpha))
+    throw InputError(fmt::format("{}: a packing measured with its own springs has its law's alpha, {}; {} measures fresh "
+                                 "springs at any alpha",
+                                 option_value("alpha", fmt::format("{}", fmt::join(r.alphas, ","))), law.alpha,
+                                 option_value("springs", "fresh")));
+  r.alphas = {law.alpha};
+  r.tangential = to_string(law.tangential);
+  return r;
+}
+
 ModuliLoopResume moduli_loop_resume(const json& progress, System live, std::map<std::string, System> extras) {
   const json& context = progress.at("context");
   return {context.at("tally").get<ModuliTally>(), {progress.at("protocol"), std::move(live), std::move(extras)}, context.at("caller")};
@@ -116,61 +139,83 @@ ModuliLoopResume moduli_loop_resume(const json& progress, System live, std::map<
 ModuliTally measure_moduli(const System& packing, const ModuliRequest& r, const ModuliStart& start, const ModuliReporter& report,
                            CheckpointSink* sink, ModuliLoopResume* resume) {
   r.validate();
+  if (r.springs == "auto") throw std::logic_error("measure_moduli: the request's springs are not resolved (resolve_springs)");
+  const bool own = r.springs == "own";
+  // The passes: each alpha; with own springs, the strain steps once more at the packing's mu_f.
+  struct Pass {
+    double alpha;
+    bool own_friction;
+  };
+  std::vector<Pass> passes;
+  for (double alpha : r.alphas) {
+    passes.push_back({alpha, false});
+    if (own && r.dynamic()) passes.push_back({alpha, true});
+  }
   ModuliTally tally = resume ? resume->tally : ModuliTally{};
   if (!resume) tally.traces = moduli_traces_header;
   json at_alpha_start = tally, caller = resume ? resume->caller : json();
   std::optional<ContextSink> with_context;
   if (sink) with_context.emplace(*sink, [&] { return json{{"tally", at_alpha_start}, {"caller", caller}}; });
-  for (std::size_t index = tally.alpha_index; index < r.alphas.size(); ++index) {
+  for (std::size_t index = tally.alpha_index; index < passes.size(); ++index) {
     const bool resuming = resume && index == resume->tally.alpha_index;
     tally.alpha_index = index;
     if (!resuming) {
       at_alpha_start = tally;
       caller = report.context ? report.context() : json();
     }
-    const double alpha = r.alphas[index];
+    const double alpha = passes[index].alpha;
+    const bool own_friction = passes[index].own_friction;
     const std::string key = fmt::format("{}", alpha);
+    const std::string label = own_friction ? fmt::format("{} mu_f {}", alpha, packing.law().friction) : fmt::format("{}", alpha);
     if (r.dynamic()) {
       const auto t0 = std::chrono::steady_clock::now();  // the spectrum of the schedule counts too
       ModuliSettings s;
       s.alpha = alpha;
       s.tangential = tangential_law_from_string(r.tangential, option("tangential"));
-      s.friction = r.friction;
+      s.friction = own_friction ? packing.law().friction : r.friction;
+      s.own_springs = own;
       s.strains = r.strains;
-      const RelaxationSchedule schedule =
-          relaxation_schedule(moduli_state(packing, ModuliLaw{.alpha = alpha, .tangential = s.tangential}), alpha, r.damping);
+      const RelaxationSchedule schedule = relaxation_schedule(
+          moduli_state(packing, ModuliLaw{.alpha = alpha, .tangential = s.tangential, .own_springs = own}), alpha, r.damping);
       apply_schedule(schedule, s.step);
       s.step.relative_tolerance = r.relative_tolerance;
       s.step.max_steps = r.max_steps;
       const ElasticModuli e = elastic_moduli(
           packing, s,
           [&](const std::string& test, double d, int sign, const StrainStepResult& step) {
-            tally.traces += trace_rows(test, alpha, d, sign, step);
+            if (!own_friction) tally.traces += trace_rows(test, alpha, d, sign, step);
             if (report.step)
-              report.step({{"alpha", alpha}, {"test", test}, {"strain", d}, {"sign", sign}, {"steps", step.steps},
-                           {"converged", step.converged}, {"unbalanced_after_step", step.unbalanced_after_step},
-                           {"unbalanced_final", step.unbalanced_final}, {"torque_after_step", step.torque_after_step},
-                           {"torque_final", step.torque_final}},
-                          fmt::format("moduli: alpha {} d {:.1e} {} {}: {} steps{}", alpha, d, test, sign > 0 ? "+" : "-",
+              report.step({{"alpha", alpha}, {"friction_coefficient", s.friction}, {"test", test}, {"strain", d},
+                           {"sign", sign}, {"steps", step.steps}, {"converged", step.converged},
+                           {"unbalanced_after_step", step.unbalanced_after_step}, {"unbalanced_final", step.unbalanced_final},
+                           {"torque_after_step", step.torque_after_step}, {"torque_final", step.torque_final},
+                           {"mobilised_before", step.mobilised_before}, {"mobilised_after", step.mobilised_after}},
+                          fmt::format("moduli: alpha {} d {:.1e} {} {}: {} steps{}", label, d, test, sign > 0 ? "+" : "-",
                                       step.steps, step.converged ? "" : " (NOT converged)"));
           },
           with_context ? &*with_context : nullptr, resuming ? &resume->steps : nullptr);
-      tally.dynamic[key] = dynamic_json(e, start.phi, start.grain_density, seconds_since(t0));
-      tally.dynamic[key]["relaxation"] = schedule_json(schedule);
-      tally.dynamic[key]["relaxation"]["stress_window_steps"] = s.step.stress_window;
+      json& into = own_friction ? tally.dynamic_own_friction[key] : tally.dynamic[key];
+      into = dynamic_json(e, start.phi, start.grain_density, seconds_since(t0));
+      into["relaxation"] = schedule_json(schedule);
+      into["relaxation"]["stress_window_steps"] = s.step.stress_window;
+      into["friction_coefficient"] = s.friction;
       tally.all_converged = tally.all_converged && e.converged;
       if (report.note) {
-        report.note(result_line(alpha, "dynamic", tally.dynamic[key]));
+        report.note(result_line(alpha, own_friction ? "dynamic at the packing's mu_f" : "dynamic", into));
         const AmplitudeResult& headline = e.main();
         if (headline.plus_minus_difference > s.window_tolerance)
-          report.note(fmt::format("moduli: alpha {}: +d and -d differ by {:.2g} % at d = {:g}: the steps leave the linear regime "
-                                  "at this pressure; smaller amplitudes ({}) show where the moduli stop depending on d",
-                                  alpha, 100.0 * headline.plus_minus_difference, headline.strain, option("strain")));
+          report.note(fmt::format("moduli: alpha {}: +d and -d differ by {:.2g} % at d = {:g}: {}", label,
+                                  100.0 * headline.plus_minus_difference, headline.strain,
+                                  own_friction ? "contacts at the Coulomb limit slide under one sign and stick under the other"
+                                               : fmt::format("the steps leave the linear regime at this pressure; smaller "
+                                                             "amplitudes ({}) show where the moduli stop depending on d",
+                                                             option("strain"))));
       }
     }
-    if (r.linear()) {
+    if (r.linear() && !own_friction) {
       const auto t0 = std::chrono::steady_clock::now();
       LinearResponseOptions lo;
+      lo.springs = own ? Springs::own : Springs::fresh;
       lo.alpha = alpha;
       const LinearResponse lr = linear_response(packing, lo);
       tally.linear[key] = linear_json(lr, start.phi, start.grain_density, seconds_since(t0));
@@ -179,9 +224,9 @@ ModuliTally measure_moduli(const System& packing, const ModuliRequest& r, const 
         report.note(result_line(alpha, "linear", tally.linear[key]));
       }
     }
-    if (r.dynamic() && r.linear()) tally.difference[key] = difference_json(tally.dynamic[key], tally.linear[key]);
+    if (r.dynamic() && r.linear() && !own_friction) tally.difference[key] = difference_json(tally.dynamic[key], tally.linear[key]);
   }
-  tally.alpha_index = r.alphas.size();
+  tally.alpha_index = passes.size();
   return tally;
 }
 
@@ -189,8 +234,10 @@ json moduli_results_json(const ModuliRequest& r, const ModuliTally& tally) {
   json j{{"strains", r.strains},
          {"relative_tolerance", r.relative_tolerance},
          {"tangential_law", r.tangential},
-         {"friction_coefficient", r.friction}};
+         {"friction_coefficient", r.friction},
+         {"springs", r.springs}};
   if (r.dynamic()) j["dynamic"] = tally.dynamic;
+  if (r.dynamic() && r.springs == "own") j["dynamic_own_friction"] = tally.dynamic_own_friction;
   if (r.linear()) j["linear"] = tally.linear;
   if (r.dynamic() && r.linear()) j["relative_difference"] = tally.difference;
   return j;

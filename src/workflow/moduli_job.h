@@ -22,6 +22,10 @@ namespace granpack {
 
 struct ModuliRequest {
   std::string method = "dynamic";  // dynamic (strain steps) | linear | both
+  // fresh (F_t = 0, the paper's case), own (the packing's own springs: a
+  // packing held by friction) or auto: own where the packing is held by
+  // friction (workflow/packing_gates.h), else fresh. resolve_springs makes it concrete.
+  std::string springs = "auto";
   std::vector<double> alphas{1.0};
   std::vector<double> strains{1e-6};  // dynamic: the step amplitudes d
   std::string tangential = "mindlin";  // dynamic: mindlin | microslip
@@ -35,9 +39,19 @@ struct ModuliRequest {
   void validate() const;  // InputError naming the option
 };
 
-// As a checkpoint stores it (the keys are the members' names).
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ModuliRequest, method, alphas, strains, tangential, friction, damping, relative_tolerance,
-                                   max_steps)
+// As a checkpoint stores it (the keys are the members' names; one written
+// before `springs` reads it as auto, which is fresh for the packings such
+// runs could measure without --force).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ModuliRequest, method, springs, alphas, strains, tangential, friction, damping,
+                                                relative_tolerance, max_steps)
+
+// The request made concrete for `packing`: springs auto -> own where it is
+// held by friction, else fresh; with own springs, alpha is the law's (an
+// explicit other one, `alphas_given`, is refused: fresh springs take any
+// alpha) and so is the tangential law of the strain steps, whose mu_f is
+// the request's (large: the stick response) and, in a second pass, the
+// packing's own.
+ModuliRequest resolve_springs(ModuliRequest request, const System& packing, bool alphas_given);
 
 // Gives `packing` (read from `file`) its static forces with the stored
 // history and refuses (InputError naming --in, core/memory_estimate.h) a
@@ -46,13 +60,15 @@ void require_moduli_memory(System& packing, const std::string& file, const Modul
 
 // What the loop has measured: keyed by alpha.
 struct ModuliTally {
-  std::size_t alpha_index = 0;  // the alpha under way
+  std::size_t alpha_index = 0;  // the pass under way (an alpha; with own springs, then its second, sliding pass)
   nlohmann::json dynamic = nlohmann::json::object(), linear = nlohmann::json::object(),
-                 difference = nlohmann::json::object();  // (dynamic - linear) / |linear|
+                 difference = nlohmann::json::object(),  // (dynamic - linear) / |linear|
+      dynamic_own_friction = nlohmann::json::object();   // own springs: the strain steps at the packing's mu_f
   std::string traces;  // traces.csv's rows (moduli_traces_header)
   bool all_converged = true;  // every strain-step relaxation reached its tolerance
 };
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ModuliTally, alpha_index, dynamic, linear, difference, traces, all_converged)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ModuliTally, alpha_index, dynamic, linear, difference, dynamic_own_friction, traces,
+                                                all_converged)
 
 // traces.csv's header: the tension-positive stress change since each step,
 // and G(t) = dsigma_ab(t) / (2d) for the simple shears.

@@ -57,7 +57,8 @@ json dynamic_json(const ElasticModuli& e, double phi, double rho_g, double wall)
   for (const auto& t : h.tests)
     tests.push_back({{"name", t.name}, {"plus", t.plus}, {"minus", t.minus}, {"mean", t.mean}, {"affine", t.affine},
                      {"converged", t.converged}, {"steps", t.steps}, {"force_ratio", t.force_ratio},
-                     {"torque_ratio", t.torque_ratio}});
+                     {"torque_ratio", t.torque_ratio}, {"mobilised_before", t.mobilised_before},
+                     {"mobilised_plus", t.mobilised_plus}, {"mobilised_minus", t.mobilised_minus}});
   for (const auto& a : e.amplitudes)
     sweep.push_back({{"strain", a.strain}, {"K", a.relaxed.bulk}, {"mu", a.relaxed.shear}, {"K_plus", a.plus.bulk},
                      {"K_minus", a.minus.bulk}, {"mu_plus", a.plus.shear}, {"mu_minus", a.minus.shear},
@@ -80,7 +81,26 @@ json linear_json(const LinearResponse& r, double phi, double rho_g, double wall)
             {"rattlers", r.rattlers}, {"rolling_removed", r.rolling_removed}, {"dofs", r.dofs},
             {"relative_residual", r.relative_residual}, {"pivot_ratio", r.pivot_ratio},
             {"negative_pivots", r.negative_pivots}, {"zero_pivots", r.zero_pivots},
-            {"unbalanced_force_ratio", r.unbalanced_force_ratio}, {"wall_s", wall}});
+            {"unbalanced_force_ratio", r.unbalanced_force_ratio}, {"springs", to_string(r.springs)}, {"wall_s", wall}});
+  if (r.springs == Springs::own) {
+    // No energy: C is not defined; B is the stress change itself and need not keep major symmetry.
+    j.update({{"torque_ratio", r.torque_ratio},
+              {"struts_kept", r.rolling_regularised},
+              {"stiffness_antisymmetry", r.stiffness_antisymmetry},
+              {"B_antisymmetry", r.B_antisymmetry},
+              {"contacts", r.network_contacts},
+              {"mobilised_contacts", r.mobilised_contacts},
+              {"mobilised_fraction", r.network_contacts > 0 ? static_cast<double>(r.mobilised_contacts) /
+                                                                    static_cast<double>(r.network_contacts)
+                                                              : 0.0},
+              {"coulomb_limit", "mobilised contacts stick in K, mu and B; under 'sliding' they slide (the loading branch "
+                                "of the Coulomb cap)"}});
+    if (r.B_sliding.size() > 0) {
+      json sliding = moduli_json(r.B_sliding_moduli, r.B_affine_moduli, r.dim, phi, rho_g);
+      sliding["B"] = matrix_json(r.B_sliding);
+      j["sliding"] = sliding;
+    }
+  }
   return j;
 }
 
@@ -117,9 +137,11 @@ ModuliStart start_moduli(System& packing, const io::RunRecord& record, const std
   ModuliStart m;
   m.measures = measure_packing(packing);
   m.verdict = recorded_verdict(packing, m.measures, record, file, s.tolerances);
-  // The moduli start from fresh springs (F_t = 0): that state must balance too.
-  m.gate = check_response_gate(file, m.verdict, current_unbalanced_force_ratio(moduli_state(packing, 0.0)), s.max_unbalanced,
-                               s.force, "the moduli need a rigid, balanced network");
+  // The state the moduli start from must balance: with fresh springs (F_t = 0), or as it is (its own).
+  m.gate = check_response_gate(file, packing, m.verdict, s.own_springs, s.max_unbalanced, s.force,
+                               "the moduli need a rigid, balanced network",
+                               fmt::format("measure it with its own springs ({}, the default for it)",
+                                           option_value("springs", "own")));
   const Material& material = record.material;
   m.time_step = record.time_step > 0.0 ? record.time_step : paper_time_step(0.1, packing.particles().min_radius(), material);
   m.polish_skipped = s.no_polish ? s.no_polish_name : !m.verdict.has_backbone ? "no rigid backbone" : "";
@@ -137,7 +159,8 @@ json moduli_summary_head(const System& packing, const ModuliStart& start, const 
                          const std::vector<double>& alphas) {
   const int dim = packing.dim();
   json j{{"input", file}, {"N", packing.size()}, {"dim", dim}, {"phi", start.phi},
-         {"p", moduli_state(packing, 0.0).last_forces().pressure(dim)}, {"method", method}, {"alphas", alphas},
+         {"p", start.gate.own_springs ? start.measures.pressure : moduli_state(packing, 0.0).last_forces().pressure(dim)},
+         {"method", method}, {"alphas", alphas},
          {"equilibrium", equilibrium_json(start.verdict)}, {"time_step_s", start.time_step},
          {"units", {{"moduli", dim == 2 ? "N/m" : "Pa"}, {"v_p", "m/s"}, {"v_s", "m/s"},
                     {"convention", "tension-positive stress-strain (B) moduli; Voigt xx yy zz yz xz xy"}}}};

@@ -32,7 +32,7 @@ nlohmann::json polish_json(const RestPolish& p, const std::string& skipped);
 
 // What both methods do before they measure (docs/linear_response.md): the
 // static forces with the stored history, the verdict, the response gate
-// (a rigid backbone, balance with fresh springs; refused unless `force`),
+// (a rigid backbone, balance with the springs measured; refused unless `force`),
 // the time step, and for the linear response a polish to rest at fixed
 // cell of a frictionless packing, unless `no_polish` or there is no
 // backbone (then the packing is measured as given, and it says so).
@@ -48,6 +48,7 @@ struct ModuliStart {
 
 struct ModuliStartSettings {
   EquilibriumTolerances tolerances;
+  bool own_springs = false;  // the packing's own springs (a packing held by friction), else fresh
   double max_unbalanced = 1e-4;
   bool force = false;
   bool linear = true;     // polish for the linear response

@@ -4,16 +4,36 @@
 
 #include "core/error.h"
 #include "dynamics/integrator.h"
+#include "measure/contacts.h"
 #include "measure/measures_json.h"
+#include "protocol/relaxation.h"
+#include "protocol/strain_step.h"
 #include "workflow/option_names.h"
 
 namespace granpack {
 
-ResponseGate check_response_gate(const std::string& input, const EquilibriumVerdict& verdict, double fresh_spring_ratio,
-                                 double max_unbalanced, bool force, const std::string& use) {
+bool held_by_friction(const System& packing) {
+  if (!packing.law().has_tangential()) return false;
+  for (const ContactRecord& c : contact_records(packing))
+    if (c.tangential_force.squaredNorm() > 0.0) return true;
+  return false;
+}
+
+ResponseGate check_response_gate(const std::string& input, const System& packing, const EquilibriumVerdict& verdict,
+                                 bool own_springs, double max_unbalanced, bool force, const std::string& use,
+                                 const std::string& held_by_friction_advice) {
   ResponseGate gate;
-  gate.fresh_springs = {"force_ratio_fresh_springs", fresh_spring_ratio, max_unbalanced, true,
-                        fresh_spring_ratio <= max_unbalanced};  // NaN and infinity (no contacts) fail
+  gate.own_springs = own_springs;
+  const auto criterion = [&](const char* name, double value) {
+    gate.balance.push_back({name, value, max_unbalanced, true, value <= max_unbalanced});  // NaN and infinity (no contacts) fail
+  };
+  if (own_springs) {
+    const BalanceRatios own = current_balance(packing);
+    criterion("force_ratio_own_springs", own.force);
+    criterion("torque_ratio_own_springs", own.torque);
+  } else {
+    criterion("force_ratio_fresh_springs", current_unbalanced_force_ratio(moduli_state(packing, 0.0)));
+  }
   std::string failed;  // each failed criterion with its value and where its limit comes from
   auto fail = [&](const EquilibriumCriterion& c, const char* limit) {
     gate.failed.push_back(c);
@@ -24,11 +44,21 @@ ResponseGate check_response_gate(const std::string& input, const EquilibriumVerd
   for (const auto& [name, limit] : {std::pair{"backbone_fraction", backbone_floor.c_str()},
                                     std::pair{"Z_nonrattler", "the isostatic floor, docs/preparation.md"}})
     if (const EquilibriumCriterion* c = verdict.find(name); c && !c->ok) fail(*c, limit);
-  if (!gate.fresh_springs.ok) fail(gate.fresh_springs, max_unbalanced_option.c_str());
+  bool unbalanced = false;
+  for (const EquilibriumCriterion& c : gate.balance)
+    if (!c.ok) {
+      fail(c, max_unbalanced_option.c_str());
+      unbalanced = true;
+    }
   if (gate.failed.empty()) return gate;
+  // Advice that works for this packing.
+  std::string advice = fmt::format("relax it further, or give {} to measure it anyway", option_flag("force"));
+  if (unbalanced && !own_springs && held_by_friction(packing))
+    advice = fmt::format("it is held by friction: its tangential forces are part of its state, and without them it is "
+                         "not a packing at rest; {}, or give {} to measure the fresh-spring state anyway",
+                         held_by_friction_advice, option_flag("force"));
   if (!force)
-    throw NotAtEquilibrium(fmt::format("{}: not at equilibrium: {}; {}; relax it further, or give {} to measure it anyway",
-                                       option_value("in", input), failed, use, option_flag("force")));
+    throw NotAtEquilibrium(fmt::format("{}: not at equilibrium: {}; {}; {}", option_value("in", input), failed, use, advice));
   gate.forced = true;
   return gate;
 }
@@ -40,7 +70,14 @@ std::vector<std::string> ResponseGate::failed_names() const {
 }
 
 nlohmann::json response_gate_json(const ResponseGate& gate) {
-  return {{"fresh_springs", criterion_json(gate.fresh_springs)}, {"forced", gate.forced}, {"forced_past", gate.failed_names()}};
+  nlohmann::json balance = nlohmann::json::object();
+  for (const EquilibriumCriterion& c : gate.balance) balance[c.name] = criterion_json(c);
+  nlohmann::json j{{"springs", gate.own_springs ? "own" : "fresh"}, {"forced", gate.forced}, {"forced_past", gate.failed_names()}};
+  if (gate.own_springs)
+    j["own_springs"] = balance;
+  else
+    j["fresh_springs"] = criterion_json(gate.balance.front());
+  return j;
 }
 
 JudgedPacking judge_packing(System& packing, const io::RunRecord& record, const std::string& file,

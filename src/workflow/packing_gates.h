@@ -7,35 +7,49 @@
 // `moduli` and `analyze --zeta` (check_response_gate) require of a packing before they
 // measure its response to a strain: a rigid backbone (the verdict's
 // backbone_fraction and Z_nonrattler: without one the response is singular
-// or a few loose clusters) and force balance of the state the response
-// starts from, the packing with fresh springs (F_t = 0), whose force ratio
-// (all grains) must be at most --max-unbalanced. A packing that fails is
-// refused (InputError, exit 2) with each failed criterion, its value and
-// its limit, unless --force; a forced run records what it was let past.
+// or a few loose clusters) and balance of the state the response starts
+// from, at most --max-unbalanced (all grains):
+//   fresh springs (the paper's case: F_t = 0): the force ratio of the
+//     packing with its tangential forces removed;
+//   own springs (a packing held by friction): the force and torque ratios
+//     of the packing as it is, with its own tangential forces.
+// A packing that fails is refused (NotAtEquilibrium, exit 2) with each
+// failed criterion, its value and its limit, and advice that works for it
+// (a packing held by friction that fails with fresh springs is told to use
+// its own), unless --force; a forced run records what it was let past.
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "dynamics/system.h"
 #include "measure/recorded_verdict.h"
 
 namespace granpack {
 
 struct ResponseGate {
-  EquilibriumCriterion fresh_springs;         // "force_ratio_fresh_springs"
-  std::vector<EquilibriumCriterion> failed;  // the criteria above that fail
+  bool own_springs = false;
+  // fresh: "force_ratio_fresh_springs"; own: "force_ratio_own_springs", "torque_ratio_own_springs"
+  std::vector<EquilibriumCriterion> balance;
+  std::vector<EquilibriumCriterion> failed;  // the criteria that fail (backbone and balance)
   bool forced = false;                       // failed, and let past by --force
   std::vector<std::string> failed_names() const;
 };
 
-// input: the --in file; fresh_spring_ratio: the force ratio of
-// moduli_state(packing, 0); use: what needs the balance (for the message).
-// Throws InputError when a criterion fails and force is false.
-ResponseGate check_response_gate(const std::string& input, const EquilibriumVerdict& verdict, double fresh_spring_ratio,
-                                 double max_unbalanced, bool force, const std::string& use);
+// Whether the packing's stored tangential forces are part of its state:
+// its law has a tangential part and some contact carries F_t != 0.
+bool held_by_friction(const System& packing);
 
-// {"fresh_springs": criterion_json, "forced": bool, "forced_past": [names]}
+// input: the --in file; `packing`: as read, static forces primed; use:
+// what needs the balance (for the message); held_by_friction_advice: what
+// to tell a packing held by friction that fails with fresh springs. Throws
+// NotAtEquilibrium when a criterion fails and force is false.
+ResponseGate check_response_gate(const std::string& input, const System& packing, const EquilibriumVerdict& verdict,
+                                 bool own_springs, double max_unbalanced, bool force, const std::string& use,
+                                 const std::string& held_by_friction_advice);
+
+// {"springs": "fresh" | "own", "fresh_springs" | "own_springs": {criteria}, "forced": bool, "forced_past": [names]}
 nlohmann::json response_gate_json(const ResponseGate& gate);
 
 struct JudgedPacking {

@@ -32,14 +32,13 @@ PY
   echo "tests/data/$name: $("$granpack" --version 2>/dev/null || echo granpack)"
 }
 
-# Frictionless: the linear response of the state as stored (--no-polish),
-# alpha 0 and 1. Frictional: the paper's strain steps at alpha 1; with
-# fresh springs (F_t = 0) a frictional packing's normal forces do not
-# balance, so moduli needs --force, and the steps settle it first.
+# The linear response of the state as stored (--no-polish): frictionless
+# at alpha 0 and 1 (fresh springs); frictional with its own springs (its
+# stored tangential forces, the default for a packing held by friction).
 make_one 3d_frictionless "--method linear --alpha 0,1 --no-polish" --N 150 --p 1e6
 make_one 2d_frictionless "--method linear --alpha 0,1 --no-polish" --dim 2 --N 150 --p 200
-make_one 3d_frictional "--method dynamic --alpha 1 --force" --N 150 --p 1e6 --friction on
-make_one 2d_frictional "--method dynamic --alpha 1 --force" --dim 2 --N 150 --p 200 --friction on
+make_one 3d_frictional "--method linear --no-polish" --N 150 --p 1e6 --friction on
+make_one 2d_frictional "--method linear --no-polish" --dim 2 --N 150 --p 200 --friction on
 
 # The long sample of the sound-pulse test (tests/test_sound.cpp): the
 # packing only; the test measures its linear response itself (about 60 s).

@@ -62,7 +62,7 @@ TEST(FrictionalTangent, EqualsTheKernelEntryByEntryOnAFrictionalPacking) {
   const System s = read_packing(kFrictional);
   const ContactLaw law = without_cap(s.law());
   const auto records = contact_records(s);
-  const auto contacts = linearise_own_springs(s, records, 1e-6, false);
+  const auto contacts = linearise_own_springs(s, records, kMobilisedTolerance, false);
   const auto& R = s.particles().radius;
   double largest_ft = 0.0;
   for (std::size_t k = 0; k < contacts.size(); ++k) {
@@ -83,7 +83,7 @@ TEST(FrictionalTangent, TheStoredForceMakesItNonSymmetric) {
   // alone (the terms (1/r) n F_t^T and [F_t]x P / r): of the order of
   // |F_t| / r; without F_t the block is symmetric to round-off.
   const System s = read_packing(kFrictional);
-  auto contacts = linearise_own_springs(s, contact_records(s), 1e-6, false);
+  auto contacts = linearise_own_springs(s, contact_records(s), kMobilisedTolerance, false);
   for (ContactStiffness& c : contacts) {
     const ContactBlock H = contact_hessian(c);
     const double antisymmetric = (H - H.transpose()).cwiseAbs().maxCoeff(), size = H.cwiseAbs().maxCoeff();
@@ -106,7 +106,7 @@ TEST(FrictionalTangent, SlidingContactsFollowTheCapOnTheirLoadingBranch) {
   // bound 1e-4.
   const System s = read_packing(kFrictional);
   const auto records = contact_records(s);
-  auto contacts = linearise_own_springs(s, records, 1e-6, true);
+  auto contacts = linearise_own_springs(s, records, kMobilisedTolerance, true);
   const auto& R = s.particles().radius;
   Random rng(5);
   int tried = 0;
@@ -147,7 +147,7 @@ TEST(FrictionalTangent, AssembledMatrixEqualsTheEngineWithItsHistory) {
     s.set_law(without_cap(s.law()));
     prime_forces(s);
     const auto records = contact_records(s);
-    const auto contacts = linearise_own_springs(s, records, 1e-6, false);
+    const auto contacts = linearise_own_springs(s, records, kMobilisedTolerance, false);
     const int dim = s.dim();
     const DofMap dofs = DofMap::build(dim, true, s.size(), {}, false);
     const Eigen::SparseMatrix<double> H = stiffness_matrix(contacts, dofs);
@@ -204,6 +204,8 @@ TEST(FrictionalResponse, APackingHeldByFrictionIsMeasuredAsItIs) {
   EXPECT_LT(r.unbalanced_force_ratio, 1e-4);
   EXPECT_LT(r.torque_ratio, 1e-4);
   EXPECT_GT(r.stiffness_antisymmetry, 1e-4);
+  // Grains on two contacts stay as struts (five here); only their roll is pinned.
+  EXPECT_GT(r.rolling_regularised, 0u);
   EXPECT_GT(r.B_moduli.bulk, 0.0);
   EXPECT_GT(r.B_moduli.shear, 0.0);
   ASSERT_GT(r.mobilised_contacts, 0u);
