@@ -118,7 +118,7 @@ TEST_F(ModuliCli, APackingHeldByFrictionIsMeasuredWithItsOwnSprings) {
   const std::string frictional = std::string(GRANPACK_TEST_DATA) + "/3d_frictional/packing.h5";
   const json prepared = json::parse(std::ifstream(std::string(GRANPACK_TEST_DATA) + "/3d_frictional/forces.json"));
   const fs::path out = dir / "own";
-  const auto r = testing::run_granpack("moduli --in '" + frictional + "' --method both --out '" + out.string() + "'", dir);
+  const auto r = testing::run_granpack("moduli --in '" + frictional + "' --method both --at-own-friction --out '" + out.string() + "'", dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json s = summary(out);
   EXPECT_EQ(s["springs"], "own");

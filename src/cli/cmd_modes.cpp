@@ -14,6 +14,7 @@
 #include "io/atomic_write.h"
 #include "io/state_file.h"
 #include "workflow/modes_job.h"
+#include "workflow/packing_gates.h"
 
 namespace granpack::cli {
 
@@ -64,9 +65,14 @@ void run_modes(const ModesCliOptions& o) {
   const std::optional<double> onset = plateau.omega;
   const double w_lowest = [&] {
     for (Eigen::Index k = 0; k < modes.eigenvalues.size(); ++k)
-      if (modes.eigenvalues(k) > modes.zero_tolerance) return std::sqrt(modes.eigenvalues(k));
+      if (modes.vibrates(k)) return std::sqrt(modes.eigenvalues(k));
     return 0.0;
   }();
+  if (modes.springs == Springs::own)
+    fmt::print("modes: the packing's own springs (held by friction): the symmetric part of its tangent, which is {:.2g} "
+               "antisymmetric; {} grains on two contacts kept as struts, whose roll gives {} modes of |omega^2| <= {:.3g} "
+               "1/s^2 ({} unstable: a strut in compression)\n",
+               modes.stiffness_antisymmetry, modes.struts, modes.strut_modes, modes.strut_mode_bound, modes.unstable_strut_modes);
   fmt::print("modes: {} of {} dofs ({}, {}), {} zero (expected {}), {} unstable; lowest omega {:.6g} rad/s; omega* {}; "
              "{:.1f} s -> {}\n",
              modes.eigenvalues.size(), modes.dofs, to_string(modes.method), modes.converged ? "converged" : "NOT converged",
@@ -88,8 +94,11 @@ void add_modes_command(CLI::App& app) {
       ->check(CLI::IsMember({"automatic", "dense", "lanczos"}))
       ->capture_default_str();
   cmd->add_option("--count", o->request.count, "lanczos: modes above the zero modes")->check(CLI::Range(1, 100000))->capture_default_str();
-  cmd->add_option("--alpha", o->request.alpha, "tangential stiffness scale in [0, 1] (default: the packing's law)")
+  cmd->add_option("--alpha", o->request.alpha, "tangential stiffness scale in [0, 1] of fresh springs (default: the packing's law)")
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--springs", o->request.springs, springs_choices)
+      ->check(CLI::IsMember({"auto", "fresh", "own"}))
+      ->capture_default_str();
   cmd->add_option("--bins", o->request.bins, "bins of the density of states")->check(CLI::Range(1, 10000))->capture_default_str();
   cmd->add_flag("--force", o->force, "compute on a packing that is not at equilibrium (recorded in summary.json)");
   cmd->add_flag("--no-plots", o->no_plots, "skip the figure");

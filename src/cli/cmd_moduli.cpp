@@ -31,6 +31,7 @@
 #include "io/atomic_write.h"
 #include "io/state_file.h"
 #include "workflow/moduli_job.h"
+#include "workflow/packing_gates.h"
 
 namespace granpack::cli {
 
@@ -166,10 +167,7 @@ void add_moduli_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "output directory (summary.json, log.jsonl; the strain steps also traces.csv)");
   add_number_list(*cmd, "--alpha", o->request.alphas,
                   "tangential stiffness scale(s) in [0, 1] of fresh springs, e.g. 0,0.5,1 (default 1; own springs: the law's)");
-  cmd->add_option("--springs", o->request.springs,
-                  "fresh (F_t = 0, alpha k_t: the paper's protocol), own (the packing's own tangential forces and law: a "
-                  "packing held by friction, docs/linear_response.md \"Frictional packings\") or auto (own where the "
-                  "packing is held by friction, else fresh)")
+  cmd->add_option("--springs", o->request.springs, springs_choices)
       ->check(CLI::IsMember({"auto", "fresh", "own"}))
       ->capture_default_str();
   cmd->add_option("--method", o->request.method,
@@ -183,6 +181,9 @@ void add_moduli_command(CLI::App& app) {
       ->check(CLI::IsMember({"mindlin", "microslip"}));
   cmd->add_option("--friction-coefficient", o->request.friction,
                   "Coulomb mu_f during the strain steps (default 1e6: nothing slides; microslip needs a real one, e.g. 0.3)");
+  cmd->add_flag("--at-own-friction", o->request.at_own_friction,
+                "dynamic, own springs: also the strain steps at the packing's own mu_f, counting the contacts that slide "
+                "(slow: sliding contacts creep)");
   cmd->add_flag("--force", o->force, "measure a packing without a rigid backbone or out of balance with fresh springs");
   cmd->add_flag("--no-polish", o->no_polish,
                 "linear: measure a frictionless packing as given, not polished to rest at fixed cell first (summary.json "

@@ -32,4 +32,11 @@ std::size_t mobilised_contacts(const System& system) {
   return n;
 }
 
+bool held_by_friction(const System& packing) {
+  if (!packing.law().has_tangential()) return false;
+  for (const ContactRecord& c : contact_records(packing))
+    if (c.tangential_force.squaredNorm() > 0.0) return true;
+  return false;
+}
+
 }  // namespace granpack

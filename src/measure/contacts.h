@@ -35,4 +35,8 @@ inline bool is_mobilised(const ContactRecord& record, double friction, double to
 // The mobilised contacts of the system at its law's mu_f (0 without tangential forces).
 std::size_t mobilised_contacts(const System& system);
 
+// Whether the packing's stored tangential forces are part of its state:
+// its law has a tangential part and some contact carries F_t != 0.
+bool held_by_friction(const System& packing);
+
 }  // namespace granpack

@@ -35,7 +35,7 @@ Extremes network_extremes(const System& state, double alpha) {
     if (!modes.converged) return {0.0, 0.0, "the Lanczos iteration did not converge: " + modes.message};
     if (modes.unstable_modes > 0) return {0.0, 0.0, fmt::format("the network has {} unstable modes", modes.unstable_modes)};
     for (Eigen::Index k = 0; k < modes.eigenvalues.size() && e.omega_min == 0.0; ++k)
-      if (modes.eigenvalues(k) > modes.zero_tolerance) e.omega_min = std::sqrt(modes.eigenvalues(k));
+      if (modes.vibrates(k)) e.omega_min = std::sqrt(modes.eigenvalues(k));
     if (e.omega_min == 0.0) return {0.0, 0.0, "no nonzero mode was found"};
     e.omega_max = std::sqrt(modes.highest_eigenvalue);
   } catch (const InputError& error) {

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "core/error.h"
+#include "measure/contacts.h"
 #include "measure/packing_fraction.h"
 #include "protocol/relaxation.h"
 #include "protocol/relaxation_schedule.h"
@@ -75,6 +76,9 @@ SoundExperiment sound_experiment(const System& given, const SoundSettings& s,
   const PulseGeometry geometry = pulse_geometry(packing, pulse_settings(s, diameter, Polarisation::transverse));
   LinearResponseOptions lro;
   lro.keep_relaxation = true;  // for its map of the network's grains
+  // The prediction with the springs the pulse runs on: a packing held by
+  // friction keeps its own (without --alpha).
+  if (!s.alpha && held_by_friction(packing)) lro.springs = Springs::own;
   out.response = linear_response(packing, lro);
   if (!out.response.ok()) throw InputError(fmt::format("sound: the packing has no linear response: {}", out.response.message));
   const int dim = packing.dim();

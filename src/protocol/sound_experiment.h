@@ -31,6 +31,10 @@
 //              cell (damped, strain_step.h `settle`) until its force and
 //              torque ratios are below settle_tolerance: at its preparation
 //              tolerance it still creeps along soft rolling modes;
+//   prediction the linear response with the pulse's springs: fresh with
+//              `alpha`; without it, a packing held by friction keeps its
+//              own (linear_response.h Springs::own, sticking, as the pulse
+//              at its large default mu_f);
 //   background a short run with the source held still records the packing's
 //              own motion (a frictional packing at its tolerance creeps);
 //              where it exceeds 1e-3 of a pulse's signal, a full-length one

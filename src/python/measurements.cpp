@@ -58,12 +58,13 @@ std::function<void(const std::string&, double)> python_progress(const py::object
 py::dict moduli(const py::object& packing_or_path, const py::object& alpha, const std::string& method, bool force, bool polish,
                 double max_unbalanced, const py::object& strain, const std::string& tangential,
                 double friction_coefficient, double damping, double relative_tolerance, std::uint64_t max_steps,
-                const std::string& springs, const py::object& progress) {
+                const std::string& springs, bool at_own_friction, const py::object& progress) {
   const py::object held = packing_argument(packing_or_path);
   const Packing& p = held.cast<const Packing&>();
   ModuliRequest request;
   request.method = method;
   request.springs = springs;
+  request.at_own_friction = at_own_friction;
   if (!alpha.is_none()) request.alphas = number_list_argument(alpha, "alpha");
   else request.alphas = {0.0, 1.0};  // fresh springs: both ends of Fig. 7
   request.strains = number_list_argument(strain, "strain");
@@ -112,7 +113,8 @@ py::dict moduli(const py::object& packing_or_path, const py::object& alpha, cons
   return out;
 }
 
-py::dict modes(const py::object& packing_or_path, const std::optional<double>& alpha, const std::string& method, int count, int bins, bool force) {
+py::dict modes(const py::object& packing_or_path, const std::optional<double>& alpha, const std::string& method, int count, int bins,
+               const std::string& springs, bool force) {
   const py::object held = packing_argument(packing_or_path);
   const Packing& p = held.cast<const Packing&>();
   ModesRequest request;
@@ -120,6 +122,7 @@ py::dict modes(const py::object& packing_or_path, const std::optional<double>& a
   request.method = method;
   request.count = count;
   request.bins = bins;
+  request.springs = springs;
   System packing = p.state.system;
   nlohmann::json summary;
   ModesReport report;
@@ -189,7 +192,8 @@ void bind_measurements(py::module_& m) {
         py::arg("strain") = ModuliRequest{}.strains, py::arg("tangential") = ModuliRequest{}.tangential,
         py::arg("friction_coefficient") = ModuliRequest{}.friction, py::arg("damping") = ModuliRequest{}.damping,
         py::arg("relative_tolerance") = ModuliRequest{}.relative_tolerance, py::arg("max_steps") = ModuliRequest{}.max_steps,
-        py::arg("springs") = ModuliRequest{}.springs, py::arg("progress") = py::none(),
+        py::arg("springs") = ModuliRequest{}.springs, py::arg("at_own_friction") = ModuliRequest{}.at_own_friction,
+        py::arg("progress") = py::none(),
         "Elastic moduli of a packing (a granpack.Packing or the path of a packing file), as `granpack moduli` reports them: method 'linear' (the exact linear response, "
         "docs/linear_response.md), 'dynamic' (the paper's strain steps, docs/physics.md) or 'both'. A dict with 'linear' "
         "and/or 'dynamic' keyed by alpha as the summary writes it ('1', '0.5', '0.3333333333333333': the shortest text "
@@ -200,17 +204,19 @@ void bind_measurements(py::module_& m) {
         "step's log record. A frictionless packing is first polished to rest at fixed cell for the linear response "
         "(polish=False: measured as given). springs: 'fresh' (F_t = 0 at alpha k_t, the paper's), 'own' (a packing "
         "held by friction, with its own tangential forces and law: its alpha, the non-symmetric tangent; 'linear' then "
-        "has 'sliding', and 'dynamic_own_friction' the strain steps at its mu_f) or 'auto' (own where the packing is "
+        "has 'sliding'; with at_own_friction=True, 'dynamic_own_friction' holds the strain steps at its mu_f, slow) or 'auto' (own where the packing is "
         "held by friction). alpha=None: 0 and 1 with fresh springs, the law's with its own. The defaults are not the command's (dynamic at alpha 1, the paper's method): "
         "here the exact linear response at alpha 0 and 1, which is faster and needs no strain amplitude. Raises ConvergenceError for a packing without a rigid, balanced network "
         "(force=True measures it anyway), one that did not come to rest, or a strain step that did not relax (its "
         "`result` holds the report).");
   m.def("modes", &modes, py::arg("packing"), py::arg("alpha") = py::none(), py::arg("method") = ModesRequest{}.method,
-        py::arg("count") = ModesRequest{}.count, py::arg("bins") = ModesRequest{}.bins, py::arg("force") = false,
+        py::arg("count") = ModesRequest{}.count, py::arg("bins") = ModesRequest{}.bins,
+        py::arg("springs") = ModesRequest{}.springs, py::arg("force") = false,
         "Vibrational modes (docs/modes.md), as `granpack modes` reports them: a dict with omega2 [1/s^2] and participation "
         "(numpy arrays, one per mode, ascending), dos (bins x 4: omega_low, omega_high [rad/s], density, Debye density "
         "[s]), omega_star, the zero and unstable modes. method: 'dense' (whole spectrum), 'lanczos' (the lowest `count`), "
-        "'automatic' (dense up to 3000 degrees of freedom).");
+        "'automatic' (dense up to 3000 degrees of freedom). springs: as moduli's (a packing held by friction: its own, and the "
+        "modes are those of the tangent's symmetric part).");
   m.def("sound", &sound, py::arg("packing"), py::arg("polarisation") = SoundRequest{}.polarisation,
         py::arg("strain") = SoundRequest{}.strains, py::arg("wavelength") = SoundRequest{}.wavelength,
         py::arg("slab") = SoundRequest{}.slab, py::arg("planes") = SoundRequest{}.planes, py::arg("alpha") = py::none(),

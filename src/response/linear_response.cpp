@@ -32,13 +32,6 @@ Moduli nan_moduli(int dim) {
   return m;
 }
 
-// |M - M^T|_F / |M|_F.
-template <class Matrix>
-double antisymmetry(const Matrix& M) {
-  const double norm = M.norm();
-  return norm > 0.0 ? Matrix(M - Matrix(M.transpose())).norm() / norm : 0.0;
-}
-
 // The grain's generalised displacement (u, phi) in the columns `column` of q (zero where it has no dof).
 std::pair<Vec3, Vec3> grain_motion(const DofMap& dofs, const Eigen::MatrixXd& q, std::uint32_t g, Eigen::Index column) {
   Vec3 u = Vec3::Zero(), phi = Vec3::Zero();
@@ -79,7 +72,6 @@ VoigtMatrix stress_strain_tensor(const std::vector<ContactStiffness>& contacts, 
 
 }  // namespace
 
-const char* to_string(Springs s) { return s == Springs::own ? "own" : "fresh"; }
 
 const char* to_string(ResponseStatus s) {
   switch (s) {

@@ -40,12 +40,6 @@
 
 namespace granpack {
 
-enum class Springs {
-  fresh,  // F_t = 0 and alpha k_t, mu_f large: the paper's moduli protocol
-  own,    // the packing's own tangential forces, k_t, alpha and mu_f
-};
-const char* to_string(Springs s);
-
 struct LinearResponseOptions {
   Springs springs = Springs::fresh;
   // own springs: a contact is mobilised when |F_t| >= (1 - this) mu_f F_n (measure/contacts.h).

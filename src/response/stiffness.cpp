@@ -77,6 +77,8 @@ std::vector<ContactStiffness> linearise_own_springs(const System& system, const 
   return out;
 }
 
+const char* to_string(Springs s) { return s == Springs::own ? "own" : "fresh"; }
+
 ContactBlock contact_hessian(const ContactStiffness& c) {
   const ContactJacobian J = contact_jacobian(c);
   ContactBlock H = ContactBlock::Zero();

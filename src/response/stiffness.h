@@ -84,6 +84,20 @@ Vec3 force_change_on_i(const ContactStiffness& c, const Vec3& dd, const Vec3& dp
 // component is absent (2D: u_z, phi_x, phi_y; without rotations: phi),
 // pinned (the translation of one grain fixes the global translations), or
 // the grain is removed (a rattler).
+// Which springs a linearisation uses.
+enum class Springs {
+  fresh,  // F_t = 0 and alpha k_t, mu_f large: the paper's moduli protocol
+  own,    // the packing's own tangential forces, k_t, alpha and mu_f (a packing held by friction)
+};
+const char* to_string(Springs s);
+
+// |M - M^T|_F / |M|_F: 0 for a symmetric matrix (dense or sparse).
+template <class Matrix>
+double antisymmetry(const Matrix& M) {
+  const double norm = M.norm();
+  return norm > 0.0 ? Matrix(M - Matrix(M.transpose())).norm() / norm : 0.0;
+}
+
 struct DofMap {
   int dim = 3;
   bool rotations = false;

@@ -87,6 +87,11 @@ Eigen::VectorXd participation_ratios(const Eigen::MatrixXd& vectors, const DofMa
 
 }  // namespace
 
+bool VibrationalModes::vibrates(Eigen::Index k) const {
+  const bool roll = static_cast<std::size_t>(k) < strut_roll.size() && strut_roll[static_cast<std::size_t>(k)];
+  return eigenvalues(k) > zero_tolerance && !roll;
+}
+
 const char* to_string(ModesMethod m) {
   switch (m) {
     case ModesMethod::automatic: return "automatic";
@@ -104,21 +109,35 @@ VibrationalModes vibrational_modes(const System& system, const ModesOptions& opt
   if (!(options.lanczos_tolerance > 0.0 && options.lanczos_tolerance < 1e-3))
     throw InputError(fmt::format("modes lanczos tolerance = {}: must lie in (0, 1e-3)", options.lanczos_tolerance));
 
+  const bool own = options.springs == Springs::own;
+  if (own && !law.has_tangential())
+    throw InputError("modes with the packing's own springs: its law has no tangential part (use fresh springs)");
+  if (own && options.alpha && *options.alpha != law.alpha)
+    throw InputError(fmt::format("modes with the packing's own springs: alpha = {} is the law's ({})", *options.alpha, law.alpha));
+
   VibrationalModes out;
-  const ContactNetwork net = contact_network(system, alpha, options.antiparallel_tolerance);
+  out.springs = options.springs;
+  const ContactNetwork net = contact_network(system, alpha, options.antiparallel_tolerance, !own);
+  std::vector<ContactStiffness> kept = net.kept;
+  if (own) {  // every kept contact again, with its stored force (sticking)
+    kept.clear();
+    for (const ContactStiffness& c : linearise_own_springs(system, net.records, kMobilisedTolerance, false))
+      if (!net.removed[c.i] && !net.removed[c.j]) kept.push_back(c);
+    out.struts = net.rolling_modes.size();
+  }
   const Particles& p = system.particles();
   out.dim = system.dim();
   out.alpha = alpha;
   out.rotations = net.rotations;
   out.grains = system.size();
   out.network_grains = net.network_grains();
-  out.network_contacts = net.kept.size();
+  out.network_contacts = kept.size();
   out.rattlers = net.rattlers + net.rolling;
   out.volume = system.cell().volume();
-  if (out.network_grains < 2 || net.kept.empty())
+  if (out.network_grains < 2 || kept.empty())
     throw InputError(fmt::format("modes: no rigid network: {} of {} grains and {} contacts remain after removing "
                                  "rattlers ({})",
-                                 out.network_grains, out.grains, net.kept.size(), net.rattler_rule));
+                                 out.network_grains, out.grains, kept.size(), net.rattler_rule));
   out.expected_zero_modes = static_cast<std::size_t>(out.dim) + net.spin_axes.size();
 
   const DofMap dofs = DofMap::build(out.dim, out.rotations, system.size(), net.removed, false);
@@ -134,15 +153,19 @@ VibrationalModes vibrational_modes(const System& system, const ModesOptions& opt
       inv_sqrt_mass(k) = 1.0 / std::sqrt(m);
     }
   }
-  const Eigen::SparseMatrix<double> D =
-      inv_sqrt_mass.asDiagonal() * stiffness_matrix(net.kept, dofs) * inv_sqrt_mass.asDiagonal();
+  Eigen::SparseMatrix<double> H = stiffness_matrix(kept, dofs);
+  if (own) {
+    out.stiffness_antisymmetry = antisymmetry(H);
+    H = Eigen::SparseMatrix<double>(0.5 * (H + Eigen::SparseMatrix<double>(H.transpose())));
+  }
+  const Eigen::SparseMatrix<double> D = inv_sqrt_mass.asDiagonal() * H * inv_sqrt_mass.asDiagonal();
   const double scale = D.diagonal().maxCoeff();
   out.zero_tolerance = 1e-9 * scale;
 
   out.method = options.method;
   if (out.method == ModesMethod::automatic)
     out.method = dofs.count <= options.dense_dof_limit ? ModesMethod::dense : ModesMethod::lanczos;
-  const int wanted = options.count + static_cast<int>(out.expected_zero_modes);
+  const int wanted = options.count + static_cast<int>(out.expected_zero_modes + out.struts);
   if (out.method == ModesMethod::lanczos && wanted >= dofs.count) out.method = ModesMethod::dense;
 
   Eigen::MatrixXd vectors;
@@ -189,9 +212,29 @@ VibrationalModes vibrational_modes(const System& system, const ModesOptions& opt
       out.highest_eigenvalue = top.eigenvalues()(0);
     }
   }
+  // The struts' roll: of the lowest (expected zero + struts) modes, those
+  // with more than half of their weight on the struts' dofs.
+  std::vector<bool> strut(system.size(), false);
+  for (const ContactNetwork::RollingMode& r : net.rolling_modes) strut[r.grain] = true;
+  const auto on_struts = [&](Eigen::Index m) {
+    double weight = 0.0;
+    for (std::size_t g = 0; g < system.size(); ++g)
+      if (strut[g])
+        for (int c : dofs.index[g])
+          if (c >= 0) weight += vectors(c, m) * vectors(c, m);
+    return weight > 0.5 * vectors.col(m).squaredNorm();
+  };
+  out.strut_roll.assign(static_cast<std::size_t>(out.eigenvalues.size()), false);
   for (Eigen::Index k = 0; k < out.eigenvalues.size(); ++k) {
-    if (std::abs(out.eigenvalues(k)) <= out.zero_tolerance) ++out.zero_modes;
+    const bool zero = std::abs(out.eigenvalues(k)) <= out.zero_tolerance;
+    if (zero) ++out.zero_modes;
     else if (out.eigenvalues(k) < 0.0) ++out.unstable_modes;
+    if (static_cast<std::size_t>(k) < out.expected_zero_modes + out.struts && out.struts > 0 && on_struts(k)) {
+      ++out.strut_modes;
+      out.strut_roll[static_cast<std::size_t>(k)] = true;
+      out.strut_mode_bound = std::max(out.strut_mode_bound, std::abs(out.eigenvalues(k)));
+      if (!zero && out.eigenvalues(k) < 0.0) ++out.unstable_strut_modes;
+    }
   }
   out.participation = participation_ratios(vectors, dofs, out.network_grains);
   if (options.keep_vectors) out.vectors = std::move(vectors);
@@ -249,11 +292,11 @@ namespace {
 // omega* counts as resolved when at least this many occupied bins lie below the peak.
 constexpr std::size_t kDebyeBins = 3;
 
-// The nonzero modes' omega, ascending.
+// The vibrating modes' omega, ascending.
 std::vector<double> nonzero_omegas(const VibrationalModes& modes) {
   std::vector<double> w;
   for (Eigen::Index k = 0; k < modes.eigenvalues.size(); ++k)
-    if (modes.eigenvalues(k) > modes.zero_tolerance) w.push_back(std::sqrt(modes.eigenvalues(k)));
+    if (modes.vibrates(k)) w.push_back(std::sqrt(modes.eigenvalues(k)));
   return w;
 }
 }  // namespace

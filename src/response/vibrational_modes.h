@@ -1,14 +1,23 @@
 // Vibrational modes of a packing (beyond the paper; docs/modes.md): the
 // eigenvalues omega^2 of the mass-weighted stiffness matrix
 //   D = M^(-1/2) H M^(-1/2)
-// of the rigid contact network at fresh springs (response/contact_network.h,
-// rattlers removed, nothing pinned), with H in (u, phi = R theta) as in
+// of the rigid contact network (response/contact_network.h, rattlers
+// removed, nothing pinned), with H in (u, phi = R theta) as in
 // response/stiffness.h and M the masses m of the translations and I / R^2
 // of the rotations (alpha > 0 only). The whole spectrum comes from LAPACK's
 // dsyevd on the dense D; the low end from shift-invert Lanczos (Spectra)
 // on a CHOLMOD factorisation of D + s I, s a tiny positive shift, so that
 // the zero modes (the global translations, and the free spins of grains
 // with two antiparallel contacts) do not make the factor singular.
+//
+// Springs: fresh (F_t = 0, alpha k_t; the paper's case) or the packing's
+// own (a packing held by friction: its stored tangential forces, the
+// grains on two contacts kept as struts). The own tangent is not
+// symmetric (response/stiffness.h); its modes are those of its symmetric
+// part S = (H + H^T) / 2, and `stiffness_antisymmetry` says how far H is
+// from S. To first order the antisymmetric part A moves no eigenvalue
+// (v.A.v = 0 for every real v): the spectrum of S is that of H up to
+// O(|A|^2) (tests/response/test_frictional_response.cpp compares the two).
 #pragma once
 
 #include <Eigen/Dense>
@@ -28,6 +37,7 @@ const char* to_string(ModesMethod m);
 struct ModesOptions {
   // Tangential stiffness scale in [0, 1]; default: the law's alpha (0 without a tangential part).
   std::optional<double> alpha;
+  Springs springs = Springs::fresh;  // own: alpha is the law's
   ModesMethod method = ModesMethod::automatic;
   // automatic: the whole spectrum (dense) up to this many degrees of freedom, else Lanczos.
   int dense_dof_limit = 3000;
@@ -47,6 +57,21 @@ struct VibrationalModes {
   bool whole_spectrum = false;
   int dim = 3;
   double alpha = 0.0;
+  Springs springs = Springs::fresh;
+  double stiffness_antisymmetry = 0.0;  // own springs: |H - H^T|_F / |H|_F (the modes are S's)
+  std::size_t struts = 0;               // own springs: grains kept on two contacts
+  // Own springs: the struts' roll, which moves no contact point: zero but
+  // for the prestress, which makes it soft or, for a strut in compression,
+  // slightly unstable. Of the lowest expected_zero_modes + struts modes,
+  // those with most of their weight on the struts, the largest |omega^2|
+  // among them, and how many are unstable (counted in unstable_modes too;
+  // those below zero_tolerance count in zero_modes).
+  std::size_t strut_modes = 0, unstable_strut_modes = 0;
+  double strut_mode_bound = 0.0;  // [1/s^2]
+  std::vector<bool> strut_roll;   // per computed mode: one of those
+  // A mode of the network's vibrations: omega^2 above zero_tolerance and
+  // not a strut's roll (the density of states, omega*, the lowest omega).
+  bool vibrates(Eigen::Index k) const;
   bool rotations = false;
   std::size_t grains = 0, network_grains = 0, network_contacts = 0, rattlers = 0, dofs = 0;
   double volume = 0.0;        // [m^3] (2D: [m^2])

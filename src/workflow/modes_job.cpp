@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "workflow/option_names.h"
+#include "workflow/packing_gates.h"
 #include "response/linear_response.h"
 
 namespace granpack {
@@ -24,18 +25,21 @@ ModesOptions modes_options(const ModesRequest& q) {
     throw InputError(fmt::format("{}: must lie in [0, 1]", option_value("alpha", *q.alpha)));
   o.count = q.count;
   o.alpha = q.alpha;
+  require_springs_name(q.springs);
   return o;
 }
 
 }  // namespace
 
 ModesReport modes_report(const System& packing, const ModesRequest& request) {
-  const ModesOptions options = modes_options(request);
+  ModesOptions options = modes_options(request);
+  options.springs = resolve_springs(request.springs, packing, request.alpha ? std::vector<double>{*request.alpha} : std::vector<double>{});
   const int bins = request.bins;
   ModesReport r;
   r.bins = bins;
   LinearResponseOptions lo;
   lo.alpha = options.alpha;
+  lo.springs = options.springs;
   const LinearResponse response = linear_response(packing, lo);
   r.modes = vibrational_modes(packing, options);
   r.rho = r.modes.network_mass / r.modes.volume;
@@ -64,6 +68,15 @@ nlohmann::json modes_json(const ModesReport& report) {
   j["converged"] = modes.converged;
   j["message"] = modes.message;
   j["alpha"] = modes.alpha;
+  j["springs"] = to_string(modes.springs);
+  if (modes.springs == Springs::own) {
+    j["stiffness_antisymmetry"] = modes.stiffness_antisymmetry;
+    j["struts_kept"] = modes.struts;
+    j["strut_modes"] = modes.strut_modes;
+    j["unstable_strut_modes"] = modes.unstable_strut_modes;
+    j["strut_modes_largest_omega2_1_s2"] = modes.strut_mode_bound;
+    j["spectrum_of"] = "the symmetric part of the tangent (H + H^T)/2: its antisymmetric part moves no eigenvalue to first order";
+  }
   j["rotations"] = modes.rotations;
   j["grains"] = modes.grains;
   j["network_grains"] = modes.network_grains;

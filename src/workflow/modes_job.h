@@ -20,6 +20,7 @@ struct ModesRequest {
   int count = 200;                   // lanczos: modes above the zero modes, 1..100000
   int bins = 40;                     // of the density of states, 1..10000
   std::optional<double> alpha;       // tangential stiffness scale in [0, 1]; none: the packing's law
+  std::string springs = "auto";      // auto | fresh | own (workflow/packing_gates.h resolve_springs)
 };
 
 struct ModesReport {

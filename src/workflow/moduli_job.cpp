@@ -91,8 +91,7 @@ void require_moduli_memory(System& packing, const std::string& file, const Modul
 void ModuliRequest::validate() const {
   if (method != "dynamic" && method != "linear" && method != "both")
     throw InputError(fmt::format("{}: must be dynamic, linear or both", option_value("method", method)));
-  if (springs != "auto" && springs != "fresh" && springs != "own")
-    throw InputError(fmt::format("{}: must be auto, fresh or own", option_value("springs", springs)));
+  require_springs_name(springs);
   if (alphas.empty()) throw InputError(option("alpha") + ": give at least one tangential stiffness scale in [0, 1]");
   for (double a : alphas)
     if (!(a >= 0.0 && a <= 1.0)) throw InputError(fmt::format("{}: must lie in [0, 1]", option_value("alpha", a)));
@@ -114,18 +113,15 @@ void ModuliRequest::validate() const {
 
 ModuliRequest resolve_springs(ModuliRequest r, const System& packing, bool alphas_given) {
   r.validate();
-  if (r.springs == "auto") r.springs = held_by_friction(packing) ? "own" : "fresh";
-  if (r.springs == "fresh") return r;
+  r.springs = to_string(resolve_springs(r.springs, packing, alphas_given ? r.alphas : std::vector<double>{}));
+  if (r.springs == "fresh") {
+    if (r.at_own_friction)
+      throw InputError(fmt::format("{}: the strain steps at the packing's own mu_f keep its own springs, and these are fresh "
+                                   "({})",
+                                   option_flag("at-own-friction"), option_value("springs", "fresh")));
+    return r;
+  }
   const ContactLaw& law = packing.law();
-  if (!law.has_tangential())
-    throw InputError(fmt::format("{}: the packing's law has no tangential forces: it has no springs of its own "
-                                 "(fresh springs measure it at any {})",
-                                 option_value("springs", "own"), option("alpha")));
-  if (alphas_given && (r.alphas.size() != 1 || r.alphas[0] != law.alpha))
-    throw InputError(fmt::format("{}: a packing measured with its own springs has its law's alpha, {}; {} measures fresh "
-                                 "springs at any alpha",
-                                 option_value("alpha", fmt::format("{}", fmt::join(r.alphas, ","))), law.alpha,
-                                 option_value("springs", "fresh")));
   r.alphas = {law.alpha};
   r.tangential = to_string(law.tangential);
   return r;
@@ -149,7 +145,7 @@ ModuliTally measure_moduli(const System& packing, const ModuliRequest& r, const 
   std::vector<Pass> passes;
   for (double alpha : r.alphas) {
     passes.push_back({alpha, false});
-    if (own && r.dynamic()) passes.push_back({alpha, true});
+    if (own && r.dynamic() && r.at_own_friction) passes.push_back({alpha, true});
   }
   ModuliTally tally = resume ? resume->tally : ModuliTally{};
   if (!resume) tally.traces = moduli_traces_header;
@@ -237,7 +233,7 @@ json moduli_results_json(const ModuliRequest& r, const ModuliTally& tally) {
          {"friction_coefficient", r.friction},
          {"springs", r.springs}};
   if (r.dynamic()) j["dynamic"] = tally.dynamic;
-  if (r.dynamic() && r.springs == "own") j["dynamic_own_friction"] = tally.dynamic_own_friction;
+  if (r.dynamic() && r.at_own_friction) j["dynamic_own_friction"] = tally.dynamic_own_friction;
   if (r.linear()) j["linear"] = tally.linear;
   if (r.dynamic() && r.linear()) j["relative_difference"] = tally.difference;
   return j;

@@ -33,6 +33,11 @@ struct ModuliRequest {
   double damping = 0.0;                // dynamic: gamma [1/s]; 0: default_moduli_damping
   double relative_tolerance = 1e-5;    // dynamic: relaxed at this fraction of the force ratio after the step
   std::uint64_t max_steps = 2000000;   // dynamic: budget of each relaxation
+  // dynamic, own springs: after the stick steps (mu_f = friction), the same
+  // steps at the packing's own mu_f, where contacts at the Coulomb limit
+  // slide. Not by default: the sliding contacts creep, and the relaxations
+  // take 50-100 times longer (bench/results/2026-12-25-frictional-moduli.md).
+  bool at_own_friction = false;
 
   bool dynamic() const { return method != "linear"; }
   bool linear() const { return method != "dynamic"; }
@@ -43,14 +48,14 @@ struct ModuliRequest {
 // before `springs` reads it as auto, which is fresh for the packings such
 // runs could measure without --force).
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ModuliRequest, method, springs, alphas, strains, tangential, friction, damping,
-                                                relative_tolerance, max_steps)
+                                                relative_tolerance, max_steps, at_own_friction)
 
 // The request made concrete for `packing`: springs auto -> own where it is
 // held by friction, else fresh; with own springs, alpha is the law's (an
 // explicit other one, `alphas_given`, is refused: fresh springs take any
 // alpha) and so is the tangential law of the strain steps, whose mu_f is
-// the request's (large: the stick response) and, in a second pass, the
-// packing's own.
+// the request's (large: the stick response) and, with at_own_friction, in
+// a second pass the packing's own (refused with fresh springs).
 ModuliRequest resolve_springs(ModuliRequest request, const System& packing, bool alphas_given);
 
 // Gives `packing` (read from `file`) its static forces with the stored

@@ -1,6 +1,7 @@
 #include "workflow/packing_gates.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/error.h"
 #include "dynamics/integrator.h"
@@ -12,11 +13,30 @@
 
 namespace granpack {
 
-bool held_by_friction(const System& packing) {
-  if (!packing.law().has_tangential()) return false;
-  for (const ContactRecord& c : contact_records(packing))
-    if (c.tangential_force.squaredNorm() > 0.0) return true;
-  return false;
+const char* const springs_choices =
+    "fresh (F_t = 0, alpha k_t: the paper's protocol), own (the packing's own tangential forces and law: a packing held "
+    "by friction, docs/linear_response.md \"Frictional packings\") or auto (own where the packing is held by friction, "
+    "else fresh)";
+
+void require_springs_name(const std::string& springs) {
+  if (springs != "auto" && springs != "fresh" && springs != "own")
+    throw InputError(fmt::format("{}: must be auto, fresh or own", option_value("springs", springs)));
+}
+
+Springs resolve_springs(const std::string& requested, const System& packing, const std::vector<double>& alphas_given) {
+  require_springs_name(requested);
+  if (requested == "fresh" || (requested == "auto" && !held_by_friction(packing))) return Springs::fresh;
+  const ContactLaw& law = packing.law();
+  if (!law.has_tangential())
+    throw InputError(fmt::format("{}: the packing's law has no tangential forces: it has no springs of its own "
+                                 "(fresh springs measure it at any {})",
+                                 option_value("springs", "own"), option("alpha")));
+  if (!alphas_given.empty() && (alphas_given.size() != 1 || alphas_given[0] != law.alpha))
+    throw InputError(fmt::format("{}: a packing measured with its own springs has its law's alpha, {}; {} measures fresh "
+                                 "springs at any alpha",
+                                 option_value("alpha", fmt::format("{}", fmt::join(alphas_given, ","))), law.alpha,
+                                 option_value("springs", "fresh")));
+  return Springs::own;
 }
 
 ResponseGate check_response_gate(const std::string& input, const System& packing, const EquilibriumVerdict& verdict,

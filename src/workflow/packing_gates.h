@@ -25,8 +25,21 @@
 
 #include "dynamics/system.h"
 #include "measure/recorded_verdict.h"
+#include "response/stiffness.h"
 
 namespace granpack {
+
+// --springs (Python springs=): "auto", "fresh" or "own"; InputError naming the option otherwise.
+void require_springs_name(const std::string& springs);
+// What the three mean, for --help and the docstrings.
+extern const char* const springs_choices;
+
+// The springs a linear measurement of `packing` uses: "auto" is own for a
+// packing held by friction (measure/contacts.h), else fresh. Own springs
+// need a law with a tangential part and take its alpha: `alphas_given`
+// (empty: none given) must then be that one alpha. InputError naming the
+// option otherwise.
+Springs resolve_springs(const std::string& requested, const System& packing, const std::vector<double>& alphas_given);
 
 struct ResponseGate {
   bool own_springs = false;
@@ -36,10 +49,6 @@ struct ResponseGate {
   bool forced = false;                       // failed, and let past by --force
   std::vector<std::string> failed_names() const;
 };
-
-// Whether the packing's stored tangential forces are part of its state:
-// its law has a tangential part and some contact carries F_t != 0.
-bool held_by_friction(const System& packing);
 
 // input: the --in file; `packing`: as read, static forces primed; use:
 // what needs the balance (for the message); held_by_friction_advice: what

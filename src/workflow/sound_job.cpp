@@ -100,6 +100,7 @@ json sound_json(const SoundExperiment& e, const SoundSettings& s, const System& 
   j["time_step_s"] = e.time_step;
   j["alpha"] = e.response.alpha;
   j["law"] = s.alpha ? "strain steps (fresh springs alpha k_t, no sliding)" : "the packing's own";
+  j["springs"] = to_string(e.response.springs);  // of the linear response: the pulse's
   j["pulse_friction"] = e.tangential ? json(e.friction) : json(nullptr);
   j["settle"] = {{"applied", e.tangential},
                        {"converged", e.settled},

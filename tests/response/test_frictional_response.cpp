@@ -6,6 +6,8 @@
 // route (C plus the Wallace correction), two independent derivations.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 #include "core/random.h"
@@ -13,7 +15,9 @@
 #include "kernel_differences.h"
 #include "measure/contacts.h"
 #include "protocol/strain_step.h"
+#include "response/contact_network.h"
 #include "response/linear_response.h"
+#include "response/vibrational_modes.h"
 
 using namespace granpack;
 using granpack::testing::engine_forces;
@@ -215,4 +219,48 @@ TEST(FrictionalResponse, APackingHeldByFrictionIsMeasuredAsItIs) {
   LinearResponseOptions fresh;
   const LinearResponse f = linear_response(s, fresh);
   EXPECT_GT(f.unbalanced_force_ratio, 0.1);
+}
+
+TEST(FrictionalModes, TheSymmetricPartHasTheSpectrumOfTheTangent) {
+  // modes with own springs diagonalise S = (H + H^T)/2 (vibrational_modes.h).
+  // The whole non-symmetric D = M^(-1/2) H M^(-1/2) of the same network,
+  // by Eigen's general eigensolver, must have the same spectrum: its
+  // antisymmetric part moves an eigenvalue only at second order.
+  const System s = read_packing(kFrictional2d);
+  ModesOptions o;
+  o.springs = Springs::own;
+  o.method = ModesMethod::dense;
+  const VibrationalModes m = vibrational_modes(s, o);
+  ASSERT_GT(m.stiffness_antisymmetry, 1e-5);
+
+  const ContactNetwork net = contact_network(s, s.law().alpha, o.antiparallel_tolerance, false);
+  std::vector<ContactStiffness> kept;
+  for (const ContactStiffness& c : linearise_own_springs(s, net.records, kMobilisedTolerance, false))
+    if (!net.removed[c.i] && !net.removed[c.j]) kept.push_back(c);
+  const DofMap& dofs = m.dof_map;
+  const Particles& p = s.particles();
+  Eigen::VectorXd inv_sqrt_mass(dofs.count);
+  for (std::size_t g = 0; g < s.size(); ++g)
+    for (int c = 0; c < 6; ++c)
+      if (const int k = dofs.index[g][c]; k >= 0)
+        inv_sqrt_mass(k) = 1.0 / std::sqrt(c < 3 ? p.mass[g] : p.inertia[g] / (p.radius[g] * p.radius[g]));
+  const Eigen::MatrixXd D = inv_sqrt_mass.asDiagonal() * Eigen::MatrixXd(stiffness_matrix(kept, dofs)) * inv_sqrt_mass.asDiagonal();
+  const Eigen::EigenSolver<Eigen::MatrixXd> general(D, false);
+  ASSERT_EQ(general.info(), Eigen::Success);
+  std::vector<double> real;
+  double largest_imaginary = 0.0;
+  for (const auto& z : general.eigenvalues()) {
+    real.push_back(z.real());
+    largest_imaginary = std::max(largest_imaginary, std::abs(z.imag()));
+  }
+  std::sort(real.begin(), real.end());
+  ASSERT_EQ(static_cast<Eigen::Index>(real.size()), m.eigenvalues.size());
+  const double scale = m.eigenvalues.cwiseAbs().maxCoeff();
+  double largest_difference = 0.0;
+  for (std::size_t k = 0; k < real.size(); ++k)
+    largest_difference = std::max(largest_difference, std::abs(real[k] - m.eigenvalues(static_cast<Eigen::Index>(k))));
+  // Second order: antisymmetry^2 = 5e-9 of the largest omega^2 here;
+  // measured 2.1e-9 apart and no imaginary part; bounds 1e-8.
+  EXPECT_LT(largest_difference / scale, 1e-8);
+  EXPECT_LT(largest_imaginary / scale, 1e-8);
 }
