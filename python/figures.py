@@ -270,6 +270,68 @@ def fig_kovermu(rep):
     rep.save(fig, "kovermu", "K/mu versus p (Fig. 6). " + moduli_caption(run), STAT_HEADER, stat_rows(km))
 
 
+# --- beyond the paper: frictional packings measured as they are ---------
+# The experiments' K/mu on glass beads (Domenico; Yin), Sec. IV D; the
+# standard isotropic formula turns it into nu (docs/physics.md).
+EXPERIMENT_K_OVER_MU = (1.1, 1.3)
+
+
+def poisson_standard(k_over_mu):
+    return (3 * k_over_mu - 2) / (2 * (3 * k_over_mu + 1))
+
+
+def fig_friction(rep):
+    run = rep.run
+    fields = ("K", "mu", "K_over_mu", "poisson")
+    fr = {f: run.moduli_by_pressure("sweep_friction", 1.0, f) for f in fields}
+    if not fr["K"]:
+        rep.skip("friction_moduli", "no linear-response moduli of frictional packings (the frictional sweep, or its "
+                 "moduli, did not run)")
+        return
+    fl = {f: run.moduli_by_pressure("sweep3d", 1.0, f) for f in fields}
+    fig, (a, b, c) = plt.subplots(1, 3, figsize=(13, 4))
+    errorbar(a, fr["K"], "K, frictional (own springs)", color="C0")
+    errorbar(a, fr["mu"], "mu, frictional (own springs)", color="C3")
+    if fl["K"]:
+        errorbar(a, fl["K"], "K, frictionless (alpha = 1)", color="C0", fmt="s", mfc="none")
+        errorbar(a, fl["mu"], "mu, frictionless (alpha = 1)", color="C3", fmt="s", mfc="none")
+    a.set_xscale("log")
+    a.set_yscale("log")
+    a.set_xlabel("p [Pa]")
+    a.set_ylabel("modulus [Pa]")
+    a.legend(fontsize=7)
+    errorbar(b, fr["K_over_mu"], "frictional (own springs)", color="C0")
+    if fl["K_over_mu"]:
+        errorbar(b, fl["K_over_mu"], "frictionless (alpha = 1)", color="C1", fmt="s", mfc="none")
+    lo, hi = EXPERIMENT_K_OVER_MU
+    b.axhspan(lo, hi, color="green", alpha=0.15, label=f"experiments (glass beads): {lo} - {hi}")
+    pk = PAPER["K_over_mu_md"]
+    b.axhspan(pk[1] - pk[2], pk[1] + pk[2], color="gray", alpha=0.2, label="paper's MD: 1.05 +- 0.05")
+    b.set_xscale("log")
+    b.set_xlabel("p [Pa]")
+    b.set_ylabel("K / mu")
+    b.legend(fontsize=7)
+    errorbar(c, fr["poisson"], "frictional (own springs)", color="C0")
+    if fl["poisson"]:
+        errorbar(c, fl["poisson"], "frictionless (alpha = 1)", color="C1", fmt="s", mfc="none")
+    c.axhspan(poisson_standard(lo), poisson_standard(hi), color="green", alpha=0.15,
+              label=f"experiments: {poisson_standard(lo):.2f} - {poisson_standard(hi):.2f}")
+    c.set_xscale("log")
+    c.set_xlabel("p [Pa]")
+    c.set_ylabel("Poisson ratio (3K - 2mu) / (2(3K + mu))")
+    c.legend(fontsize=7)
+    rows = [[r[0], r[1], r[2]] + [x for f in fields for x in next(((q[3], q[4]) for q in fr[f] if q[0] == r[0]), (None, None))]
+            + [r[5]] for r in fr["K"]]
+    header = ["p_target", "p_mean", "p_se"] + [x for f in fields for x in (f, f + "_se")] + ["n_seeds"]
+    rep.save(fig, "friction_moduli",
+             "Beyond the paper (Sec. IV D): the moduli of frictional packings measured as they are, with their own tangential "
+             "forces and springs (docs/linear_response.md \"Frictional packings\"; stick response), against pressure, "
+             "beside the frictionless ones at alpha = 1. The paper's open problem: its simulations give "
+             "K/mu about 1.05, the experiments on glass beads 1.1 - 1.3 (Domenico; Yin), nu about 0.15 - 0.19 by the "
+             "standard formula (the paper's 0.28 comes from its misprinted Eq. (18), docs/physics.md). "
+             + moduli_caption(run, "sweep_friction"), header, rows)
+
+
 def fig_gamma(rep):
     run = rep.run
     mu1 = run.moduli_by_pressure("sweep3d", 1.0, "mu")
@@ -670,7 +732,8 @@ def write_report(rep, rows):
 
 
 def paper_references(text):
-    """The paper's figures and equations a text names: "Fig. 3a", "Figs. 4-7" (each), "Eq. (29)", "Eqs. (53)-(60)"."""
+    """The paper's figures, equations and sections a text names: "Fig. 3a", "Figs. 4-7" (each), "Eq. (29)",
+    "Eqs. (53)-(60)", "Sec. IV D"."""
     refs = []
     for first, last, panel in re.findall(r"Figs?\. (\d+)(?:-(\d+))?([a-c]?)", text):
         refs += [f"Fig. {n}{panel if not last else ''}" for n in range(int(first), int(last or first) + 1)]
@@ -679,6 +742,7 @@ def paper_references(text):
         if "-" in group and len(numbers) == 2 and numbers[0].isdigit() and numbers[1].isdigit():
             numbers = [str(n) for n in range(int(numbers[0]), int(numbers[1]) + 1)]
         refs += [f"Eq. ({n})" for n in numbers]
+    refs += [f"Sec. {s}" for s in re.findall(r"Sec\. ([IVX]+(?: [A-H]\b)?)", text)]
     return list(dict.fromkeys(refs))
 
 
@@ -694,7 +758,8 @@ def compact_references(refs):
             runs.append([n, n])
     equations = [f"({a})" if a == b else f"({a})-({b})" for a, b in runs]
     eq = ("Eq. " if len(numbers) == 1 else "Eqs. ") + ", ".join(equations) if equations else ""
-    return ", ".join(figures + ([eq] if eq else []))
+    sections = [r for r in refs if r.startswith("Sec.")]
+    return ", ".join(figures + ([eq] if eq else []) + sections)
 
 
 def anchor(title):
@@ -783,6 +848,7 @@ def main(argv):
     fig_mu13(rep, "mu13_a", "sweep3d", 3, "K", "Pa")
     fig_mu13(rep, "mu13_b", "sweep3d", 3, "mu", "Pa")
     fig_kovermu(rep)
+    fig_friction(rep)
     fig_alpha(rep)
     fig_nonaffine(rep)
     fig_gamma(rep)

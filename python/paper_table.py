@@ -63,6 +63,11 @@ PAPER = {
                    None, "greater", "Eq. (34), Fig. 5"),
     "emt_over_md_mu_low_p": ("mu_EMT / mu_MD at the lowest pressure, alpha = 1 ('EMT overestimates mu at low p')", 1.0,
                              None, "greater", "Fig. 5b"),
+    # Beyond the paper: the experiments the paper compares with (Sec. IV D) against granpack's frictional packings.
+    "K_over_mu_friction": ("beyond the paper: K/mu of frictional packings (own springs) at 100 kPa, against the "
+                           "experiments on glass beads (Domenico; Yin)", (1.1, 1.3), None, "range", "Sec. IV D"),
+    "poisson_friction": ("beyond the paper: Poisson ratio (standard formula) of frictional packings at 100 kPa, against "
+                         "the experiments' K/mu turned into nu", (0.151, 0.194), None, "range", "Sec. IV D"),
     "K_over_corrected_emt": ("K_MD / K_corrected-EMT at 100 kPa, alpha = 1 ('corrected EMT matches K')", 1.0, None,
                              "value", "Fig. 5a"),
 }
@@ -91,6 +96,12 @@ NOTES = {
             "\"Grains\"); not explained further",
     "a_2d": "fitted over the run's pressure range on the 1.4 mixture (docs/physics.md \"Grains\"); not explained further",
     "affine_vs_emt": "the paper says 'about 10 %'; granpack's sigma alone is compared",
+    "K_over_mu_friction": "granpack's frictional packings are assembled from a gas with mu_f = 0.3 and keep few contacts "
+                          "(Z_nr about 4.7 against 6 without friction); with fewer contacts the shear modulus falls "
+                          "further than the bulk one, so K/mu lies above the experiments' band and rises as p falls, "
+                          "while the frictionless packings lie below it (the K/mu row above); which preparation the "
+                          "experiments' beads resemble is not settled here",
+    "poisson_friction": "follows the K/mu of the frictional packings (the row above)",
     "single_particle_mu0": "the paper reads about 100 MPa off its Fig. 12",
     "emt_K_prefactor_alpha0": "EMT prefactors depend on the packing's phi and Z, which differ slightly from the paper's",
     "emt_mu_prefactor_alpha0": "EMT prefactors depend on the packing's phi and Z, which differ slightly from the paper's",
@@ -187,6 +198,10 @@ def granpack_values(run):
     put("poisson_md_standard", *run.at_reference(lin(1.0, "poisson"))[:2], msrc + " field poisson")
     put("poisson_md_printed", *run.at_reference(lin(1.0, "poisson_as_printed_in_paper"))[:2],
         msrc + " field poisson_as_printed_in_paper")
+
+    fsrc = "moduli/sweep_friction/*/summary.json (linear response, own springs)"
+    put("K_over_mu_friction", *run.at_reference(lin(1.0, "K_over_mu"), "sweep_friction")[:2], fsrc)
+    put("poisson_friction", *run.at_reference(lin(1.0, "poisson"), "sweep_friction")[:2], fsrc + " field poisson")
 
     r1 = run.reference_run()
     e1 = run.emt("sweep3d", r1["name"], 1.0) if r1 else None

@@ -163,6 +163,13 @@ std::vector<StageJob> moduli_jobs(const fs::path& dir, const ReproduceScale& s) 
                                    join(reference ? s.reference_alphas : s.alphas), "--out", out.string()},
                                   out, dir / "logs" / "moduli" / (p.sweep + "_" + p.name + ".log")));
     }
+  // Beyond the paper: the frictional packings as they are, with their own
+  // springs (the default for a packing held by friction; its law's alpha).
+  for (const Packing& p : converged_packings(dir, "sweep_friction")) {
+    const fs::path out = dir / "moduli" / p.sweep / p.name;
+    jobs.push_back(granpack_job({"moduli", "--in", p.file.string(), "--method", "linear", "--out", out.string()}, out,
+                                dir / "logs" / "moduli" / (p.sweep + "_" + p.name + ".log")));
+  }
   return jobs;
 }
 
@@ -370,7 +377,7 @@ ReproduceScale reproduce_scale(const std::string& name) {
     s.N_friction = 300;
     s.pressures_Pa = {1e4, 1e5, 1e6, 1e7, 1e8};
     s.pressures_2d_N_per_m = {2.0, 20.0, 200.0, 2e3, 2e4};
-    s.pressures_friction_Pa = {1e5, 1e6};
+    s.pressures_friction_Pa = {1e4, 1e5, 1e6};
     s.N_uniaxial = 1000;
     s.N_sound = 2000;
     s.sound_pressures_Pa = {1e5, 1e6};
@@ -380,7 +387,7 @@ ReproduceScale reproduce_scale(const std::string& name) {
     s.dynamic_alphas = {1.0};
     s.dynamic_relative_tolerance = 1e-4;
     s.note = "quick scale: N = 1000 (2D: 500), five pressures from 10 kPa, two seeds; a small frictional sweep "
-             "(Fig. 3b: N = 300, two pressures); one frictional packing under uniaxial compression (Fig. 11a: N = "
+             "(Fig. 3b and the frictional moduli: N = 300, three pressures); one frictional packing under uniaxial compression (Fig. 11a: N = "
              "1000, sigma_zz = 10 kPa); sound pulses through N = 2000 long packings at two pressures; strain steps at alpha = 1 only (the paper's G(t) is at "
              "alpha = 0.2)";
   } else if (name == "paper") {  // the paper's N (docs/physics.md): hours
@@ -388,7 +395,7 @@ ReproduceScale reproduce_scale(const std::string& name) {
     s.N_finite_size = 432;
     s.pressures_Pa = {1e4, 3e4, 1e5, 3e5, 1e6, 3e6, 1e7, 1e8};
     s.pressures_2d_N_per_m = {2.0, 6.0, 20.0, 60.0, 200.0, 600.0, 2e3, 2e4};
-    s.pressures_friction_Pa = {1e4, 1e5, 1e6, 1e7};
+    s.pressures_friction_Pa = {1e4, 1e5, 1e6, 1e7, 1e8};
     s.seeds = 3;
     s.alphas = all_alphas;
     s.reference_alphas = all_alphas;
@@ -438,7 +445,7 @@ std::vector<Stage> reproduce_stages(const ReproduceScale& s, bool has_analyze, c
       return sound_jobs(d, s);
     };
   }
-  add("moduli", "elastic moduli by linear response (Figs. 4-7, 9 and the velocities figure)", true).jobs =
+  add("moduli", "elastic moduli by linear response (Figs. 4-7, 9, the velocities figure and the frictional moduli)", true).jobs =
       [s](const fs::path& d) { return moduli_jobs(d, s); };
   add("moduli_dynamic", "the paper's strain steps at the reference pressure (Figs. 7, 8)", false).jobs =
       [s](const fs::path& d) { return dynamic_jobs(d, s); };
