@@ -9,6 +9,8 @@ set -euo pipefail
 # (libspectra-dev, the Lanczos eigensolver of the vibrational modes), GSL, CLI11, tomlplusplus,
 # nlohmann_json, fmt, HDF5, pybind11 (the Python module, python/granpack);
 # Python: matplotlib, numpy, h5py, pytest (the Python package's tests);
+# venv, pip, setuptools and wheel: `pip install .` into a virtual
+# environment (docs/python.md "Installing");
 # distributed (Dask) and mpi4py with OpenMPI: the sweeps' executors
 # (granpack.sweep, docs/python.md "Sweeps on Dask or MPI").
 # libomp-dev: OpenMP for clang (the fuzz build's find_package(OpenMP)).
@@ -24,6 +26,7 @@ packages=(
   libhdf5-dev hdf5-tools
   python3 python3-dev python3-matplotlib python3-numpy python3-h5py
   pybind11-dev python3-pytest
+  python3-venv python3-pip python3-setuptools python3-wheel
   python3-distributed python3-mpi4py openmpi-bin
   lammps
   clang libclang-rt-14-dev libomp-dev

@@ -78,6 +78,10 @@ else()
 endif()
 add_test(NAME check_layers COMMAND ${GRANPACK_LAYER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(check_layers PROPERTIES LABELS unit)
+# docs/cli.md holds every command's --help as the program prints it.
+add_test(NAME check_cli_doc COMMAND ${GRANPACK_LAYER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_cli_doc.py $<TARGET_FILE:granpack>
+                                    ${PROJECT_SOURCE_DIR}/docs/cli.md)
+set_tests_properties(check_cli_doc PROPERTIES LABELS interface)
 
 # Theory (pure functions) and linear response tests.
 add_subdirectory(theory)

@@ -1,4 +1,4 @@
-// Bad input (README.md "Commands"): exit 2, a message that
+// Bad input (docs/cli.md "Common to every command"): exit 2, a message that
 // names the key or file and what is allowed, and no partial output.
 #include <gtest/gtest.h>
 

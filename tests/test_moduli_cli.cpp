@@ -1,5 +1,5 @@
-// granpack moduli (interface): the documented summary fields (README.md
-// "Commands"), traces.csv, alpha lists keyed by alpha, a packing out of
+// granpack moduli (interface): the documented summary fields (docs/cli.md
+// "granpack moduli"), traces.csv, alpha lists keyed by alpha, a packing out of
 // equilibrium refused with exit 2 unless --force, and a singular linear
 // response reported by its status with null moduli.
 #include <gtest/gtest.h>

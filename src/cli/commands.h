@@ -1,4 +1,4 @@
-// The granpack subcommands (README.md "Commands"). Each add_*_command
+// The granpack subcommands (docs/cli.md "Common to every command"). Each add_*_command
 // registers one subcommand on the application and sets its callback; the
 // callback throws InputError (exit 2) or PhysicsError (exit 1) and main()
 // maps them onto exit codes. Each lives in its own cmd_*.cpp.

@@ -61,12 +61,21 @@ Server start_server(const std::string& url) {
   const int err = mkstemp(name);
   if (err < 0) throw std::runtime_error("--executor: cannot create a temporary file");
   close(err);
-  std::vector<std::string> args{GRANPACK_MODULE_PYTHON, "-m", "granpack.sweep", "--serve", url, "--binary", current_executable().string()};
+  // An installed package's console script (python/granpack/_command.py)
+  // names its own interpreter and package directory; a build tree's binary
+  // uses the ones it was built with.
+  const auto setting = [](const char* variable, const char* built) {
+    const char* given = std::getenv(variable);
+    return std::string(given && *given ? given : built);
+  };
+  const std::string python = setting("GRANPACK_MODULE_PYTHON", GRANPACK_MODULE_PYTHON);
+  const std::string package_dir = setting("GRANPACK_PYTHON_PACKAGE_DIR", GRANPACK_PYTHON_PACKAGE_DIR);
+  std::vector<std::string> args{python, "-m", "granpack.sweep", "--serve", url, "--binary", current_executable().string()};
   std::vector<std::string> env;
   const char* old = std::getenv("PYTHONPATH");
   for (char** e = environ; *e != nullptr; ++e)
     if (std::string(*e).rfind("PYTHONPATH=", 0) != 0) env.emplace_back(*e);
-  env.push_back(std::string("PYTHONPATH=") + GRANPACK_PYTHON_PACKAGE_DIR + (old ? std::string(":") + old : ""));
+  env.push_back(std::string("PYTHONPATH=") + package_dir + (old ? std::string(":") + old : ""));
   std::vector<char*> argv, envp;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -1,4 +1,4 @@
-// granpack: one program, one subcommand per job (README.md "Commands").
+// granpack: one program, one subcommand per job (docs/cli.md "Common to every command").
 // Exit codes: 0 success, 2 bad usage or input, 1 physics failure.
 #include <fmt/core.h>
 

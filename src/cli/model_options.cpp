@@ -3,7 +3,7 @@
 namespace granpack::cli {
 
 void ModelOptions::add_to(CLI::App& cmd) {
-  cmd.add_option("--config", config_path, "TOML file with [material], [contact], [grains], [dynamics] (see README)");
+  cmd.add_option("--config", config_path, "TOML file with [material], [contact], [grains], [dynamics] (docs/cli.md \"Configuration files\")");
   cmd.add_option("--alpha", alpha, "tangential stiffness scale alpha in [0, 1] (Eq. (38))");
   cmd.add_option("--friction-coefficient", friction, "Coulomb coefficient mu_f >= 0");
   cmd.add_option("--tangential", tangential, "tangential forces: on (Mindlin) or off (frictionless)")

@@ -1,4 +1,4 @@
-// What every command writes into its --out directory (README.md "Commands"):
+// What every command writes into its --out directory (docs/cli.md "Common to every command"):
 // summary.json (named fields, SI units), log.jsonl (one JSON object per line
 // as the run goes), and, on a terminal, a progress line. The directory is
 // created only when the first file is written, after all input has been

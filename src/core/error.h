@@ -1,4 +1,4 @@
-// Error types that map onto granpack's exit codes (README.md "Commands"):
+// Error types that map onto granpack's exit codes (docs/cli.md "Common to every command"):
 //   InputError   -> exit 2 (bad usage or input; the message names the key,
 //                   the value and what is allowed)
 //   PhysicsError -> exit 1 (e.g. no equilibrium reached; with a diagnosis)

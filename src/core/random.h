@@ -1,6 +1,6 @@
 // Seeded random numbers with a portable mapping to doubles, so that the same
 // seed gives the same gas on every platform. The engine state is saved in
-// packing.h5 (README.md "Files") as its textual representation.
+// packing.h5 (docs/cli.md "Files") as its textual representation.
 #pragma once
 
 #include <cstdint>

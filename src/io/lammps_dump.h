@@ -1,5 +1,5 @@
 // LAMMPS text dumps (`dump custom`), read and written, so that packings go
-// to and from LAMMPS, OVITO and ParaView (README.md "Files").
+// to and from LAMMPS, OVITO and ParaView (docs/cli.md "Files").
 //
 // Columns written: id type radius x y z vx vy vz omegax omegay omegaz fx fy fz.
 // Columns read: id, x y z, radius (or diameter) are required; type, vx..,

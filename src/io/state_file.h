@@ -1,4 +1,4 @@
-// packing.h5: the complete state of a run (README.md "Files"), readable with
+// packing.h5: the complete state of a run (docs/cli.md "Files"), readable with
 // h5py. Reading it back and continuing gives the same trajectory bit for
 // bit, because it holds everything the next step depends on:
 //   /            attrs format="granpack-state", format_version, program_version,

@@ -62,10 +62,12 @@ class DaskCluster:
         self.address = "tcp://127.0.0.1:%d" % self.port
         self.procs = []
         self.log = open(log_dir / "dask.log", "w")
-        self.procs.append(self._start(["dask", "scheduler", "--host", "127.0.0.1", "--port", str(self.port),
-                                       "--no-dashboard"]))
-        self.workers = [self._start(["dask", "worker", self.address, "--nthreads", "1", "--no-nanny", "--no-dashboard",
-                                     "--name", "w%d" % k]) for k in range(workers)]
+        # This interpreter's Dask: the workers import granpack as it does (an installed package, or PYTHONPATH).
+        dask = [sys.executable, "-m", "distributed.cli."]
+        self.procs.append(self._start([dask[0], dask[1], dask[2] + "dask_scheduler", "--host", "127.0.0.1", "--port",
+                                       str(self.port), "--no-dashboard"]))
+        self.workers = [self._start([dask[0], dask[1], dask[2] + "dask_worker", self.address, "--nthreads", "1",
+                                     "--no-nanny", "--no-dashboard", "--name", "w%d" % k]) for k in range(workers)]
         self.procs += self.workers
         from distributed import Client
         with Client(self.address, timeout=30) as c:  # bounded: the scheduler and its workers are up
