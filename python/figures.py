@@ -280,6 +280,18 @@ def poisson_standard(k_over_mu):
     return (3 * k_over_mu - 2) / (2 * (3 * k_over_mu + 1))
 
 
+def friction_panel(ax, frictional, frictionless, ylabel, band, band_label):
+    """One ratio against p: the frictional packings, the frictionless ones, the experiments' band."""
+    errorbar(ax, frictional, "frictional (own springs)", color="C0")
+    if frictionless:
+        errorbar(ax, frictionless, "frictionless (alpha = 1)", color="C1", fmt="s", mfc="none")
+    ax.axhspan(*band, color="green", alpha=0.15, label=band_label)
+    ax.set_xscale("log")
+    ax.set_xlabel("p [Pa]")
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=7)
+
+
 def fig_friction(rep):
     run = rep.run
     fields = ("K", "mu", "K_over_mu", "poisson")
@@ -300,26 +312,13 @@ def fig_friction(rep):
     a.set_xlabel("p [Pa]")
     a.set_ylabel("modulus [Pa]")
     a.legend(fontsize=7)
-    errorbar(b, fr["K_over_mu"], "frictional (own springs)", color="C0")
-    if fl["K_over_mu"]:
-        errorbar(b, fl["K_over_mu"], "frictionless (alpha = 1)", color="C1", fmt="s", mfc="none")
     lo, hi = EXPERIMENT_K_OVER_MU
-    b.axhspan(lo, hi, color="green", alpha=0.15, label=f"experiments (glass beads): {lo} - {hi}")
     pk = PAPER["K_over_mu_md"]
     b.axhspan(pk[1] - pk[2], pk[1] + pk[2], color="gray", alpha=0.2, label="paper's MD: 1.05 +- 0.05")
-    b.set_xscale("log")
-    b.set_xlabel("p [Pa]")
-    b.set_ylabel("K / mu")
-    b.legend(fontsize=7)
-    errorbar(c, fr["poisson"], "frictional (own springs)", color="C0")
-    if fl["poisson"]:
-        errorbar(c, fl["poisson"], "frictionless (alpha = 1)", color="C1", fmt="s", mfc="none")
-    c.axhspan(poisson_standard(lo), poisson_standard(hi), color="green", alpha=0.15,
-              label=f"experiments: {poisson_standard(lo):.2f} - {poisson_standard(hi):.2f}")
-    c.set_xscale("log")
-    c.set_xlabel("p [Pa]")
-    c.set_ylabel("Poisson ratio (3K - 2mu) / (2(3K + mu))")
-    c.legend(fontsize=7)
+    friction_panel(b, fr["K_over_mu"], fl["K_over_mu"], "K / mu", (lo, hi), f"experiments (glass beads): {lo} - {hi}")
+    band = (poisson_standard(lo), poisson_standard(hi))
+    friction_panel(c, fr["poisson"], fl["poisson"], "Poisson ratio (3K - 2mu) / (2(3K + mu))", band,
+                   f"experiments: {band[0]:.2f} - {band[1]:.2f}")
     rows = [[r[0], r[1], r[2]] + [x for f in fields for x in next(((q[3], q[4]) for q in fr[f] if q[0] == r[0]), (None, None))]
             + [r[5]] for r in fr["K"]]
     header = ["p_target", "p_mean", "p_se"] + [x for f in fields for x in (f, f + "_se")] + ["n_seeds"]
