@@ -1,5 +1,7 @@
 #include "python/arguments.h"
 
+#include <cmath>
+
 namespace granpack::python {
 
 namespace py = pybind11;
@@ -21,6 +23,14 @@ bool is_number(const py::handle& v) { return !is_text(v) && py::hasattr(v, "__fl
 double number_argument(const py::handle& value, const std::string& name) {
   if (!is_number(value)) refuse(value, name, "a number");
   return py::float_(py::reinterpret_borrow<py::object>(value)).cast<double>();
+}
+
+long long whole_number_argument(const py::handle& value, const std::string& name) {
+  constexpr const char* expected = "a whole number (such as 1000 or 1e4)";
+  if (!is_number(value)) refuse(value, name, expected);
+  const double x = number_argument(value, name);
+  if (!std::isfinite(x) || x != std::floor(x) || std::abs(x) > 9.0e15) refuse(value, name, expected);
+  return static_cast<long long>(x);
 }
 
 std::vector<double> number_list_argument(const py::handle& value, const std::string& name) {

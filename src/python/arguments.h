@@ -15,6 +15,9 @@ namespace granpack::python {
 
 // A real number (int, float, numpy scalar; not a string).
 double number_argument(const pybind11::handle& value, const std::string& name);
+// A whole number: an int, a numpy integer, or a float with no fractional
+// part (N=1e4, as --N 1e4 on the command line).
+long long whole_number_argument(const pybind11::handle& value, const std::string& name);
 // A number (one item) or a sequence of numbers.
 std::vector<double> number_list_argument(const pybind11::handle& value, const std::string& name);
 // value.cast<T>(), or TypeError saying that `name` takes `expected`.

@@ -37,14 +37,14 @@ py::dict trajectory_arrays(const std::vector<TrajectoryPoint>& points) {
   return out;
 }
 
-py::dict prepare(long long n, const std::optional<double>& p, int dim, bool friction, const std::string& protocol, const std::string& relaxer,
+py::dict prepare(const py::object& n, const std::optional<double>& p, int dim, bool friction, const std::string& protocol, const std::string& relaxer,
                  const std::string& cell, std::uint64_t seed, const py::object& aspect, double initial_phi,
                  double compression_rate, double pressure_tolerance, double force_tolerance, std::uint64_t max_steps,
                  double time_step, double max_time, double max_overlap, const std::optional<std::string>& config,
                  const std::optional<double>& alpha, const std::optional<double>& friction_coefficient,
                  const py::object& progress) {
   PrepareRequest request;
-  request.N = n;
+  request.N = whole_number_argument(n, "N");
   request.p = p;
   request.dim = dim;
   request.friction = friction ? "on" : "off";

@@ -217,6 +217,11 @@ def test_python_users_get_the_exceptions_and_types_they_expect(packing, tmp_path
     # N = -5: the library's refusal, not a pybind TypeError.
     with pytest.raises(ValueError, match=r"N = -5: need at least one grain"):
         granpack.prepare(N=-5)
+    # A count written as a float is a count (N=1e4, as --N 1e4); a fraction or a string is a plain TypeError.
+    assert granpack.prepare(N=60.0, p=1e6, seed=1)["packing"].N == 60
+    for bad in (60.5, "60"):
+        with pytest.raises(TypeError, match=r"^N = .*: expected a whole number"):
+            granpack.prepare(N=bad, p=1e6)
 
 
 def test_a_packing_out_of_balance_raises_convergence_error(packing, tmp_path):
