@@ -4,8 +4,9 @@ The Python files come from python/granpack; the compiled module _granpack
 and the granpack binary from the CMake build tree (GRANPACK_BUILD_DIR,
 default ./build), which is configured (Release) when it does not exist and
 brought up to date otherwise, so an install after `make` compiles nothing.
-The binary ships inside the package (granpack/bin/granpack) and the
-`granpack` console script runs it (granpack/_command.py).
+The binary ships inside the package (granpack/bin/granpack), with the
+scripts it draws its figures with (granpack/scripts), and the `granpack`
+console script runs it (granpack/_command.py).
 """
 import os
 import shutil
@@ -40,6 +41,12 @@ class BuildFromCMake(build_py):
             shutil.copy2(os.path.join(build, "python", "granpack", name), package)
         os.makedirs(os.path.join(package, "bin"), exist_ok=True)
         shutil.copy2(os.path.join(build, "granpack"), os.path.join(package, "bin", "granpack"))
+        # The scripts the commands draw their figures with (src/cli/python_scripts.h).
+        scripts = os.path.join(package, "scripts")
+        os.makedirs(scripts, exist_ok=True)
+        for name in os.listdir(os.path.join(HERE, "python")):
+            if name.endswith(".py"):
+                shutil.copy2(os.path.join(HERE, "python", name), scripts)
         with open(os.path.join(package, "_build.py"), "w") as f:
             f.write("import os\n\n# The granpack command installed with this package.\n"
                     "BINARY = os.path.join(os.path.dirname(os.path.abspath(__file__)), \"bin\", \"granpack\")\n")

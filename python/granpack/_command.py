@@ -2,7 +2,8 @@
 that ships inside it (granpack/bin/granpack), telling it which Python and
 which package directory its sweeps' executors use (this interpreter, this
 installation: Dask and MPI workers on the same environment need no
-PYTHONPATH)."""
+PYTHONPATH) and where the scripts that draw its figures are
+(granpack/scripts)."""
 import os
 import sys
 
@@ -11,5 +12,7 @@ def main():
     from . import _build
 
     os.environ.setdefault("GRANPACK_MODULE_PYTHON", sys.executable)
-    os.environ.setdefault("GRANPACK_PYTHON_PACKAGE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    here = os.path.dirname(os.path.abspath(__file__))
+    os.environ.setdefault("GRANPACK_PYTHON_PACKAGE_DIR", os.path.dirname(here))
+    os.environ.setdefault("GRANPACK_SCRIPTS_DIR", os.path.join(here, "scripts"))
     os.execv(_build.BINARY, [_build.BINARY] + sys.argv[1:])

@@ -24,6 +24,7 @@
 #include "cli/commands.h"
 #include "cli/equilibrium_options.h"
 #include "cli/run_output.h"
+#include "cli/python_scripts.h"
 #include "core/error.h"
 #include "io/atomic_write.h"
 #include "io/force_network_files.h"
@@ -52,8 +53,9 @@ std::string segments_csv(const std::vector<io::ForceSegment>& segments) {
 }
 
 void render(const std::filesystem::path& csv, const std::filesystem::path& png, int axis, int dim, const std::string& title) {
-  const std::string cmd = fmt::format("'{}' '{}/python/render_chains.py' --in '{}' --out '{}' --axis {} --dim {} --title '{}'",
-                                      GRANPACK_PYTHON, GRANPACK_SOURCE_DIR, csv.string(), png.string(), "xyz"[axis], dim, title);
+  const std::string cmd = fmt::format("'{}' '{}' --in '{}' --out '{}' --axis {} --dim {} --title '{}'", GRANPACK_PYTHON,
+                                      python_script("render_chains.py").string(), csv.string(), png.string(), "xyz"[axis], dim,
+                                      title);
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error(fmt::format("rendering {} failed: {}", png.string(), cmd));
 }
 

@@ -10,6 +10,7 @@
 #include "cli/commands.h"
 #include "cli/equilibrium_options.h"
 #include "cli/run_output.h"
+#include "cli/python_scripts.h"
 #include "core/error.h"
 #include "io/atomic_write.h"
 #include "io/state_file.h"
@@ -58,7 +59,7 @@ void run_modes(const ModesCliOptions& o) {
   out.write_summary(summary);
   if (!o.no_plots) {
     const std::string cmd =
-        fmt::format("'{}' '{}/python/plot_modes.py' '{}'", GRANPACK_PYTHON, GRANPACK_SOURCE_DIR, out.dir().string());
+        fmt::format("'{}' '{}' '{}'", GRANPACK_PYTHON, python_script("plot_modes.py").string(), out.dir().string());
     if (std::system(cmd.c_str()) != 0) throw std::runtime_error(fmt::format("plotting failed: {}", cmd));
   }
   const PlateauOnset& plateau = report.plateau;

@@ -27,6 +27,7 @@
 #include "cli/executor_jobs.h"
 #include "workflow/reproduce_plan.h"
 #include "cli/run_output.h"
+#include "cli/python_scripts.h"
 #include "core/error.h"
 #include "io/atomic_write.h"
 #include "io/json_values.h"
@@ -217,7 +218,7 @@ void run_reproduce(const ReproduceOptions& o, bool has_analyze) {
   const ReproduceScale scale = scale_for(o.scale, earlier, out_dir);
   const json plan_scale = scale;
   const std::string python = GRANPACK_PYTHON;
-  const fs::path script = fs::path(GRANPACK_SOURCE_DIR) / "python" / "figures.py";
+  const fs::path script = python_script("figures.py");
   const std::vector<Stage> stages = reproduce_stages(scale, has_analyze, python, script);
 
   RunOutput out(dir, "reproduce", earlier.is_null() ? LogStart::Fresh : LogStart::Continued);

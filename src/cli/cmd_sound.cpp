@@ -11,6 +11,7 @@
 #include "cli/parse_errors.h"
 #include "cli/equilibrium_options.h"
 #include "cli/run_output.h"
+#include "cli/python_scripts.h"
 #include "core/error.h"
 #include "io/atomic_write.h"
 #include "io/state_file.h"
@@ -97,8 +98,8 @@ void run_sound(SoundOptions o) {
   out.write_summary(summary);
 
   if (!o.no_plots) {
-    const std::string cmd = fmt::format("'{}' '{}/python/plot_sound.py' '{}'", GRANPACK_PYTHON, GRANPACK_SOURCE_DIR,
-                                        out.dir().string());
+    const std::string cmd =
+        fmt::format("'{}' '{}' '{}'", GRANPACK_PYTHON, python_script("plot_sound.py").string(), out.dir().string());
     if (std::system(cmd.c_str()) != 0) throw std::runtime_error(fmt::format("plotting failed: {}", cmd));
   }
   fmt::print("sound: {} pulses in {:.1f} s -> {}\n", e.pulses.size(), e.seconds, o.out);

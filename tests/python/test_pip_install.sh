@@ -25,4 +25,6 @@ print("installed:", granpack.__file__, "phi", r["phi"])
 PY
 v/bin/granpack --help | head -1
 v/bin/granpack prepare --N 100 --p 1e6 --out prep > /dev/null
+v/bin/granpack modes --in prep/packing.h5 --out modes > /dev/null  # its figure by the package's own plot_modes.py
+test -s modes/dos.png
 GRANPACK_BIN="$scratch/v/bin/granpack" v/bin/python -m pytest -q -p no:cacheprovider -k dask "$src/tests/python/test_sweep_executors.py"
