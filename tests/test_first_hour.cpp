@@ -87,6 +87,8 @@ TEST_F(FirstHour, ARerunStartsItsLogAnew) {
 
 TEST_F(FirstHour, TheProgressLineNamesZWithoutRattlers) {
   // The progress line is written to a terminal only: `script` gives the command one.
+  // Where no pseudo-terminal can be made (a chroot without /dev/pts), there is none to test.
+  if (std::system("script -qec true /dev/null > /dev/null 2>&1") != 0) GTEST_SKIP() << "script cannot create a pseudo-terminal here";
   const fs::path log = dir / "terminal.log";
   const std::string cmd = fmt::format("script -qec \"'{}' prepare --N 30 --out '{}'\" /dev/null > '{}' 2>&1",
                                       std::getenv("GRANPACK_BIN"), (dir / "p").string(), log.string());
