@@ -277,7 +277,9 @@ LinearResponse linear_response(const System& system, const LinearResponseOptions
       for (const ContactStiffness& c : slid)
         if (!net.removed[c.i] && !net.removed[c.j]) sliding[k++].sliding = c.sliding;
       std::optional<Eigen::MatrixXd> q_sliding;
-      if (solve_lu(assemble(sliding), q_sliding).empty()) {
+      out.sliding_message = solve_lu(assemble(sliding), q_sliding);
+      if (out.sliding_message.empty()) {
+        out.sliding_message = "ok";
         out.B_sliding = stress_strain_tensor(sliding, &dofs, *q_sliding, strains, out.stress, out.volume, dim);
         out.B_sliding_moduli = moduli_of(out.B_sliding, dim);
       } else {

@@ -89,6 +89,7 @@ struct LinearResponse {
   std::size_t mobilised_contacts = 0;
   VoigtMatrix B_sliding;  // empty without mobilised contacts
   Moduli B_sliding_moduli;
+  std::string sliding_message;  // "ok", or why B_sliding is NaN (with many contacts sliding the network can be floppy)
 
   Mat3 stress = Mat3::Zero();  // prestress, Love–Weber (with F_t for own springs, else F_t = 0), compressive positive
   double pressure = 0.0;

@@ -218,6 +218,9 @@ ModuliTally measure_moduli(const System& packing, const ModuliRequest& r, const 
       if (report.note) {
         if (!lr.ok()) report.note(fmt::format("moduli: alpha {}: linear response {}: {}", alpha, to_string(lr.status), lr.message));
         report.note(result_line(alpha, "linear", tally.linear[key]));
+        if (lr.ok() && !lr.sliding_message.empty() && lr.sliding_message != "ok")
+          report.note(fmt::format("moduli: alpha {}: with its {} mobilised contacts sliding: {}", alpha, lr.mobilised_contacts,
+                                  lr.sliding_message));
       }
     }
     if (r.dynamic() && r.linear() && !own_friction) tally.difference[key] = difference_json(tally.dynamic[key], tally.linear[key]);

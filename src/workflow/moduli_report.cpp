@@ -98,6 +98,7 @@ json linear_json(const LinearResponse& r, double phi, double rho_g, double wall)
     if (r.B_sliding.size() > 0) {
       json sliding = moduli_json(r.B_sliding_moduli, r.B_affine_moduli, r.dim, phi, rho_g);
       sliding["B"] = matrix_json(r.B_sliding);
+      sliding["message"] = r.sliding_message;
       j["sliding"] = sliding;
     }
   }
