@@ -13,6 +13,7 @@
 #include "workflow/option_names.h"
 #include "protocol/relaxation_schedule.h"
 #include "protocol/strain_step.h"
+#include "measure/contacts.h"
 #include "workflow/packing_gates.h"
 
 namespace granpack {
@@ -68,15 +69,19 @@ std::string result_line(double alpha, const char* method, const json& j) {
 
 // The strain steps work on a few copies of the packing; the linear response
 // factorises a stiffness matrix with dim translations (+ rotations, alpha >
-// 0: assume them) per grain and one block per contact.
-MemoryEstimate moduli_memory(const System& fresh, bool dynamic, bool linear) {
+// 0: assume them) per grain and one block per contact: by Cholesky, or with
+// the packing's own springs by UMFPACK's LU, which keeps both triangles and
+// its frontal work: 3.5 times the Cholesky factor's estimate, as measured
+// at N = 3000 and 10^4 (bench/results/2026-12-25-frictional-moduli.md).
+constexpr double kLuOverCholesky = 3.5;
+MemoryEstimate moduli_memory(const System& fresh, bool dynamic, bool linear, bool lu) {
   const double n = static_cast<double>(fresh.size());
   MemoryEstimate e = 3.0 * system_memory(n, fresh.dim());
   if (!linear) return e;
   const double per_grain = fresh.dim() == 3 ? 6.0 : 3.0;
   const double contacts = static_cast<double>(fresh.last_forces().contacts);
   const double nnz = n * per_grain * (per_grain + 1.0) / 2.0 + contacts * per_grain * per_grain;
-  const MemoryEstimate factor = factor_memory(n * per_grain, nnz, fresh.dim());
+  const MemoryEstimate factor = (lu ? kLuOverCholesky : 1.0) * factor_memory(n * per_grain, nnz, fresh.dim());
   return dynamic ? e + factor : system_memory(n, fresh.dim()) + factor;
 }
 
@@ -84,8 +89,9 @@ MemoryEstimate moduli_memory(const System& fresh, bool dynamic, bool linear) {
 
 void require_moduli_memory(System& packing, const std::string& file, const ModuliRequest& request) {
   prime_forces(packing);  // the contacts the memory estimate counts
+  const bool lu = request.springs == "own" || (request.springs == "auto" && held_by_friction(packing));
   require_memory(fmt::format("{} (N = {}, {})", option_value("in", file), packing.size(), option_value("method", request.method)),
-                 moduli_memory(packing, request.dynamic(), request.linear()));
+                 moduli_memory(packing, request.dynamic(), request.linear(), lu));
 }
 
 void ModuliRequest::validate() const {

@@ -60,7 +60,8 @@ ModuliRequest resolve_springs(ModuliRequest request, const System& packing, bool
 
 // Gives `packing` (read from `file`) its static forces with the stored
 // history and refuses (InputError naming --in, core/memory_estimate.h) a
-// request whose strain steps or factorisation would not fit in memory.
+// request whose strain steps or factorisation (Cholesky; LU for a packing
+// measured with its own springs) would not fit in memory.
 void require_moduli_memory(System& packing, const std::string& file, const ModuliRequest& request);
 
 // What the loop has measured: keyed by alpha.
