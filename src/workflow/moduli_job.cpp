@@ -13,7 +13,6 @@
 #include "workflow/option_names.h"
 #include "protocol/relaxation_schedule.h"
 #include "protocol/strain_step.h"
-#include "measure/contacts.h"
 #include "workflow/packing_gates.h"
 
 namespace granpack {
@@ -89,7 +88,7 @@ MemoryEstimate moduli_memory(const System& fresh, bool dynamic, bool linear, boo
 
 void require_moduli_memory(System& packing, const std::string& file, const ModuliRequest& request) {
   prime_forces(packing);  // the contacts the memory estimate counts
-  const bool lu = request.springs == "own" || (request.springs == "auto" && held_by_friction(packing));
+  const bool lu = resolve_springs(request.springs, packing, {}) == Springs::own;
   require_memory(fmt::format("{} (N = {}, {})", option_value("in", file), packing.size(), option_value("method", request.method)),
                  moduli_memory(packing, request.dynamic(), request.linear(), lu));
 }
