@@ -81,16 +81,6 @@ void RunCheckpointer::write(const System& system, const nlohmann::json& progress
                                       store_.state_path().string(), resume_command()));
 }
 
-void RunCheckpointer::stop_if_requested(const System& system) {
-  if (!written_) return;  // nothing to resume from: go on to the next safe point
-  const std::string kept = fmt::format("the last checkpoint (step {}) is kept in {}; continue with: {}", last_step_,
-                                       store_.state_path().string(), resume_command());
-  if (const int sig = StopSignals::pending(); sig != 0)
-    throw RunInterrupted(fmt::format("granpack {}: stopped by {} at step {}; {}", command_, signal_name(sig), system.step, kept));
-  if (budget_.spent())
-    throw WallBudgetSpent(fmt::format("{}; {}", budget_.spent_message(system.step), kept));
-}
-
 std::string RunCheckpointer::resume_command() const { return fmt::format("granpack {} --resume {}", command_, run_dir_.string()); }
 
 ResumedRun read_resumable(const std::filesystem::path& run_dir, const std::string& command) {

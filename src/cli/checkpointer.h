@@ -57,7 +57,6 @@ class RunCheckpointer : public CheckpointSink {
   void set_wall_budget(double seconds) { budget_ = WallBudget(seconds); }
   bool due(const System& system) override;
   void write(const System& system, const nlohmann::json& progress, const ExtraStates& extras) override;
-  void stop_if_requested(const System& system) override;
   io::CheckpointStore& store() { return store_; }
   std::string resume_command() const;
 

@@ -67,6 +67,10 @@ StepMonitor::StepMonitor(const BlowUpLimits& limits) : limits_(limits) {
   if (!(limits.energy_growth > 1.0)) throw InputError(fmt::format("energy growth factor {}: must be > 1", limits.energy_growth));
 }
 
+void StepMonitor::after_newton_iteration() {
+  if (++steps_seen_ == limits_.kill_at_step) ::raise(SIGKILL);
+}
+
 void StepMonitor::after_step(const System& system, const ForceSummary& forces, double dt) {
   dt_ = dt;
   if (++steps_seen_ == limits_.kill_at_step) ::raise(SIGKILL);

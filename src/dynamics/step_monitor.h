@@ -35,7 +35,8 @@ struct BlowUpLimits {
   std::uint64_t check_interval = 1000;  // steps between full checks
   double energy_growth = 2.0;           // factor between two undriven checks
   // Test hook (docs/robustness.md): the process SIGKILLs itself after its
-  // k-th monitored step (0: never); set from GRANPACK_TEST_KILL_AT_STEP by the commands.
+  // k-th monitored step (a dynamics step or a Newton iteration; 0: never);
+  // set from GRANPACK_TEST_KILL_AT_STEP by the commands.
   std::uint64_t kill_at_step = 0;
 };
 
@@ -51,6 +52,9 @@ class StepMonitor {
 
   // Called by velocity_verlet_step after each step.
   void after_step(const System& system, const ForceSummary& forces, double dt);
+  // Called by the Newton polish after each iteration: it counts as a
+  // monitored step for the kill hook, so that a test can kill the polish.
+  void after_newton_iteration();
   // The full check, now (before a checkpoint is written, so that a
   // checkpoint never holds a blown-up state).
   void check_state(const System& system);

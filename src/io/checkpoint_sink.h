@@ -30,10 +30,6 @@ class CheckpointSink {
   // True when a checkpoint should be written now (cadence reached, or a stop requested).
   virtual bool due(const System& system) = 0;
   virtual void write(const System& system, const nlohmann::json& progress, const ExtraStates& extras) = 0;
-  // At a point where no checkpoint can be taken (inside the Newton polish):
-  // if a stop was requested or the wall-time budget is spent, end the run
-  // now, keeping the last checkpoint (resuming from it repeats the rest).
-  virtual void stop_if_requested(const System& system) = 0;
 };
 
 // Thrown by a sink after it wrote the checkpoint of a stopped run.
@@ -51,7 +47,6 @@ class ContextSink : public CheckpointSink {
   void write(const System& system, const nlohmann::json& progress, const ExtraStates& extras) override {
     inner_.write(system, {{"context", context_()}, {"protocol", progress}}, extras);
   }
-  void stop_if_requested(const System& system) override { inner_.stop_if_requested(system); }
 
  private:
   CheckpointSink& inner_;

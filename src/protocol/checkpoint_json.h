@@ -11,6 +11,8 @@
 
 #include "dynamics/enthalpy_fire.h"
 #include "dynamics/system.h"
+#include "protocol/enthalpy_minimization.h"
+#include "protocol/newton_polish.h"
 #include "protocol/relaxation.h"
 
 namespace nlohmann {
@@ -36,6 +38,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ForceSummary, stress, contacts, max_overlap_r
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EnthalpyFireState, dt, last_dt, alpha, iteration, last_negative, negatives_in_row,
                                    cell_velocity)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RelaxProgress, steps, fire, forces, settle_reference)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FireStall, window_start, log_sum, checks, previous_mean_log)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(NewtonProgress, iteration, floor, lm_shift, previous_ratio, best, within_floor_ratio)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PolishProgress, fire_tolerance, in_fire, newton)
 NLOHMANN_JSON_SERIALIZE_ENUM(Relaxer, {{Relaxer::Damped, "damped"}, {Relaxer::Fire, "fire"}})
 
 // A cell freedom by its name (dynamics/enthalpy_fire.h to_string); a

@@ -4,12 +4,21 @@
 // measure/packing_measures.h) and its checkpoint hook. It ends
 //   converged  force ratio, torque ratio (where tangential forces act) and
 //              stress deviation (protocol/newton_polish.h) within tolerance;
+//   stalled    (with a stall window) over the last window of stall_window
+//              iterations, the geometric mean of the force ratio at the
+//              checks is at most stall_ceiling but not half that of the
+//              window before: FIRE is wandering through rearrangements,
+//              and the caller may hand the state on (the next
+//              decompression stage, or the Newton polish, which needs no
+//              such descent). Means over windows, not the best value: a
+//              single low check would make steady progress look stalled;
 //   stuck      FIRE 2.0's stop: the power stayed negative for
 //              max_negative_steps iterations in a row;
 //   budget     max_iterations spent.
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <functional>
 #include <string>
 
@@ -18,6 +27,15 @@
 
 namespace granpack {
 
+// The stall test's memory (a checkpoint carries it): the window under way
+// and the mean of the one before (none yet: the largest double, which JSON keeps).
+struct FireStall {
+  std::uint64_t window_start = 0;
+  double log_sum = 0.0;  // of the force ratios at this window's checks
+  std::uint64_t checks = 0;
+  double previous_mean_log = std::numeric_limits<double>::max();
+};
+
 struct EnthalpyMinimizationSettings {
   EnthalpyFireSettings fire;
   double force_tolerance = 1e-6;   // on the force ratio and the torque ratio
@@ -25,14 +43,18 @@ struct EnthalpyMinimizationSettings {
   std::uint64_t check_interval = 100;
   std::uint64_t max_iterations = 0;
   std::uint64_t max_negative_steps = 2000;
+  std::uint64_t stall_window = 0;  // 0: no stall test
+  double stall_ceiling = 0.0;
   // Called at the top of every check with the state a resumed run needs.
-  std::function<void(const EnthalpyFireState&, const ForceSummary&)> at_check;
-  const EnthalpyFireState* resume = nullptr;  // with resume_forces: continue from a check
+  std::function<void(const EnthalpyFireState&, const ForceSummary&, const FireStall&)> at_check;
+  const EnthalpyFireState* resume = nullptr;  // with resume_forces and resume_stall: continue from a check
   const ForceSummary* resume_forces = nullptr;
+  const FireStall* resume_stall = nullptr;
 };
 
 struct EnthalpyMinimizationResult {
   bool converged = false;
+  bool stalled = false;   // see the header (not converged)
   std::string diagnosis;  // why not
   std::uint64_t iterations = 0;
   double force_ratio = 0.0, torque_ratio = 0.0, stress_deviation = 0.0, pressure = 0.0;

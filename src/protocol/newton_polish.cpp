@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "dynamics/integrator.h"
+#include "dynamics/step_monitor.h"
 #include "measure/packing_measures.h"
 #include "response/shifted_solve.h"
 #include "response/stiffness.h"
@@ -142,17 +143,21 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
   const auto nb = static_cast<Eigen::Index>(strains.size());
   NewtonResult r;
   prime_forces(system);
-  r.floor = force_ratio_floor(system);
-  const double force_target = std::max(s.force_tolerance, r.floor);
-  double previous_ratio = INFINITY;
-  double lm_shift = 0.0;  // Levenberg–Marquardt shift to start the next factorisation from
-  // best[k]: the lowest force ratio and stress deviation up to iteration k (for the stall test).
-  std::vector<std::pair<double, double>> best;
+  NewtonProgress pr;
   // The lowest-ratio state within the round-off floor seen so far: near the
   // floor the steps only shuffle round-off, and a stall ends there.
   std::optional<System> within_floor;
-  double within_floor_ratio = INFINITY;
-  for (int it = 0;; ++it) {
+  if (s.resume) {
+    pr = *s.resume;
+    if (s.resume_within_floor) within_floor = *s.resume_within_floor;
+  } else {
+    pr.floor = force_ratio_floor(system);
+  }
+  r.floor = pr.floor;
+  const double force_target = std::max(s.force_tolerance, r.floor);
+  for (;; ++pr.iteration) {
+    if (s.at_iteration) s.at_iteration(pr, within_floor ? &*within_floor : nullptr);
+    const int it = pr.iteration;
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<ContactRecord> records = contact_records(system);
     const PackingMeasures m = measure_packing(system, records);
@@ -164,22 +169,22 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
       return r;
     }
     // Round-off: no longer falling, and within the floor.
-    if (r.force_ratio <= force_target && stress_ok && r.force_ratio > 0.5 * previous_ratio) {
+    if (r.force_ratio <= force_target && stress_ok && r.force_ratio > 0.5 * pr.previous_ratio) {
       r.converged = r.at_floor = true;
       return r;
     }
-    if (r.force_ratio <= force_target && stress_ok && r.force_ratio < within_floor_ratio) {
+    if (r.force_ratio <= force_target && stress_ok && r.force_ratio < pr.within_floor_ratio) {
       within_floor = system;
-      within_floor_ratio = r.force_ratio;
+      pr.within_floor_ratio = r.force_ratio;
     }
-    best.emplace_back(std::min(r.force_ratio, best.empty() ? INFINITY : best.back().first),
-                      std::min(r.stress_deviation, best.empty() ? INFINITY : best.back().second));
+    pr.best.emplace_back(std::min(r.force_ratio, pr.best.empty() ? INFINITY : pr.best.back().first),
+                         std::min(r.stress_deviation, pr.best.empty() ? INFINITY : pr.best.back().second));
     if (it >= s.stall_iterations) {
-      const auto& [ratio_then, stress_then] = best[static_cast<std::size_t>(it - s.stall_iterations)];
+      const auto& [ratio_then, stress_then] = pr.best[static_cast<std::size_t>(it - s.stall_iterations)];
       if (r.force_ratio > 0.1 * ratio_then && r.stress_deviation > 0.1 * stress_then) {
         if (within_floor) {
           system = std::move(*within_floor);
-          r.force_ratio = within_floor_ratio;
+          r.force_ratio = pr.within_floor_ratio;
           r.stress_deviation = stress_deviation(system.last_forces().stress, s.target_pressure, s.cell, dim);
           r.converged = r.at_floor = true;
           return r;
@@ -191,7 +196,7 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
         return r;
       }
     }
-    previous_ratio = r.force_ratio;
+    pr.previous_ratio = r.force_ratio;
 
     const std::vector<bool>& rattler = m.coordination.is_rattler;
     relax_rattlers(system, rattler);
@@ -236,10 +241,10 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
     linear.cg_tolerance = std::clamp(
         0.1 * std::min(force_target / r.force_ratio, r.stress_deviation > 0.0 ? s.pressure_tolerance / r.stress_deviation : 1.0),
         kTightestCg, kLoosestCg);
-    ShiftedSolveStats solve_stats;
-    double shift = lm_shift;
+    ShiftedSolver solver(Ks, dim, linear);
+    double shift = pr.lm_shift;
     std::optional<Eigen::MatrixXd> solved;
-    while (!(solved = solve_shifted(Ks, shift, scaled_rhs, dim, linear, &solve_stats))) {
+    while (!(solved = solver.solve(shift, scaled_rhs))) {
       shift = shift > 0.0 ? 10.0 * shift : kFirstShift;
       if (shift > kLargestShift) {
         r.indefinite = true;
@@ -249,8 +254,9 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
       }
     }
     log.shift = shift;
-    log.solver = solve_stats.solver;
-    log.cg_iterations = solve_stats.cg_iterations;
+    log.solver = solver.solver();
+    log.cg_iterations = solver.cg_iterations();
+    log.factor_bytes = solver.factor_bytes();
     const Eigen::MatrixXd sol = scale.asDiagonal() * *solved;
     Eigen::VectorXd u = sol.col(0), e = Eigen::VectorXd::Zero(nb);
     if (nb > 0) {
@@ -298,12 +304,13 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
       system = start;
       if (h == kLineSearchHalvings) lambda = 0.0;
     }
-    lm_shift = lambda == 1.0 ? (shift > kFirstShift ? shift / 10.0 : 0.0) : std::max(kFirstShift, 10.0 * shift);
+    pr.lm_shift = lambda == 1.0 ? (shift > kFirstShift ? shift / 10.0 : 0.0) : std::max(kFirstShift, 10.0 * shift);
     log.step_fraction = lambda;
     if (lambda == 0.0) prime_forces(system);
     log.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.iterations.push_back(log);
     if (observer) observer(log);
+    if (StepMonitor* monitor = active_step_monitor()) monitor->after_newton_iteration();
     if (lambda == 0.0 && r.force_ratio <= force_target && stress_ok) {
       r.converged = r.at_floor = true;  // no step lowers the residual: round-off
       return r;
@@ -318,23 +325,44 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
 }
 
 PolishOutcome newton_with_fire_fallback(System& system, const NewtonSettings& settings, double first_fire_tolerance,
-                                        const FireFallback& fire, const NewtonObserver& observer) {
+                                        const FireFallback& fire, const NewtonObserver& observer,
+                                        const std::function<void(const PolishProgress&, const System*)>& at_newton_iteration,
+                                        const PolishProgress* resume, const System* resume_within_floor) {
   constexpr double kTighterFire = 100.0;
-  double fire_tolerance = first_fire_tolerance;
+  PolishProgress pp = resume ? *resume : PolishProgress{.fire_tolerance = first_fire_tolerance, .in_fire = false, .newton = {}};
+  bool resumed_in_fire = resume && resume->in_fire;
+  NewtonSettings ns = settings;
+  if (resume && !resume->in_fire) {
+    ns.resume = &resume->newton;
+    ns.resume_within_floor = resume_within_floor;
+  }
+  ns.at_iteration = [&](const NewtonProgress& newton, const System* within_floor) {
+    pp.in_fire = false;
+    pp.newton = newton;
+    if (at_newton_iteration) at_newton_iteration(pp, within_floor);
+  };
   PolishOutcome out;
   for (;;) {
-    out.last = newton_polish(system, settings, observer);
-    if (out.last.converged) {
-      out.converged = true;
-      return out;
+    if (!resumed_in_fire) {
+      out.last = newton_polish(system, ns, observer);
+      ns.resume = nullptr;
+      ns.resume_within_floor = nullptr;
+      if (out.last.converged) {
+        out.converged = true;
+        return out;
+      }
+      if (pp.fire_tolerance <= out.last.floor) {
+        out.diagnosis = fmt::format("{} (after FIRE to the round-off floor {:.2g} of the force ratio)", out.last.diagnosis,
+                                    out.last.floor);
+        return out;
+      }
+      pp.fire_tolerance = std::max(pp.fire_tolerance / kTighterFire, out.last.floor);
+      pp.in_fire = true;
+      pp.newton = {};
     }
-    if (fire_tolerance <= out.last.floor) {
-      out.diagnosis = fmt::format("{} (after FIRE to the round-off floor {:.2g} of the force ratio)", out.last.diagnosis,
-                                  out.last.floor);
-      return out;
-    }
-    fire_tolerance = std::max(fire_tolerance / kTighterFire, out.last.floor);
-    if (!fire(fire_tolerance, out.last)) {
+    const NewtonResult* last = resumed_in_fire ? nullptr : &out.last;
+    resumed_in_fire = false;
+    if (!fire(pp.fire_tolerance, last, pp)) {
       out.fire_failed = true;
       return out;
     }

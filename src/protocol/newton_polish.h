@@ -28,6 +28,8 @@
 #pragma once
 
 #include <functional>
+#include <limits>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -35,6 +37,23 @@
 #include "response/shifted_solve.h"
 
 namespace granpack {
+
+// The polish's loop state at the top of an iteration (a checkpoint
+// carries it; "none yet" is the largest double, which JSON keeps).
+struct NewtonProgress {
+  int iteration = 0;
+  double floor = 0.0;     // the round-off floor, estimated at the polish's start
+  double lm_shift = 0.0;  // Levenberg–Marquardt shift to start the next factorisation from
+  double previous_ratio = std::numeric_limits<double>::max();
+  // best[k]: the lowest force ratio and stress deviation up to iteration k (for the stall test).
+  std::vector<std::pair<double, double>> best;
+  // The force ratio of the lowest-ratio state within the round-off floor
+  // seen so far (the state itself travels beside: `within_floor`).
+  double within_floor_ratio = std::numeric_limits<double>::max();
+};
+
+// At the top of every iteration: the progress, and the state within the floor (nullptr: none yet).
+using NewtonCheckpoint = std::function<void(const NewtonProgress&, const System* within_floor)>;
 
 struct NewtonSettings {
   double target_pressure = 0.0;  // p_t [Pa] (2D: N/m)
@@ -52,6 +71,10 @@ struct NewtonSettings {
   // A stall after a state within the round-off floor returns that state, at the floor.
   int stall_iterations = 3;
   ShiftedSolveSettings linear;  // the linear solve: Cholesky or conjugate gradients (cg_tolerance: set per iteration)
+  NewtonCheckpoint at_iteration;
+  // Continue a checkpointed polish (the system: its live state there).
+  const NewtonProgress* resume = nullptr;
+  const System* resume_within_floor = nullptr;
 };
 
 struct NewtonIteration {
@@ -63,6 +86,7 @@ struct NewtonIteration {
   double shift = 0.0;             // Levenberg–Marquardt shift of the unit-diagonal matrix (0: pure Newton)
   LinearSolver solver = LinearSolver::cholesky;  // the linear solve used
   int cg_iterations = 0;          // conjugate-gradient iterations of the solve (0: Cholesky)
+  double factor_bytes = 0.0;      // the Cholesky factor's bytes (0: CG)
   std::size_t dofs = 0, rattlers = 0;
   double seconds = 0.0;
 };
@@ -95,17 +119,30 @@ NewtonResult newton_polish(System& system, const NewtonSettings& settings, const
 // stall): FIRE to a force ratio kTighterFire = 100 times below
 // first_fire_tolerance, then 100 times below that, ..., down to the
 // round-off floor, where FIRE can get no further either; Newton again after
-// each. fire(tolerance, last) runs FIRE on the system after the Newton
-// attempt `last` and returns false when it failed, which ends the polish
-// (`fire_failed`).
+// each. fire(tolerance, last, progress) runs FIRE on the system after the
+// Newton attempt `last` (nullptr: resumed inside this FIRE run, whose
+// checkpoints carry `progress`) and returns false when it failed, which
+// ends the polish (`fire_failed`).
 struct PolishOutcome {
   bool converged = false;
   bool fire_failed = false;
   std::string diagnosis;  // why not (empty when fire_failed: FIRE says why)
   NewtonResult last;      // the last Newton attempt
 };
-using FireFallback = std::function<bool(double force_tolerance, const NewtonResult& last)>;
+
+// Where the polish is (a checkpoint carries it).
+struct PolishProgress {
+  double fire_tolerance = 0.0;  // of the last FIRE run (at first: the hand-over's)
+  bool in_fire = false;         // true: a FIRE run to fire_tolerance is under way; false: a Newton attempt
+  NewtonProgress newton;        // of the Newton attempt under way
+};
+
+using FireFallback = std::function<bool(double force_tolerance, const NewtonResult* last, const PolishProgress& progress)>;
+// at_newton_iteration: checkpoints at the top of every Newton iteration.
+// resume (with resume_within_floor, nullptr for none): continue a checkpointed polish.
 PolishOutcome newton_with_fire_fallback(System& system, const NewtonSettings& settings, double first_fire_tolerance,
-                                        const FireFallback& fire, const NewtonObserver& observer = {});
+                                        const FireFallback& fire, const NewtonObserver& observer = {},
+                                        const std::function<void(const PolishProgress&, const System*)>& at_newton_iteration = {},
+                                        const PolishProgress* resume = nullptr, const System* resume_within_floor = nullptr);
 
 }  // namespace granpack

@@ -33,6 +33,15 @@ constexpr double kQuenchOverlap = 5e-3;
 constexpr double kDecompression = 10.0;
 constexpr double kQuenchTolerance = 1e-3, kQuenchStressTolerance = 1e-2;
 constexpr double kDecompressionTolerance = 1e-5, kDecompressionStressTolerance = 1e-3;
+// Frictionless FIRE stages may hand on a stalled state (protocol/
+// enthalpy_minimization.h): one whose force ratio is at most kHandOverRatio
+// and whose best has not halved in kFireStallWindow iterations. At N = 10^5
+// FIRE wanders at a force ratio of 1e-4 through rearrangements, somewhere
+// in the packing at almost every moment; the Newton polish needs no such
+// descent (bench/results/2026-12-25-prepare-n100000-newton.md). Smaller
+// packings reach their tolerances long before the window ends.
+constexpr double kHandOverRatio = 1e-3;
+constexpr std::uint64_t kFireStallWindow = 20000;
 
 Mat3 isotropic(int dim) {
   Mat3 unit = Mat3::Identity();
@@ -298,11 +307,10 @@ class Preparation {
     }
   }
 
-  // FIRE at pressure p to the force ratio `tolerance` (with checkpoints,
-  // or, for the short fallbacks of the Newton polish, without: a run
-  // stopped there resumes from the last checkpoint and repeats the rest bit
-  // for bit).
-  bool fire_to(double p, double force_tolerance, double stress_tolerance, bool checkpointed) {
+  // FIRE at pressure p to the force ratio `tolerance`, its checkpoints
+  // entering at `stage` ("enthalpy_fire": a stage of the minimisation;
+  // "polish_fire": a fallback of the Newton polish).
+  bool fire_to(double p, double force_tolerance, double stress_tolerance, const char* stage) {
     EnthalpyMinimizationSettings ms;
     ms.fire.target_pressure = p;
     ms.fire.cell = s_.cell;
@@ -310,25 +318,27 @@ class Preparation {
     ms.fire.max_strain_rate = s_.compression_rate;
     ms.force_tolerance = force_tolerance;
     ms.stress_tolerance = stress_tolerance;
-    const bool resumed = checkpointed && resume_ != nullptr && st_.fire_started;
+    if (polishes()) {
+      ms.stall_window = kFireStallWindow;
+      ms.stall_ceiling = kHandOverRatio;
+    }
+    const bool resumed = resume_ != nullptr && st_.fire_started && st_.stage == stage;
     const std::uint64_t start = resumed ? st_.fire.iteration : 0;
     const std::uint64_t spent_before = r_.steps - start;
     ms.max_iterations = start + budget_left();
     if (resumed) {
       ms.resume = &st_.fire;
       ms.resume_forces = &st_.fire_forces;
+      ms.resume_stall = &st_.fire_stall;
     }
-    ms.at_check = [&](const EnthalpyFireState& fire, const ForceSummary& f) {
+    ms.at_check = [&](const EnthalpyFireState& fire, const ForceSummary& f, const FireStall& stall) {
       r_.steps = spent_before + fire.iteration;
-      if (!checkpointed) {
-        if (sink_ != nullptr) sink_->stop_if_requested(system_);  // SIGINT/SIGTERM and --max-time hold here too
-        return;
-      }
       checkpoint_if_due(sink_, system_, [&] {
         st_.fire = fire;
         st_.fire_forces = f;
+        st_.fire_stall = stall;
         st_.fire_started = true;
-        return progress("enthalpy_fire");
+        return progress(stage);
       });
     };
     // Points on a fixed iteration grid, so that a resumed run records the same ones.
@@ -338,29 +348,44 @@ class Preparation {
     r_.steps = spent_before + mr.iterations;
     st_.fire_started = false;
     record(system_, "fire");
-    return mr.converged || fail(mr.diagnosis);
+    if (mr.stalled) ++r_.fire_stalls;
+    return mr.converged || mr.stalled || fail(mr.diagnosis);
   }
 
   // Newton polish at pressure p, with FIRE wherever the matrix is
-  // indefinite or Newton stalls (newton_with_fire_fallback).
+  // indefinite or Newton stalls (newton_with_fire_fallback); checkpoints at
+  // the top of every Newton iteration (stage "newton", extra state
+  // "within_floor" where the polish holds one) and inside the FIRE runs.
   bool polish_at(double p) {
     NewtonSettings ns;
     ns.target_pressure = p;
     ns.cell = s_.cell;
     ns.force_tolerance = s_.force_tolerance;
     ns.pressure_tolerance = s_.pressure_tolerance;
+    const bool resumed = resume_ != nullptr && (st_.stage == "newton" || st_.stage == "polish_fire");
+    const auto within = resumed ? resume_->extras.find("within_floor") : decltype(resume_->extras.end()){};
+    const System* resumed_within_floor = resumed && within != resume_->extras.end() ? &within->second : nullptr;
     const PolishOutcome po = newton_with_fire_fallback(
         system_, ns, s_.fire_force_tolerance,
-        [&](double tolerance, const NewtonResult& last) {
-          r_.round_off_floor = last.at_floor ? last.floor : 0.0;
-          return fire_to(p, tolerance, std::max(s_.fire_stress_tolerance, s_.pressure_tolerance), false);
+        [&](double tolerance, const NewtonResult* last, const PolishProgress& progress) {
+          if (last) r_.round_off_floor = last->at_floor ? last->floor : 0.0;
+          st_.polish = progress;
+          return fire_to(p, tolerance, std::max(s_.fire_stress_tolerance, s_.pressure_tolerance), "polish_fire");
         },
         [&](const NewtonIteration& it) {
-          if (sink_ != nullptr) sink_->stop_if_requested(system_);
           ++r_.newton_iterations;
           r_.newton_solver = linear_solver_name(it.solver);
           record(system_, "newton");
-        });
+        },
+        [&](const PolishProgress& progress, const System* within_floor) {
+          ExtraStates extras;
+          if (within_floor) extras.emplace_back("within_floor", within_floor);
+          checkpoint_if_due(sink_, system_, [&] {
+            st_.polish = progress;
+            return this->progress("newton");
+          }, extras);
+        },
+        resumed ? &st_.polish : nullptr, resumed_within_floor);
     r_.round_off_floor = po.last.at_floor ? po.last.floor : 0.0;
     if (po.converged) return true;
     return !po.fire_failed && fail(po.diagnosis);
@@ -373,7 +398,8 @@ class Preparation {
   bool minimise_enthalpy() {
     const std::vector<double> pressures = fire_stage_pressures();
     const bool resumed = st_.stage == "enthalpy_fire" && resume_ != nullptr;
-    for (std::size_t k = resumed ? st_.fire_stage : 0; k < pressures.size(); ++k) {
+    const bool in_polish = resume_ != nullptr && (st_.stage == "newton" || st_.stage == "polish_fire");
+    for (std::size_t k = in_polish ? pressures.size() : resumed ? st_.fire_stage : 0; k < pressures.size(); ++k) {
       st_.fire_stage = k;
       const bool last = k + 1 == pressures.size();
       const double force = k == 0 && !last ? kQuenchTolerance
@@ -384,7 +410,7 @@ class Preparation {
                             : !last         ? kDecompressionStressTolerance
                             : polishes() ? std::max(s_.fire_stress_tolerance, s_.pressure_tolerance)
                                          : s_.pressure_tolerance;
-      if (!fire_to(pressures[k], force, stress, true)) return false;
+      if (!fire_to(pressures[k], force, stress, "enthalpy_fire")) return false;
     }
     return !polishes() || polish_at(s_.target_pressure);
   }

@@ -25,6 +25,9 @@ struct PreparationLoop {
   //   damped_servo  the top of a servo step with step % check == 0
   //   enthalpy_fire a check of FIRE stage `fire_stage` of the enthalpy
   //                 minimisation (`fire`, once `fire_started`; else its start)
+  //   newton        the top of a Newton iteration of the polish (`polish`;
+  //                 extra state "within_floor" where the polish holds one)
+  //   polish_fire   a check of a FIRE fallback of the polish (`polish`, `fire`)
   //   relax         the final relaxation at fixed cell (protocol relax)
   std::string stage = "compress";
   double increment = 0.0, strain = 0.0, unjammed_strain = 0.0;  // compression (linear strain)
@@ -34,6 +37,8 @@ struct PreparationLoop {
   ForceSummary servo_forces;
   EnthalpyFireState fire;                                        // enthalpy minimisation
   ForceSummary fire_forces;
+  FireStall fire_stall;
+  PolishProgress polish;                                         // the Newton polish (stages newton, polish_fire)
   bool fire_started = false;
   std::size_t fire_stage = 0;                                    // index into the FIRE stage pressures
   bool in_relaxation = false;                                    // `relaxation` is under way
@@ -48,10 +53,12 @@ struct PreparationProgress : PreparationLoop {
 void to_json(nlohmann::json& j, const TrajectoryPoint& t);
 void from_json(const nlohmann::json& j, TrajectoryPoint& t);
 
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PreparationCounters, steps, compression_increments, rejected_increments, newton_iterations,
-                                   round_off_floor, trajectory)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PreparationLoop, stage, increment, strain, unjammed_strain, jammed, bulk_stiffness,
-                                   servo_step, servo_forces, fire, fire_forces, fire_started, fire_stage, in_relaxation)
+// WITH_DEFAULT: checkpoints written before the FIRE stall test (0.1.0) lack its fields.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PreparationCounters, steps, compression_increments, rejected_increments,
+                                                newton_iterations, fire_stalls, round_off_floor, trajectory)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PreparationLoop, stage, increment, strain, unjammed_strain, jammed,
+                                                bulk_stiffness, servo_step, servo_forces, fire, fire_forces, fire_stall,
+                                                polish, fire_started, fire_stage, in_relaxation)
 
 // The loop and the counters side by side, and the relaxation while one is under way.
 void to_json(nlohmann::json& j, const PreparationProgress& p);

@@ -33,7 +33,7 @@ RestPolish polish_to_rest(System& system, const RestPolishSettings& s) {
   ns.force_tolerance = s.force_tolerance;
   const PolishOutcome po = newton_with_fire_fallback(
       system, ns, s.first_fire_tolerance,
-      [&](double tolerance, const NewtonResult&) {
+      [&](double tolerance, const NewtonResult*, const PolishProgress&) {
         EnthalpyMinimizationSettings ms;
         ms.fire.target_pressure = pressure;
         ms.fire.cell = CellFreedom::Fixed;

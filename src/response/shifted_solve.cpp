@@ -9,6 +9,20 @@
 
 namespace granpack {
 
+namespace {
+
+Eigen::SparseMatrix<double> shifted(const Eigen::SparseMatrix<double>& A, double shift) {
+  Eigen::SparseMatrix<double> out = A;
+  if (shift > 0.0) {
+    Eigen::SparseMatrix<double> identity(A.rows(), A.cols());
+    identity.setIdentity();
+    out += shift * identity;
+  }
+  return out;
+}
+
+}  // namespace
+
 const char* linear_solver_name(LinearSolver solver) {
   switch (solver) {
     case LinearSolver::automatic: return "automatic";
@@ -18,44 +32,47 @@ const char* linear_solver_name(LinearSolver solver) {
   return "";
 }
 
-LinearSolver resolve_solver(LinearSolver solver, double n, double nnz_upper, int dim) {
-  if (solver != LinearSolver::automatic) return solver;
-  const double factor = factor_memory(n, nnz_upper, dim).bytes;
-  return factor <= std::min(kCholeskyFactorBudget, 0.5 * available_memory().bytes) ? LinearSolver::cholesky
-                                                                                   : LinearSolver::conjugate_gradient;
+ShiftedSolver::ShiftedSolver(const Eigen::SparseMatrix<double>& A, int dim, const ShiftedSolveSettings& settings)
+    : A_(A), dim_(dim), settings_(settings), solver_(settings.solver) {
+  if (solver_ == LinearSolver::conjugate_gradient) return;
+  cholesky_ = std::make_unique<SparseCholesky>();
+  // A has a unit diagonal, so A + shift I has A's pattern: one analysis serves every shift.
+  const bool analysed = cholesky_->analyze(A) == SparseCholesky::Status::ok;
+  factor_bytes_ = cholesky_->factor_bytes();
+  if (solver_ == LinearSolver::automatic)
+    solver_ = analysed && kCholeskyPeakOverFactor * factor_bytes_ <= available_memory().bytes
+                  ? LinearSolver::cholesky
+                  : LinearSolver::conjugate_gradient;
+  if (solver_ == LinearSolver::conjugate_gradient) {
+    cholesky_.reset();
+    factor_bytes_ = 0.0;
+  }
 }
 
-std::optional<Eigen::MatrixXd> solve_shifted(const Eigen::SparseMatrix<double>& A, double shift, const Eigen::MatrixXd& B,
-                                             int dim, const ShiftedSolveSettings& s, ShiftedSolveStats* stats) {
-  const auto n = static_cast<double>(A.rows());
-  const LinearSolver solver = resolve_solver(s.solver, n, 0.5 * static_cast<double>(A.nonZeros() + A.rows()), dim);
-  Eigen::SparseMatrix<double> shifted = A;
-  if (shift > 0.0) {
-    Eigen::SparseMatrix<double> identity(A.rows(), A.cols());
-    identity.setIdentity();
-    shifted += shift * identity;
-  }
-  if (stats) *stats = {solver, 0};
-  if (solver == LinearSolver::cholesky) {
-    SparseCholesky chol;
-    if (chol.factorize(shifted) != SparseCholesky::Status::ok) return std::nullopt;
-    return chol.solve(B);
+ShiftedSolver::~ShiftedSolver() = default;
+
+std::optional<Eigen::MatrixXd> ShiftedSolver::solve(double shift, const Eigen::MatrixXd& B) {
+  cg_iterations_ = 0;
+  if (solver_ == LinearSolver::cholesky) {
+    if (cholesky_->refactorize(shifted(A_, shift)) != SparseCholesky::Status::ok) return std::nullopt;
+    return cholesky_->solve(B);
   }
   // Row-major with both triangles: Eigen runs the products on its OpenMP
   // threads. The diagonal preconditioner is the Jacobi scaling again (A has
   // unit diagonal, up to the shift).
-  const Eigen::SparseMatrix<double, Eigen::RowMajor> M = shifted;
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> M = shifted(A_, shift);
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double, Eigen::RowMajor>, Eigen::Lower | Eigen::Upper> cg;
-  cg.setTolerance(s.cg_tolerance);
-  const double growth = dim == 3 ? std::cbrt(n / 3e4) : std::sqrt(n / 3e4);
-  cg.setMaxIterations(s.cg_max_iterations > 0 ? s.cg_max_iterations
-                                              : static_cast<int>(std::max(1000.0, 4.0 * 5200.0 * growth)));
+  cg.setTolerance(settings_.cg_tolerance);
+  const auto n = static_cast<double>(A_.rows());
+  const double growth = dim_ == 3 ? std::cbrt(n / 3e4) : std::sqrt(n / 3e4);
+  cg.setMaxIterations(settings_.cg_max_iterations > 0 ? settings_.cg_max_iterations
+                                                      : static_cast<int>(std::max(1000.0, 4.0 * 5200.0 * growth)));
   cg.compute(M);
   Eigen::MatrixXd X(B.rows(), B.cols());
   for (Eigen::Index c = 0; c < B.cols(); ++c) {
     X.col(c) = cg.solve(B.col(c));
     if (cg.info() != Eigen::Success) return std::nullopt;
-    if (stats) stats->cg_iterations = std::max(stats->cg_iterations, static_cast<int>(cg.iterations()));
+    cg_iterations_ = std::max(cg_iterations_, static_cast<int>(cg.iterations()));
   }
   return X;
 }

@@ -1,17 +1,18 @@
 // Solves (A + shift I) X = B for a symmetric sparse A with unit diagonal
-// (a Jacobi-scaled stiffness matrix): the linear step of the Newton polish
-// (protocol/newton_polish.h). Two methods:
-//   cholesky            CHOLMOD's sparse Cholesky (response/sparse_cholesky.h):
-//                       exact; its factor grows as n^(4/3) in 3D (about
-//                       3.5 GB estimated for 3e5 unknowns, N = 10^5,
-//                       core/memory_estimate.h) and its time faster still
+// (a Jacobi-scaled stiffness matrix) at a rising sequence of shifts: the
+// linear step of the Newton polish (protocol/newton_polish.h). Two methods:
+//   cholesky            CHOLMOD's supernodal sparse Cholesky
+//                       (response/sparse_cholesky.h): exact; the symbolic
+//                       analysis is done once per matrix and serves every
+//                       shift; its factor grows as n^(4/3) in 3D
 //   conjugate_gradient  Eigen's conjugate gradients on the Jacobi-scaled
 //                       matrix: memory of order nnz(A), converged to a
 //                       relative residual `cg_tolerance`; at a tight
 //                       residual slower per Newton iteration than Cholesky
-//                       where the factor fits. Incomplete Cholesky needs
-//                       fewer iterations but was slower still: its
-//                       triangular solves are serial
+//                       where the factor fits, and it does not converge on
+//                       a network near isostaticity at N = 10^5. Incomplete
+//                       Cholesky needs fewer iterations but was slower
+//                       still: its triangular solves are serial
 //                       (bench/results/2026-12-25-choices-in-the-code.md,
 //                       "Conjugate gradients against Cholesky")
 // Either reports a matrix that is not positive definite at this shift as
@@ -21,27 +22,26 @@
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
+#include <memory>
 #include <optional>
 
 namespace granpack {
 
-// automatic: Cholesky while core/memory_estimate.h puts its factor at no
-// more than kCholeskyFactorBudget and half the available memory, else
-// conjugate gradients. The budget is set by memory: it passes N = 10^5 in
-// 3D (3.5 GB estimated) to CG, so that the run stays within 4 GiB; the
-// switch comes near N = 65000. Where both fit, a whole polish with inexact
-// CG (protocol/newton_polish.cpp) is about as fast as with Cholesky, but
-// CG's cap makes an indefinite matrix cost it far more than a failed
-// factorisation, so Cholesky stays the choice where it fits
+// automatic: Cholesky wherever its factor, as CHOLMOD's symbolic analysis
+// sizes it, fits the machine: kCholeskyPeakOverFactor times the factor's
+// bytes within the available memory (core/memory_estimate.h); else
+// conjugate gradients. Where both fit, a whole polish with inexact CG
+// (protocol/newton_polish.cpp) is about as fast as with Cholesky, but CG's
+// cap makes an indefinite matrix cost it far more than a failed
+// factorisation, and near isostaticity CG does not converge at all, so
+// Cholesky is the choice where it fits
 // (bench/results/2026-12-25-choices-in-the-code.md, "The automatic linear solver").
 enum class LinearSolver { automatic, cholesky, conjugate_gradient };
-inline constexpr double kCholeskyFactorBudget = 2.0 * 1024 * 1024 * 1024;  // bytes
+// Peak memory of a factorisation over its factor's bytes: 1.85 measured
+// (bench/results/2026-12-25-prepare-n100000-newton.md), with a margin.
+inline constexpr double kCholeskyPeakOverFactor = 2.0;
 
 const char* linear_solver_name(LinearSolver solver);  // "automatic", "cholesky", "conjugate_gradient"
-
-// The solver `automatic` stands for on an n x n matrix with nnz nonzeros
-// in its upper triangle (the others stand for themselves).
-LinearSolver resolve_solver(LinearSolver solver, double n, double nnz_upper, int dim);
 
 struct ShiftedSolveSettings {
   LinearSolver solver = LinearSolver::automatic;
@@ -55,14 +55,32 @@ struct ShiftedSolveSettings {
   int cg_max_iterations = 0;
 };
 
-struct ShiftedSolveStats {
-  LinearSolver solver = LinearSolver::cholesky;  // the one used
-  int cg_iterations = 0;                         // the most over B's columns (0: Cholesky)
-};
+class SparseCholesky;
 
-// dim: 2 or 3, for the automatic choice and the CG cap.
-std::optional<Eigen::MatrixXd> solve_shifted(const Eigen::SparseMatrix<double>& A, double shift, const Eigen::MatrixXd& B,
-                                             int dim, const ShiftedSolveSettings& settings,
-                                             ShiftedSolveStats* stats = nullptr);
+// One matrix A, solved at as many shifts as it takes.
+class ShiftedSolver {
+ public:
+  // dim: 2 or 3, for the CG cap. Chooses the method (automatic: analyses A).
+  ShiftedSolver(const Eigen::SparseMatrix<double>& A, int dim, const ShiftedSolveSettings& settings);
+  ~ShiftedSolver();
+  ShiftedSolver(const ShiftedSolver&) = delete;
+  ShiftedSolver& operator=(const ShiftedSolver&) = delete;
+
+  // X with (A + shift I) X = B, or none where A + shift I is not positive definite.
+  std::optional<Eigen::MatrixXd> solve(double shift, const Eigen::MatrixXd& B);
+
+  LinearSolver solver() const { return solver_; }        // the one used
+  int cg_iterations() const { return cg_iterations_; }   // the most over B's columns in the last solve (0: Cholesky)
+  double factor_bytes() const { return factor_bytes_; }  // Cholesky: the factor as analysed (0: CG)
+
+ private:
+  const Eigen::SparseMatrix<double>& A_;
+  int dim_;
+  ShiftedSolveSettings settings_;
+  LinearSolver solver_;
+  std::unique_ptr<SparseCholesky> cholesky_;
+  int cg_iterations_ = 0;
+  double factor_bytes_ = 0.0;
+};
 
 }  // namespace granpack

@@ -55,12 +55,21 @@ struct SparseCholesky::Impl {
 SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
 SparseCholesky::~SparseCholesky() = default;
 
-SparseCholesky::Status SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
+namespace {
+
+Eigen::SparseMatrix<double> upper_triangle(const Eigen::SparseMatrix<double>& A) {
   if (A.rows() != A.cols()) throw std::invalid_argument("SparseCholesky: matrix is not square");
-  cholmod_common* c = &impl_->common.c;
-  if (impl_->L) cholmod_free_factor(&impl_->L, c);
   Eigen::SparseMatrix<double> U = A.triangularView<Eigen::Upper>();
   U.makeCompressed();
+  return U;
+}
+
+}  // namespace
+
+SparseCholesky::Status SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
+  cholmod_common* c = &impl_->common.c;
+  if (impl_->L) cholmod_free_factor(&impl_->L, c);
+  Eigen::SparseMatrix<double> U = upper_triangle(A);
   cholmod_sparse view = view_upper(U);
   // Supernodal is always L L^T, which breaks down on a non-positive pivot
   // (CHOLMOD's simplicial default is L D L^T, which would accept an
@@ -69,6 +78,23 @@ SparseCholesky::Status SparseCholesky::factorize(const Eigen::SparseMatrix<doubl
   c->status = CHOLMOD_OK;
   impl_->L = cholmod_analyze(&view, c);
   if (!impl_->L) return status_ = Status::failed;
+  // The supernodal factor holds xsize values and ssize row indices.
+  factor_bytes_ = static_cast<double>(impl_->L->xsize) * sizeof(double) +
+                  static_cast<double>(impl_->L->ssize) * sizeof(int);
+  return status_ = Status::ok;
+}
+
+SparseCholesky::Status SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
+  return analyze(A) == Status::ok ? refactorize(A) : status_;
+}
+
+SparseCholesky::Status SparseCholesky::refactorize(const Eigen::SparseMatrix<double>& A) {
+  if (!impl_->L || impl_->L->n != static_cast<std::size_t>(A.rows()))
+    throw std::logic_error("SparseCholesky::refactorize without an analysis of a matrix of this size");
+  cholmod_common* c = &impl_->common.c;
+  Eigen::SparseMatrix<double> U = upper_triangle(A);
+  cholmod_sparse view = view_upper(U);
+  c->status = CHOLMOD_OK;
   cholmod_factorize(&view, impl_->L, c);
   failed_column_ = impl_->L->minor;
   if (c->status == CHOLMOD_NOT_POSDEF || failed_column_ < impl_->L->n) return status_ = Status::not_positive_definite;
@@ -79,7 +105,8 @@ SparseCholesky::Status SparseCholesky::factorize(const Eigen::SparseMatrix<doubl
 }
 
 Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& B) const {
-  if (status_ != Status::ok) throw std::logic_error("SparseCholesky::solve without a successful factorisation");
+  if (status_ != Status::ok || impl_->L->xtype == CHOLMOD_PATTERN)
+    throw std::logic_error("SparseCholesky::solve without a successful factorisation");
   cholmod_common* c = &impl_->common.c;
   Eigen::MatrixXd rhs = B;
   cholmod_dense b{};

@@ -20,8 +20,15 @@ class SparseCholesky {
   SparseCholesky& operator=(const SparseCholesky&) = delete;
 
   enum class Status { ok, not_positive_definite, failed };
-  // Reads the upper triangle of A (square, compressed).
+  // Reads the upper triangle of A (square, compressed): analyze, then refactorize.
   Status factorize(const Eigen::SparseMatrix<double>& A);
+  // The symbolic analysis alone (fill-reducing ordering, supernodes): after
+  // it, factor_bytes() is what the numeric factor will hold.
+  Status analyze(const Eigen::SparseMatrix<double>& A);
+  // The numeric factorisation on the last analysis: A must have the
+  // pattern analysed (e.g. the analysed matrix plus shift I, where its
+  // diagonal is stored).
+  Status refactorize(const Eigen::SparseMatrix<double>& A);
   Status status() const { return status_; }
   // Column at which a failed factorisation stopped (n when it succeeded).
   std::size_t failed_column() const { return failed_column_; }
@@ -29,6 +36,8 @@ class SparseCholesky {
   double pivot_ratio() const { return pivot_ratio_; }
   // Nonzeros of L.
   double factor_nonzeros() const { return factor_nonzeros_; }
+  // Bytes of the numeric factor's values and indices, as analysed.
+  double factor_bytes() const { return factor_bytes_; }
   // X = A^-1 B (after a successful factorize).
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
 
@@ -48,6 +57,7 @@ class SparseCholesky {
   std::size_t failed_column_ = 0;
   double pivot_ratio_ = 0.0;
   double factor_nonzeros_ = 0.0;
+  double factor_bytes_ = 0.0;
 };
 
 }  // namespace granpack

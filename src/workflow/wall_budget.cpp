@@ -14,7 +14,7 @@ std::string WallBudget::spent_message(std::uint64_t step) const {
   return fmt::format("wall-time budget {} s spent at step {}", option_value("max-time", fmt::format("{:g}", seconds_)), step);
 }
 
-void BudgetSink::stop_if_requested(const System& system) {
+void BudgetSink::write(const System& system, const nlohmann::json&, const ExtraStates&) {
   if (budget_.spent()) throw WallBudgetSpent(budget_.spent_message(system.step));
 }
 

@@ -38,8 +38,8 @@ class BudgetSink : public CheckpointSink {
  public:
   explicit BudgetSink(WallBudget budget) : budget_(budget) {}
   bool due(const System&) override { return budget_.spent(); }
-  void write(const System& system, const nlohmann::json&, const ExtraStates&) override { stop_if_requested(system); }
-  void stop_if_requested(const System& system) override;
+  // Ends the run (WallBudgetSpent) once the budget is spent.
+  void write(const System& system, const nlohmann::json&, const ExtraStates&) override;
 
  private:
   WallBudget budget_;
