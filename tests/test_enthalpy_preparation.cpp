@@ -11,6 +11,7 @@
 #include "dynamics/time_step.h"
 #include "measure/equilibrium.h"
 #include "measure/packing_measures.h"
+#include "protocol/enthalpy_minimization.h"
 #include "protocol/newton_polish.h"
 #include "protocol/preparation.h"
 #include "protocol/relaxation.h"
@@ -37,6 +38,40 @@ double shear_deviation(const Mat3& stress, double p, int dim) {
   for (int a = 0; a < dim; ++a)
     for (int b = 0; b < dim; ++b) worst = std::max(worst, std::abs(stress(a, b) - (a == b ? p : 0.0)));
   return worst / p;
+}
+
+// The stall test of protocol/enthalpy_minimization.h: at its round-off
+// floor FIRE cannot reach a tolerance of 1e-30, so the mean force ratio of
+// one window is not half that of the one before and the run stops as
+// stalled after two windows (plus the checks' grid); without the test it
+// spends its budget. Above the ceiling a stall is not taken.
+TEST(EnthalpyPreparation, FireStallsWhereItsWindowMeanStopsFalling) {
+  System s = testing::dilute_gas_system(150, 3, 4, ContactLaw::frictionless(Material{}));
+  PreparationSettings ps = fire_settings(s, kPressure);
+  ASSERT_TRUE(prepare_packing(s, ps).converged);
+  EnthalpyMinimizationSettings ms;
+  ms.fire.target_pressure = kPressure;
+  ms.fire.time_step = ps.time_step;
+  ms.fire.max_strain_rate = ps.compression_rate;
+  ms.force_tolerance = 1e-30;
+  ms.max_iterations = 20000;
+  constexpr std::uint64_t kWindow = 2000;
+  System without = s;
+  const EnthalpyMinimizationResult budget = minimize_enthalpy(without, ms);
+  EXPECT_FALSE(budget.converged || budget.stalled);
+  EXPECT_EQ(budget.iterations, ms.max_iterations);
+  ms.stall_window = kWindow;
+  ms.stall_ceiling = 1e-3;
+  System with = s;
+  const EnthalpyMinimizationResult stalled = minimize_enthalpy(with, ms);
+  EXPECT_TRUE(stalled.stalled) << stalled.diagnosis;
+  EXPECT_FALSE(stalled.converged);
+  // The first window has no predecessor: the earliest stall ends the second.
+  EXPECT_GE(stalled.iterations, 2 * kWindow);
+  EXPECT_LE(stalled.iterations, 2 * kWindow + 2 * ms.check_interval);
+  ms.stall_ceiling = 1e-14;  // below the floor (about 1e-11 here): never stalled
+  System above = s;
+  EXPECT_FALSE(minimize_enthalpy(above, ms).stalled);
 }
 
 TEST(EnthalpyPreparation, NewtonPolishReachesTheStatedResidualInFewIterations) {

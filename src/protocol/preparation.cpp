@@ -375,6 +375,7 @@ class Preparation {
         [&](const NewtonIteration& it) {
           ++r_.newton_iterations;
           r_.newton_solver = linear_solver_name(it.solver);
+          r_.newton_factor_bytes = std::max(r_.newton_factor_bytes, it.factor_bytes);
           record(system_, "newton");
         },
         [&](const PolishProgress& progress, const System* within_floor) {

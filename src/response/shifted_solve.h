@@ -37,9 +37,10 @@ namespace granpack {
 // Cholesky is the choice where it fits
 // (bench/results/2026-12-25-choices-in-the-code.md, "The automatic linear solver").
 enum class LinearSolver { automatic, cholesky, conjugate_gradient };
-// Peak memory of a factorisation over its factor's bytes: 1.85 measured
-// (bench/results/2026-12-25-prepare-n100000-newton.md), with a margin.
-inline constexpr double kCholeskyPeakOverFactor = 2.0;
+// Peak memory of a polish over its factor's bytes: 1.26 measured on an
+// N = 10^5 packing (factor 4.3 GB, peak 5.4 GB with the System and the
+// matrices; bench/results/2026-12-25-prepare-n100000-newton.md), with a margin.
+inline constexpr double kCholeskyPeakOverFactor = 1.5;
 
 const char* linear_solver_name(LinearSolver solver);  // "automatic", "cholesky", "conjugate_gradient"
 
