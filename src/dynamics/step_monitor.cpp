@@ -67,7 +67,7 @@ StepMonitor::StepMonitor(const BlowUpLimits& limits) : limits_(limits) {
   if (!(limits.energy_growth > 1.0)) throw InputError(fmt::format("energy growth factor {}: must be > 1", limits.energy_growth));
 }
 
-void StepMonitor::after_newton_iteration() {
+void StepMonitor::after_newton_solve() {
   if (++steps_seen_ == limits_.kill_at_step) ::raise(SIGKILL);
 }
 

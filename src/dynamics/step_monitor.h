@@ -35,7 +35,7 @@ struct BlowUpLimits {
   std::uint64_t check_interval = 1000;  // steps between full checks
   double energy_growth = 2.0;           // factor between two undriven checks
   // Test hook (docs/robustness.md): the process SIGKILLs itself after its
-  // k-th monitored step (a dynamics step or a Newton iteration; 0: never);
+  // k-th monitored step (a dynamics step or a Newton solve; 0: never);
   // set from GRANPACK_TEST_KILL_AT_STEP by the commands.
   std::uint64_t kill_at_step = 0;
 };
@@ -52,9 +52,10 @@ class StepMonitor {
 
   // Called by velocity_verlet_step after each step.
   void after_step(const System& system, const ForceSummary& forces, double dt);
-  // Called by the Newton polish after each iteration: it counts as a
-  // monitored step for the kill hook, so that a test can kill the polish.
-  void after_newton_iteration();
+  // Called by the Newton polish after each linear solve, failed or not:
+  // it counts as a monitored step for the kill hook, so that a test can
+  // kill the polish between its factorisations.
+  void after_newton_solve();
   // The full check, now (before a checkpoint is written, so that a
   // checkpoint never holds a blown-up state).
   void check_state(const System& system);

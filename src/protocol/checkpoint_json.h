@@ -39,7 +39,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EnthalpyFireState, dt, last_dt, alpha, iterat
                                    cell_velocity)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RelaxProgress, steps, fire, forces, settle_reference)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FireStall, window_start, log_sum, checks, previous_mean_log)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(NewtonProgress, iteration, floor, lm_shift, previous_ratio, best, within_floor_ratio)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(NewtonProgress, iteration, floor, lm_shift, solves_in_iteration, previous_ratio, best,
+                                   within_floor_ratio)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PolishProgress, fire_tolerance, in_fire, newton)
 NLOHMANN_JSON_SERIALIZE_ENUM(Relaxer, {{Relaxer::Damped, "damped"}, {Relaxer::Fire, "fire"}})
 

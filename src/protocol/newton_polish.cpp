@@ -156,7 +156,15 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
   r.floor = pr.floor;
   const double force_target = std::max(s.force_tolerance, r.floor);
   for (;; ++pr.iteration) {
-    if (s.at_iteration) s.at_iteration(pr, within_floor ? &*within_floor : nullptr);
+    if (s.at_iteration) s.at_iteration(system, pr, within_floor ? &*within_floor : nullptr);
+    // The top of the iteration, for the safe points between its
+    // factorisations: resuming there with the next shift is this iteration
+    // going on (its rattler moves and matrix are redone the same way).
+    const int solves_before = std::exchange(pr.solves_in_iteration, 0);
+    const NewtonProgress at_top = pr;
+    std::optional<System> top, floor_state_replaced;
+    bool replaced_floor_state = false;
+    if (s.at_iteration) top = system;
     const int it = pr.iteration;
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<ContactRecord> records = contact_records(system);
@@ -174,6 +182,10 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
       return r;
     }
     if (r.force_ratio <= force_target && stress_ok && r.force_ratio < pr.within_floor_ratio) {
+      if (s.at_iteration) {
+        floor_state_replaced = std::move(within_floor);
+        replaced_floor_state = true;
+      }
       within_floor = system;
       pr.within_floor_ratio = r.force_ratio;
     }
@@ -207,6 +219,7 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
     const DofMap dofs = DofMap::build(dim, false, n, rattler, true);
     NewtonIteration log;
     log.iteration = it;
+    log.solves = solves_before;
     log.force_ratio = r.force_ratio;
     log.stress_deviation = r.stress_deviation;
     log.dofs = static_cast<std::size_t>(dofs.count);
@@ -244,7 +257,14 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
     ShiftedSolver solver(Ks, dim, linear);
     double shift = pr.lm_shift;
     std::optional<Eigen::MatrixXd> solved;
-    while (!(solved = solver.solve(shift, scaled_rhs))) {
+    StepMonitor* monitor = active_step_monitor();
+    for (;;) {
+      solved = solver.solve(shift, scaled_rhs);
+      ++log.solves;
+      if (solved) {
+        if (monitor) monitor->after_newton_solve();
+        break;
+      }
       shift = shift > 0.0 ? 10.0 * shift : kFirstShift;
       if (shift > kLargestShift) {
         r.indefinite = true;
@@ -252,6 +272,14 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
                                   dofs.count, kLargestShift);
         return r;
       }
+      if (s.at_iteration) {
+        NewtonProgress retry = at_top;
+        retry.lm_shift = shift;
+        retry.solves_in_iteration = log.solves;
+        const std::optional<System>& floor_state = replaced_floor_state ? floor_state_replaced : within_floor;
+        s.at_iteration(*top, retry, floor_state ? &*floor_state : nullptr);
+      }
+      if (monitor) monitor->after_newton_solve();
     }
     log.shift = shift;
     log.solver = solver.solver();
@@ -310,7 +338,6 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
     log.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.iterations.push_back(log);
     if (observer) observer(log);
-    if (StepMonitor* monitor = active_step_monitor()) monitor->after_newton_iteration();
     if (lambda == 0.0 && r.force_ratio <= force_target && stress_ok) {
       r.converged = r.at_floor = true;  // no step lowers the residual: round-off
       return r;
@@ -326,7 +353,7 @@ NewtonResult newton_polish(System& system, const NewtonSettings& s, const Newton
 
 PolishOutcome newton_with_fire_fallback(System& system, const NewtonSettings& settings, double first_fire_tolerance,
                                         const FireFallback& fire, const NewtonObserver& observer,
-                                        const std::function<void(const PolishProgress&, const System*)>& at_newton_iteration,
+                                        const PolishCheckpoint& at_newton_iteration,
                                         const PolishProgress* resume, const System* resume_within_floor) {
   constexpr double kTighterFire = 100.0;
   PolishProgress pp = resume ? *resume : PolishProgress{.fire_tolerance = first_fire_tolerance, .in_fire = false, .newton = {}};
@@ -336,10 +363,10 @@ PolishOutcome newton_with_fire_fallback(System& system, const NewtonSettings& se
     ns.resume = &resume->newton;
     ns.resume_within_floor = resume_within_floor;
   }
-  ns.at_iteration = [&](const NewtonProgress& newton, const System* within_floor) {
+  ns.at_iteration = [&](const System& state, const NewtonProgress& newton, const System* within_floor) {
     pp.in_fire = false;
     pp.newton = newton;
-    if (at_newton_iteration) at_newton_iteration(pp, within_floor);
+    if (at_newton_iteration) at_newton_iteration(state, pp, within_floor);
   };
   PolishOutcome out;
   for (;;) {

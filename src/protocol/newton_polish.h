@@ -44,6 +44,7 @@ struct NewtonProgress {
   int iteration = 0;
   double floor = 0.0;     // the round-off floor, estimated at the polish's start
   double lm_shift = 0.0;  // Levenberg–Marquardt shift to start the next factorisation from
+  int solves_in_iteration = 0;  // solves the iteration has made already (a safe point between its factorisations)
   double previous_ratio = std::numeric_limits<double>::max();
   // best[k]: the lowest force ratio and stress deviation up to iteration k (for the stall test).
   std::vector<std::pair<double, double>> best;
@@ -52,8 +53,11 @@ struct NewtonProgress {
   double within_floor_ratio = std::numeric_limits<double>::max();
 };
 
-// At the top of every iteration: the progress, and the state within the floor (nullptr: none yet).
-using NewtonCheckpoint = std::function<void(const NewtonProgress&, const System* within_floor)>;
+// A safe point: the state to resume from, the progress there, and the
+// state within the floor (nullptr: none yet). Offered at the top of every
+// iteration, and between the factorisations of one (the state at its top,
+// with the next shift to try).
+using NewtonCheckpoint = std::function<void(const System& state, const NewtonProgress&, const System* within_floor)>;
 
 struct NewtonSettings {
   double target_pressure = 0.0;  // p_t [Pa] (2D: N/m)
@@ -84,6 +88,7 @@ struct NewtonIteration {
   double step_fraction = 0.0;     // accepted line-search fraction (0: none)
   double strain = 0.0;            // largest cell strain component applied
   double shift = 0.0;             // Levenberg–Marquardt shift of the unit-diagonal matrix (0: pure Newton)
+  int solves = 0;                 // linear solves, the failed ones at smaller shifts included
   LinearSolver solver = LinearSolver::cholesky;  // the linear solve used
   int cg_iterations = 0;          // conjugate-gradient iterations of the solve (0: Cholesky)
   double factor_bytes = 0.0;      // the Cholesky factor's bytes (0: CG)
@@ -138,11 +143,12 @@ struct PolishProgress {
 };
 
 using FireFallback = std::function<bool(double force_tolerance, const NewtonResult* last, const PolishProgress& progress)>;
-// at_newton_iteration: checkpoints at the top of every Newton iteration.
+// at_newton_iteration: the Newton attempts' safe points (NewtonCheckpoint).
 // resume (with resume_within_floor, nullptr for none): continue a checkpointed polish.
+using PolishCheckpoint = std::function<void(const System& state, const PolishProgress&, const System* within_floor)>;
 PolishOutcome newton_with_fire_fallback(System& system, const NewtonSettings& settings, double first_fire_tolerance,
                                         const FireFallback& fire, const NewtonObserver& observer = {},
-                                        const std::function<void(const PolishProgress&, const System*)>& at_newton_iteration = {},
+                                        const PolishCheckpoint& at_newton_iteration = {},
                                         const PolishProgress* resume = nullptr, const System* resume_within_floor = nullptr);
 
 }  // namespace granpack

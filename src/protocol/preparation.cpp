@@ -354,7 +354,7 @@ class Preparation {
 
   // Newton polish at pressure p, with FIRE wherever the matrix is
   // indefinite or Newton stalls (newton_with_fire_fallback); checkpoints at
-  // the top of every Newton iteration (stage "newton", extra state
+  // the Newton attempts' safe points (stage "newton", extra state
   // "within_floor" where the polish holds one) and inside the FIRE runs.
   bool polish_at(double p) {
     NewtonSettings ns;
@@ -374,14 +374,15 @@ class Preparation {
         },
         [&](const NewtonIteration& it) {
           ++r_.newton_iterations;
+          r_.newton_solves += static_cast<std::uint64_t>(it.solves);
           r_.newton_solver = linear_solver_name(it.solver);
           r_.newton_factor_bytes = std::max(r_.newton_factor_bytes, it.factor_bytes);
           record(system_, "newton");
         },
-        [&](const PolishProgress& progress, const System* within_floor) {
+        [&](const System& state, const PolishProgress& progress, const System* within_floor) {
           ExtraStates extras;
           if (within_floor) extras.emplace_back("within_floor", within_floor);
-          checkpoint_if_due(sink_, system_, [&] {
+          checkpoint_if_due(sink_, state, [&] {
             st_.polish = progress;
             return this->progress("newton");
           }, extras);

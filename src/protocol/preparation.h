@@ -78,6 +78,7 @@ struct PreparationCounters {
   std::uint64_t steps = 0;
   std::uint64_t compression_increments = 0, rejected_increments = 0;
   std::uint64_t newton_iterations = 0;
+  std::uint64_t newton_solves = 0;  // linear solves of the polish, failed ones (a shift too small) included
   std::uint64_t fire_stalls = 0;  // FIRE stages handed on at a stall (protocol/enthalpy_minimization.h)
   double newton_factor_bytes = 0.0;  // the polish's largest Cholesky factor, as analysed (0: none)
   double round_off_floor = 0.0;  // Newton: the estimated floor of the force ratio (0: not polished)

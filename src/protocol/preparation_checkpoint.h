@@ -55,7 +55,8 @@ void from_json(const nlohmann::json& j, TrajectoryPoint& t);
 
 // WITH_DEFAULT: checkpoints written before the FIRE stall test (0.1.0) lack its fields.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PreparationCounters, steps, compression_increments, rejected_increments,
-                                                newton_iterations, fire_stalls, newton_factor_bytes, round_off_floor,
+                                                newton_iterations, newton_solves, fire_stalls, newton_factor_bytes,
+                                                round_off_floor,
                                                 trajectory)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PreparationLoop, stage, increment, strain, unjammed_strain, jammed,
                                                 bulk_stiffness, servo_step, servo_forces, fire, fire_forces, fire_stall,

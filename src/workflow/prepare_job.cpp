@@ -274,6 +274,7 @@ nlohmann::json preparation_summary(const System& system, const PrepareRequest& o
                   {"equilibrium", equilibrium_json(r.verdict)},
                   {"diagnosis", r.diagnosis},
                   {"newton_iterations", r.newton_iterations},
+                  {"newton_solves", r.newton_solves},
                   {"fire_stalls", r.fire_stalls},
                   {"newton_solver", r.newton_solver},
                   {"newton_factor_bytes", r.newton_factor_bytes},

@@ -78,12 +78,15 @@ TEST_P(ResumePrepare, KillNineAtRandomStepsThenResumeGivesTheSameBits) {
 INSTANTIATE_TEST_SUITE_P(Relaxers, ResumePrepare, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
 
-// Killed inside the Newton polish (its first attempt, its FIRE fallback,
-// its second attempt), the run resumes at the polish's own checkpoint and
-// ends in the uninterrupted run's bits. A FIRE hand-over at a force ratio
-// of 1e-3 makes this 200-grain polish stall after 3 Newton iterations, fall
-// back to FIRE, and finish in 2 more; a cadence of a microsecond makes
-// every safe point a checkpoint, so each kill finds one at the moment named.
+// Killed inside the Newton polish (between the factorisations of its
+// first iteration, in its FIRE fallback, in its second attempt), the run
+// resumes at the polish's own checkpoint and ends in the uninterrupted
+// run's bits. A FIRE hand-over at a force ratio of 1e-3 makes this
+// 200-grain polish need a Levenberg–Marquardt shift at once, stall after
+// 3 Newton iterations, fall back to FIRE, and finish in 2 more; a cadence
+// of a microsecond makes every safe point a checkpoint, so each kill finds
+// one at the moment named. The kill hook counts FIRE steps and Newton
+// solves (failed ones included) alike.
 TEST(ResumePrepare, KillNineInsideTheNewtonPolishResumesThereWithTheSameBits) {
   const auto scratch = testing::scratch_dir("resume_prepare_polish");
   const char* arguments = "prepare --N 200 --p 1e5 --seed 1 --fire-tolerance 1e-3 --checkpoint-every 0.000001s";
@@ -91,39 +94,40 @@ TEST(ResumePrepare, KillNineInsideTheNewtonPolishResumesThereWithTheSameBits) {
   const auto ref = testing::run_granpack(in_dir(arguments, reference), scratch);
   ASSERT_EQ(ref.exit_code, 0) << ref.output;
   // The polish's course from the trajectory: the FIRE steps before each Newton attempt.
-  std::vector<std::pair<std::uint64_t, int>> attempts;  // (FIRE steps before it, its iterations)
+  std::vector<std::uint64_t> fire_before;
   std::istringstream rows(file_text(reference / "trajectory.csv"));
   std::string row, previous_stage;
   while (std::getline(rows, row)) {
     const auto comma = row.find(',');
     if (comma == std::string::npos) continue;
     const std::string stage = row.substr(comma + 1, row.find(',', comma + 1) - comma - 1);
-    if (stage == "newton") {
-      if (previous_stage != "newton") attempts.emplace_back(std::stoull(row.substr(0, comma)), 0);
-      ++attempts.back().second;
-    }
+    if (stage == "newton" && previous_stage != "newton") fire_before.push_back(std::stoull(row.substr(0, comma)));
     previous_stage = stage;
   }
-  ASSERT_EQ(attempts.size(), 2u) << "the case must fall back to FIRE once";
-  ASSERT_GE(attempts[0].second, 2);
-  ASSERT_GE(attempts[1].second, 2);
-  // The kill hook counts FIRE steps and Newton iterations alike.
-  const auto [fire_before_first, first_iterations] = attempts[0];
-  const std::uint64_t fire_before_second = attempts[1].first;
+  ASSERT_EQ(fire_before.size(), 2u) << "the case must fall back to FIRE once";
+  const nlohmann::json summary = nlohmann::json::parse(file_text(reference / "summary.json"));
+  const std::uint64_t monitored = summary.at("steps").get<std::uint64_t>() + summary.at("newton_solves").get<std::uint64_t>();
   const struct {
     std::uint64_t monitored_step;
     const char* stage;  // where the last checkpoint enters
+    bool between_factorisations;  // ... in the first iteration, at a shift raised from 0
   } kills[] = {
-      {fire_before_first + 2, "newton"},
-      {(fire_before_first + fire_before_second) / 2 + first_iterations, "polish_fire"},
-      {fire_before_second + first_iterations + 1, "newton"},
+      {fire_before[0] + 1, "newton", true},
+      // The first attempt's few solves are far fewer than half the fallback's FIRE steps.
+      {(fire_before[0] + fire_before[1]) / 2, "polish_fire", false},
+      {monitored - 1, "newton", false},
   };
   for (std::size_t k = 0; k < std::size(kills); ++k) {
     const auto dir = scratch / fmt::format("killed_{}", k);
     const auto killed = testing::run_killed_at(kills[k].monitored_step, in_dir(arguments, dir), scratch);
     ASSERT_NE(killed.exit_code, 0) << killed.output;
-    const nlohmann::json progress = io::CheckpointStore(dir).read().progress;
-    EXPECT_EQ(progress.at("progress").at("stage"), kills[k].stage) << "killed at monitored step " << kills[k].monitored_step;
+    const nlohmann::json progress = io::CheckpointStore(dir).read().progress.at("progress");
+    EXPECT_EQ(progress.at("stage"), kills[k].stage) << "killed at monitored step " << kills[k].monitored_step;
+    if (kills[k].between_factorisations) {
+      EXPECT_EQ(progress.at("polish").at("newton").at("iteration"), 0);
+      EXPECT_GT(progress.at("polish").at("newton").at("lm_shift").get<double>(), 0.0)
+          << "the case's first factorisation must fail (a shift is needed)";
+    }
     const auto resumed = testing::run_granpack("prepare --resume '" + dir.string() + "'", scratch);
     ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
     SCOPED_TRACE(fmt::format("killed at monitored step {} ({})", kills[k].monitored_step, kills[k].stage));
