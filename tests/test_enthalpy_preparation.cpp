@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
 #include "dynamics/time_step.h"
 #include "measure/equilibrium.h"
@@ -15,6 +17,7 @@
 #include "protocol/newton_polish.h"
 #include "protocol/preparation.h"
 #include "protocol/relaxation.h"
+#include "response/shifted_solve.h"
 #include "test_support.h"
 
 namespace granpack {
@@ -136,6 +139,38 @@ TEST(EnthalpyPreparation, ConjugateGradientPolishMatchesCholesky) {
     worst = std::max(worst, polished[0].cell().minimum_image(a.position[i] - b.position[i]).norm() / a.radius[i]);
   EXPECT_LE(worst, 1e-11);
   EXPECT_NEAR(polished[0].cell().volume(), polished[1].cell().volume(), 1e-9 * polished[0].cell().volume());
+}
+
+// The automatic choice (response/shifted_solve.h) sizes the factor by
+// CHOLMOD's analysis and weighs it against the available memory: Cholesky
+// here, conjugate gradients where GRANPACK_MEMORY_LIMIT leaves less than
+// the factor's peak.
+TEST(EnthalpyPreparation, AutomaticSolverIsCholeskyWhereTheAnalysedFactorFits) {
+  System start = testing::dilute_gas_system(150, 3, 4, ContactLaw::frictionless(Material{}));
+  PreparationSettings ps = fire_settings(start, kPressure);
+  ps.newton_polish = false;
+  ps.force_tolerance = 1e-6;
+  ps.pressure_tolerance = 1e-4;
+  ASSERT_TRUE(prepare_packing(start, ps).converged);
+  NewtonSettings ns;
+  ns.target_pressure = kPressure;
+  System roomy = start;
+  const NewtonResult fits = newton_polish(roomy, ns);
+  ASSERT_TRUE(fits.converged) << fits.diagnosis;
+  ASSERT_FALSE(fits.iterations.empty());
+  const double factor = fits.iterations.front().factor_bytes;
+  EXPECT_GT(factor, 0.0);
+  for (const NewtonIteration& it : fits.iterations) EXPECT_EQ(it.solver, LinearSolver::cholesky);
+  const std::string limit = std::to_string(static_cast<long long>(kCholeskyPeakOverFactor * factor / 2.0));
+  ::setenv("GRANPACK_MEMORY_LIMIT", limit.c_str(), 1);
+  System tight = start;
+  const NewtonResult cg = newton_polish(tight, ns);
+  ::unsetenv("GRANPACK_MEMORY_LIMIT");
+  ASSERT_TRUE(cg.converged) << cg.diagnosis;
+  for (const NewtonIteration& it : cg.iterations) {
+    EXPECT_EQ(it.solver, LinearSolver::conjugate_gradient);
+    EXPECT_EQ(it.factor_bytes, 0.0);
+  }
 }
 
 TEST(EnthalpyPreparation, DefaultPathEndsAtEquilibriumWithABackbone) {
