@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 
 #include "core/error.h"
 #include "contact/pair_kernel.h"
@@ -33,13 +34,14 @@ constexpr double kQuenchOverlap = 5e-3;
 constexpr double kDecompression = 10.0;
 constexpr double kQuenchTolerance = 1e-3, kQuenchStressTolerance = 1e-2;
 constexpr double kDecompressionTolerance = 1e-5, kDecompressionStressTolerance = 1e-3;
-// Frictionless FIRE stages may hand on a stalled state (protocol/
-// enthalpy_minimization.h): one whose force ratio is at most kHandOverRatio
-// and whose best has not halved in kFireStallWindow iterations. At N = 10^5
-// FIRE wanders at a force ratio of 1e-4 through rearrangements, somewhere
-// in the packing at almost every moment; the Newton polish needs no such
-// descent (bench/results/2026-12-25-prepare-n100000-newton.md). Smaller
-// packings reach their tolerances long before the window ends.
+// Frictionless FIRE stages hand on a stalled state (protocol/
+// enthalpy_minimization.h): once the mean force ratio over kFireStallWindow
+// iterations is at most kHandOverRatio and not half that of the window
+// before, the next stage, or the Newton polish, starts from it. At N = 10^5
+// the stages wander near a force ratio of 1e-4 through rearrangements,
+// somewhere in the packing at almost every moment
+// (bench/results/2026-12-25-prepare-n100000-newton.md); smaller packings
+// reach their tolerances before a window ends.
 constexpr double kHandOverRatio = 1e-3;
 constexpr std::uint64_t kFireStallWindow = 20000;
 
@@ -318,7 +320,9 @@ class Preparation {
     ms.fire.max_strain_rate = s_.compression_rate;
     ms.force_tolerance = force_tolerance;
     ms.stress_tolerance = stress_tolerance;
-    if (polishes()) {
+    // The stages may hand on a stalled state; the polish's fallbacks run to
+    // their tolerance (Newton has failed from where they start).
+    if (polishes() && std::string_view(stage) == "enthalpy_fire") {
       ms.stall_window = kFireStallWindow;
       ms.stall_ceiling = kHandOverRatio;
     }
