@@ -36,6 +36,18 @@ PreparationSettings fire_settings(const System& s, double p) {
   return ps;
 }
 
+// 150 grains relaxed by FIRE alone to a force ratio of 1e-6: where the polish starts.
+System fire_relaxed_packing() {
+  System s = testing::dilute_gas_system(150, 3, 4, ContactLaw::frictionless(Material{}));
+  PreparationSettings ps = fire_settings(s, kPressure);
+  ps.newton_polish = false;
+  ps.force_tolerance = 1e-6;
+  ps.pressure_tolerance = 1e-4;
+  const PreparationResult r = prepare_packing(s, ps);
+  EXPECT_TRUE(r.converged) << r.diagnosis;
+  return s;
+}
+
 double shear_deviation(const Mat3& stress, double p, int dim) {
   double worst = 0.0;
   for (int a = 0; a < dim; ++a)
@@ -78,12 +90,7 @@ TEST(EnthalpyPreparation, FireStallsWhereItsWindowMeanStopsFalling) {
 }
 
 TEST(EnthalpyPreparation, NewtonPolishReachesTheStatedResidualInFewIterations) {
-  System s = testing::dilute_gas_system(150, 3, 4, ContactLaw::frictionless(Material{}));
-  PreparationSettings ps = fire_settings(s, kPressure);
-  ps.newton_polish = false;  // FIRE alone to 1e-6, then the polish by hand
-  ps.force_tolerance = 1e-6;
-  ps.pressure_tolerance = 1e-4;
-  ASSERT_TRUE(prepare_packing(s, ps).converged);
+  System s = fire_relaxed_packing();  // then the polish by hand
   NewtonSettings ns;
   ns.target_pressure = kPressure;
   const NewtonResult nr = newton_polish(s, ns);
@@ -100,12 +107,7 @@ TEST(EnthalpyPreparation, NewtonPolishReachesTheStatedResidualInFewIterations) {
 // independent methods for the same Newton step: from the same state they
 // must reach the same minimum.
 TEST(EnthalpyPreparation, ConjugateGradientPolishMatchesCholesky) {
-  System start = testing::dilute_gas_system(150, 3, 4, ContactLaw::frictionless(Material{}));
-  PreparationSettings ps = fire_settings(start, kPressure);
-  ps.newton_polish = false;
-  ps.force_tolerance = 1e-6;
-  ps.pressure_tolerance = 1e-4;
-  ASSERT_TRUE(prepare_packing(start, ps).converged);
+  const System start = fire_relaxed_packing();
   std::vector<System> polished;
   std::vector<NewtonResult> results;
   for (LinearSolver solver : {LinearSolver::cholesky, LinearSolver::conjugate_gradient}) {
@@ -146,12 +148,7 @@ TEST(EnthalpyPreparation, ConjugateGradientPolishMatchesCholesky) {
 // here, conjugate gradients where GRANPACK_MEMORY_LIMIT leaves less than
 // the factor's peak.
 TEST(EnthalpyPreparation, AutomaticSolverIsCholeskyWhereTheAnalysedFactorFits) {
-  System start = testing::dilute_gas_system(150, 3, 4, ContactLaw::frictionless(Material{}));
-  PreparationSettings ps = fire_settings(start, kPressure);
-  ps.newton_polish = false;
-  ps.force_tolerance = 1e-6;
-  ps.pressure_tolerance = 1e-4;
-  ASSERT_TRUE(prepare_packing(start, ps).converged);
+  const System start = fire_relaxed_packing();
   NewtonSettings ns;
   ns.target_pressure = kPressure;
   System roomy = start;
