@@ -1,5 +1,5 @@
 // Where a sweep's jobs run (`granpack sweep --executor`, docs/python.md
-// "Sweeps on Dask or MPI"): the local process pool (cli/process_pool.h), or
+// "Sweeps on Dask or MPI"): the local process pool (io/process_pool.h), or
 // an executor of the Python package's granpack.sweep. To a Dask scheduler
 // the jobs go through `python3 -m granpack.sweep --serve dask://HOST:PORT`,
 // a child this process starts; under `python3 -m granpack.sweep` (MPI, or
@@ -13,10 +13,18 @@
 #include <string>
 #include <vector>
 
-#include "cli/process_pool.h"
+#include "io/process_pool.h"
 #include "core/error.h"
 
 namespace granpack::cli {
+
+using io::Job;
+using io::JobFinished;
+using io::JobOutcome;
+using io::PoolSettings;
+using io::available_cores;
+using io::current_executable;
+using io::run_jobs;
 
 // The executor went away while jobs were under way (a scheduler or its
 // server that died): exit 2 like an executor that cannot be used, but the
@@ -36,7 +44,7 @@ struct Executor {
 // (and, for "mpi", the mpirun command that runs a sweep on MPI).
 Executor parse_executor(const std::string& url);
 
-// run_jobs (cli/process_pool.h) on the executor; `local` says how the
+// run_jobs (io/process_pool.h) on the executor; `local` says how the
 // local pool runs them. An executor that cannot be reached or lacks its
 // Python package ends in InputError with its message (exit 2).
 std::vector<JobOutcome> run_jobs_on(const Executor& executor, const std::vector<Job>& jobs, const PoolSettings& local,

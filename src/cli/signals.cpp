@@ -1,5 +1,7 @@
 #include "cli/signals.h"
 
+#include "io/process_pool.h"
+
 #include <signal.h>
 #include <sys/prctl.h>
 #include <unistd.h>
@@ -39,10 +41,10 @@ int StopSignals::pending() { return received; }
 const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal"; }
 
 void stop_with_parent() {
-  const char* parent = std::getenv(kParentPidVariable);
+  const char* parent = std::getenv(io::kParentPidVariable);
   if (parent == nullptr) return;
   const std::string pid = parent;
-  unsetenv(kParentPidVariable);  // not for this process's own children (a Python executor's jobs among them)
+  unsetenv(io::kParentPidVariable);  // not for this process's own children (a Python executor's jobs among them)
   prctl(PR_SET_PDEATHSIG, SIGTERM);
   if (std::to_string(getppid()) != pid) std::raise(SIGTERM);  // the parent died before the request
 }

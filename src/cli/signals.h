@@ -18,13 +18,12 @@ class StopSignals {
 
 const char* signal_name(int sig);
 
-// The variable through which a job pool (cli/process_pool.h) names itself
-// to its children, and what a child does with it: asks the kernel for
+// What a child of a job pool does with the variable through which the
+// pool names itself (io/process_pool.h kParentPidVariable): asks the kernel for
 // SIGTERM when its parent dies (a `kill -9` of `reproduce` or `sweep` then
 // stops their jobs too, which checkpoint as on any SIGTERM, instead of
 // running on as orphans beside a resume), and stops at once where the
 // parent is already gone.
-inline constexpr const char* kParentPidVariable = "GRANPACK_PARENT_PID";
 void stop_with_parent();
 
 }  // namespace granpack::cli

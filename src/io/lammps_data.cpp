@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "core/memory_estimate.h"
@@ -14,24 +16,41 @@
 
 namespace granpack::io {
 
-void write_lammps_data(const std::filesystem::path& path, const Cell& cell, const Particles& p) {
+void write_lammps_data(const std::filesystem::path& path, const Cell& cell, const Particles& p, const LammpsAtomLabels& labels) {
   const LammpsFrame lf = lammps_frame(cell);
   const Mat3& R = lf.upper;
   const bool plane = cell.dim() == 2;
-  std::string out = fmt::format("granpack packing ({} grains, {}D)\n\n{} atoms\n1 atom types\n\n", p.size(), cell.dim(), p.size());
+  if (!labels.type.empty() && labels.type.size() != p.size())
+    throw std::logic_error("write_lammps_data: one type per grain");
+  for (const auto& column : labels.columns)
+    if (column.size() != p.size()) throw std::logic_error("write_lammps_data: one value per grain in every column");
+  const auto type = [&](std::size_t i) { return labels.type.empty() ? 1 : labels.type[i]; };
+  int types = 1;
+  for (int t : labels.type) types = std::max(types, t);
+  std::string out = fmt::format("granpack packing ({} grains, {}D)\n\n{} atoms\n{} atom types\n\n", p.size(), cell.dim(),
+                                p.size(), types);
   out += fmt::format("0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n", R(0, 0), R(1, 1));
   out += plane ? std::string("-0.5 0.5 zlo zhi\n") : fmt::format("0 {:.17g} zlo zhi\n", R(2, 2));
   out += fmt::format("{:.17g} {:.17g} {:.17g} xy xz yz\n\nAtoms # sphere\n\n", R(0, 1), R(0, 2), R(1, 2));
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3 x = lf.rotation * cell.wrap(p.position[i]);
     const double density = p.mass[i] / (4.0 / 3.0 * kPi * p.radius[i] * p.radius[i] * p.radius[i]);
-    out += fmt::format("{} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id[i], 2.0 * p.radius[i], density, x.x(), x.y(), x.z());
+    out += fmt::format("{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id[i], type(i), 2.0 * p.radius[i], density, x.x(),
+                       x.y(), x.z());
   }
   out += "\nVelocities\n\n";
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3 v = lf.rotation * p.velocity[i];
     const Vec3 w = lf.rotation * p.omega[i];
     out += fmt::format("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id[i], v.x(), v.y(), v.z(), w.x(), w.y(), w.z());
+  }
+  if (!labels.columns.empty()) {
+    out += fmt::format("\n{}\n\n", labels.section);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      out += fmt::format("{}", p.id[i]);
+      for (const auto& column : labels.columns) out += fmt::format(" {}", column[i]);
+      out += "\n";
+    }
   }
   write_text_atomically(path, out);
 }

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "core/cell.h"
 #include "core/particles.h"
@@ -13,8 +15,19 @@
 
 namespace granpack::io {
 
+// What a deck adds to the atoms (protocol/lammps_pulse.h): a type per grain
+// (from 1; empty: all type 1), and integer columns per grain written as the
+// section `section` ("id value value ..."), which `read_data FILE fix ID
+// NULL section` reads into the deck's `fix ID all property/atom i_...`.
+struct LammpsAtomLabels {
+  std::vector<int> type;
+  std::string section;
+  std::vector<std::vector<int>> columns;  // columns[c][grain]
+};
+
 // Atoms: id type diameter density x y z; Velocities: id vx vy vz wx wy wz.
-void write_lammps_data(const std::filesystem::path& path, const Cell& cell, const Particles& particles);
+void write_lammps_data(const std::filesystem::path& path, const Cell& cell, const Particles& particles,
+                       const LammpsAtomLabels& labels = {});
 
 // Reads what write_lammps_data writes, and LAMMPS's own data files of
 // atom_style sphere: the header's atom count and box (xlo xhi, ylo yhi,

@@ -43,7 +43,10 @@ SoundSpeeds speeds_of(const Moduli& m, int dim, double rho) {
 }  // namespace
 
 SoundExperiment sound_experiment(const System& given, const SoundSettings& s,
-                                 const std::function<void(const std::string&, double)>& progress) {
+                                 const std::function<void(const std::string&, double)>& progress,
+                                 PulseEngine* given_engine) {
+  BuiltInPulseEngine built_in;
+  PulseEngine& engine = given_engine ? *given_engine : built_in;
   System packing = s.alpha ? moduli_state(given, ModuliLaw{.alpha = *s.alpha, .friction = s.friction.value_or(kModuliFriction)})
                            : given;
   if (!s.alpha && packing.law().has_tangential() && s.friction) {
@@ -72,6 +75,8 @@ SoundExperiment sound_experiment(const System& given, const SoundSettings& s,
     out.settled = settle(packing, settling, s.settle_tolerance, &out.settle_steps);
   }
   out.balance_after = current_balance(packing);
+  engine.check(packing);
+  out.engine = engine.name();
   // A sample too short is refused before anything runs.
   const PulseGeometry geometry = pulse_geometry(packing, pulse_settings(s, diameter, Polarisation::transverse));
   LinearResponseOptions lro;
@@ -126,9 +131,9 @@ SoundExperiment sound_experiment(const System& given, const SoundSettings& s,
       };
       PulseSettings check = ps;
       check.planes_recorded = s.check_planes;
-      if (!background_short) background_short = run_pulse(packing, check, 0, report("background"));
-      const PulseRecord plus = run_pulse(packing, check, 1, report("linearity +"));
-      const PulseRecord minus = run_pulse(packing, check, -1, report("linearity -"));
+      if (!background_short) background_short = engine.run(packing, check, 0, report("background"));
+      const PulseRecord plus = engine.run(packing, check, 1, report("linearity +"));
+      const PulseRecord minus = engine.run(packing, check, -1, report("linearity -"));
       PulseMeasurement m;
       m.polarisation = pol;
       m.strain = strain;
@@ -145,9 +150,9 @@ SoundExperiment sound_experiment(const System& given, const SoundSettings& s,
             m.background_subtracted ? fmt::format(", after subtracting the packing's own motion ({:.3g} of the signal)",
                                                   m.background_ratio)
                                     : ""));
-      m.record = run_pulse(packing, ps, 1, report("pulse"));
+      m.record = engine.run(packing, ps, 1, report("pulse"));
       if (m.background_subtracted) {
-        if (!background_full) background_full = run_pulse(packing, ps, 0, report("background, full"));
+        if (!background_full) background_full = engine.run(packing, ps, 0, report("background, full"));
         m.record = subtract_background(std::move(m.record), *background_full);
       }
       m.arrivals = arrivals(m.record);

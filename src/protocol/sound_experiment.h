@@ -43,7 +43,10 @@
 //              first planes (sound_analysis.h `linearity_error`): inside the
 //              linear window when the error is <= window_tolerance (1 %);
 //   pulse      the full pulse of +strain, its arrival times, speeds,
-//              dispersion and attenuation.
+//              dispersion and attenuation;
+//   engine     who integrates the pulses (sound_pulse.h PulseEngine):
+//              granpack itself, or LAMMPS (protocol/lammps_pulse.h); the
+//              rest is the same for both.
 #pragma once
 
 #include <cstdint>
@@ -108,13 +111,16 @@ struct SoundExperiment {
   bool tangential = false;                   // the pulse law has tangential forces (then friction and settling apply)
   bool settled = false;                      // settled below settle_tolerance (tangential laws)
   std::uint64_t settle_steps = 0;
+  std::string engine;                        // PulseEngine::name of the one that ran the pulses
   double seconds = 0.0;
 };
 
 // progress(what, fraction of that pulse run) now and then. Throws
 // InputError when the linear response fails (no rigid network), the sample
-// is too short, or the smallest amplitude lies outside the linear window.
+// is too short, the engine cannot run this packing's pulses, or the
+// smallest amplitude lies outside the linear window. engine: none, granpack's own.
 SoundExperiment sound_experiment(const System& packing, const SoundSettings& settings,
-                                 const std::function<void(const std::string&, double)>& progress = {});
+                                 const std::function<void(const std::string&, double)>& progress = {},
+                                 PulseEngine* engine = nullptr);
 
 }  // namespace granpack

@@ -59,86 +59,112 @@ PulseGeometry pulse_geometry(const System& packing, const PulseSettings& s) {
   return g;
 }
 
-PulseRecord run_pulse(const System& packing, const PulseSettings& s, int sign, const std::function<void(double)>& progress) {
-  if (sign < -1 || sign > 1) throw InputError("pulse sign must be +1, -1 or 0");
-  const auto t0 = std::chrono::steady_clock::now();
-  PulseRecord rec;
-  rec.geometry = pulse_geometry(packing, s);
-  const PulseGeometry& g = rec.geometry;
-  rec.period = s.wavelength / s.speed;
-  rec.displacement_amplitude = sign * s.strain * s.speed * rec.period / std::numbers::pi;
+double PulsePlan::displacement(double t) const {
+  return t >= period ? 0.0 : displacement_amplitude * 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * t / period));
+}
 
+System pulse_start(const System& packing) {
   System sys = packing;
-  sys.set_sort_interval(0);  // grain indices stay put: the slabs are index lists
+  sys.set_sort_interval(0);
   Particles& p = sys.particles();
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.velocity[i].setZero();
     p.omega[i].setZero();
   }
   prime_forces(sys);
+  return sys;
+}
+
+PulsePlan plan_pulse(const System& sys, const PulseSettings& s, int sign) {
+  if (sign < -1 || sign > 1) throw InputError("pulse sign must be +1, -1 or 0");
+  PulsePlan plan;
+  plan.geometry = pulse_geometry(sys, s);
+  const PulseGeometry& g = plan.geometry;
+  plan.period = s.wavelength / s.speed;
+  plan.displacement_amplitude = sign * s.strain * s.speed * plan.period / std::numbers::pi;
+  plan.time_step = s.time_step;
 
   // Slabs: the source, and each plane's two (at +x and -x), network grains only.
+  const Particles& p = sys.particles();
   const std::vector<ContactRecord> records = contact_records(sys);
   const Coordination coord = coordination(p.size(), sys.dim(), sys.law().has_tangential(), records);
-  DrivenGrains source;
-  std::vector<std::vector<std::size_t>> slabs(g.distance.size());
-  const std::vector<Vec3> start = p.position;
+  plan.planes.resize(g.distance.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     double r = sys.cell().reduced(p.position[i])(0);
     r -= std::floor(r + 0.5);  // in [-1/2, 1/2)
     const double x = std::abs(r) * g.length;
     if (x < 0.5 * s.slab) {
-      source.grains.push_back(i);
+      plan.source.push_back(i);
       continue;
     }
     if (coord.is_rattler[i]) continue;
     for (std::size_t k = 0; k < g.distance.size(); ++k)
-      if (std::abs(x - g.distance[k]) < 0.5 * s.slab) slabs[k].push_back(i);
+      if (std::abs(x - g.distance[k]) < 0.5 * s.slab) plan.planes[k].push_back(i);
   }
-  rec.source_grains = source.grains.size();
-  for (std::size_t k = 0; k < slabs.size(); ++k) {
-    if (slabs[k].empty())
+  for (std::size_t k = 0; k < plan.planes.size(); ++k)
+    if (plan.planes[k].empty())
       throw InputError(fmt::format("pulse: the recording plane at {:.4g} m holds no network grain (slab {:.4g} m)",
                                    g.distance[k], s.slab));
-    rec.plane_grains.push_back(slabs[k].size());
-  }
-  if (source.grains.empty()) throw InputError(fmt::format("pulse: the source slab ({:.4g} m) holds no grain", s.slab));
+  if (plan.source.empty()) throw InputError(fmt::format("pulse: the source slab ({:.4g} m) holds no grain", s.slab));
 
   const int last_plane = s.planes_recorded > 0 ? s.planes_recorded : s.planes;
-  const double duration = g.distance[static_cast<std::size_t>(last_plane - 1)] / s.speed + 2.0 * rec.period;
-  const double dt = s.time_step;
-  const auto steps = static_cast<std::uint64_t>(std::ceil(duration / dt));
-  const auto stride = static_cast<std::uint64_t>(std::max(1.0, std::floor(rec.period / (s.samples_per_period * dt))));
-  const double U = rec.displacement_amplitude, T = rec.period;
-  auto displacement = [&](double t) { return t >= T ? 0.0 : U * 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * t / T)); };
+  const double duration = g.distance[static_cast<std::size_t>(last_plane - 1)] / s.speed + 2.0 * plan.period;
+  plan.steps = static_cast<std::uint64_t>(std::ceil(duration / s.time_step));
+  plan.stride = static_cast<std::uint64_t>(std::max(1.0, std::floor(plan.period / (s.samples_per_period * s.time_step))));
+  return plan;
+}
 
+PulseRecord pulse_record(const PulsePlan& plan, Eigen::MatrixXd signal, double seconds) {
+  PulseRecord rec;
+  rec.geometry = plan.geometry;
+  rec.period = plan.period;
+  rec.displacement_amplitude = plan.displacement_amplitude;
+  for (Eigen::Index a = 0; a < signal.rows(); ++a)
+    rec.time.push_back(static_cast<double>(static_cast<std::uint64_t>(a) * plan.stride) * plan.time_step);
+  rec.signal = std::move(signal);
+  for (const auto& plane : plan.planes) rec.plane_grains.push_back(plane.size());
+  rec.source_grains = plan.source.size();
+  rec.steps = plan.steps;
+  rec.seconds = seconds;
+  return rec;
+}
+
+PulseRecord run_pulse(const System& packing, const PulseSettings& s, int sign, const std::function<void(double)>& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  System sys = pulse_start(packing);
+  const PulsePlan plan = plan_pulse(sys, s, sign);
+  const PulseGeometry& g = plan.geometry;
+  const Particles& p = sys.particles();
+  const std::vector<Vec3> start = p.position;
+  DrivenGrains source;
+  source.grains = plan.source;
+
+  const double dt = plan.time_step;
   std::vector<std::vector<double>> samples;
   auto sample = [&] {
-    rec.time.push_back(static_cast<double>(rec.steps) * dt);
-    std::vector<double> row(slabs.size());
-    for (std::size_t k = 0; k < slabs.size(); ++k) {
+    std::vector<double> row(plan.planes.size());
+    for (std::size_t k = 0; k < plan.planes.size(); ++k) {
       double sum = 0.0;
-      for (std::size_t i : slabs[k]) sum += sys.cell().minimum_image(p.position[i] - start[i]).dot(g.polarisation);
-      row[k] = sum / static_cast<double>(slabs[k].size());
+      for (std::size_t i : plan.planes[k]) sum += sys.cell().minimum_image(p.position[i] - start[i]).dot(g.polarisation);
+      row[k] = sum / static_cast<double>(plan.planes[k].size());
     }
     samples.push_back(std::move(row));
   };
   sample();
-  const std::uint64_t report_every = std::max<std::uint64_t>(1, steps / 50);
-  for (; rec.steps < steps;) {
-    const double t = static_cast<double>(rec.steps) * dt;
-    source.velocity = (displacement(t + dt) - displacement(t)) / dt * g.polarisation;
+  const std::uint64_t report_every = std::max<std::uint64_t>(1, plan.steps / 50);
+  for (std::uint64_t step = 0; step < plan.steps;) {
+    const double t = static_cast<double>(step) * dt;
+    source.velocity = (plan.displacement(t + dt) - plan.displacement(t)) / dt * g.polarisation;
     velocity_verlet_step(sys, dt, Mat3::Zero(), GlobalDamping{}, source);
-    ++rec.steps;
-    if (rec.steps % stride == 0) sample();
-    if (progress && rec.steps % report_every == 0) progress(static_cast<double>(rec.steps) / static_cast<double>(steps));
+    ++step;
+    if (step % plan.stride == 0) sample();
+    if (progress && step % report_every == 0) progress(static_cast<double>(step) / static_cast<double>(plan.steps));
   }
-  rec.signal.resize(static_cast<Eigen::Index>(samples.size()), static_cast<Eigen::Index>(slabs.size()));
+  Eigen::MatrixXd signal(static_cast<Eigen::Index>(samples.size()), static_cast<Eigen::Index>(plan.planes.size()));
   for (std::size_t a = 0; a < samples.size(); ++a)
-    for (std::size_t k = 0; k < slabs.size(); ++k)
-      rec.signal(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(k)) = samples[a][k];
-  rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return rec;
+    for (std::size_t k = 0; k < plan.planes.size(); ++k)
+      signal(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(k)) = samples[a][k];
+  return pulse_record(plan, std::move(signal), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
 }  // namespace granpack

@@ -64,11 +64,54 @@ struct PulseRecord {
   double seconds = 0.0;
 };
 
-// Runs one pulse (sign +1 or -1; 0: the source slab held still, which
-// records the packing's own motion, the background) on a copy of the
-// packing, which should be at equilibrium (the caller checks).
+// What every engine runs alike for one pulse (sign +1 or -1; 0: the
+// source slab held still, which records the packing's own motion, the
+// background): the slabs, the source's motion and the sampling.
+struct PulsePlan {
+  PulseGeometry geometry;
+  double period = 0.0;                            // T [s]
+  double displacement_amplitude = 0.0;            // U [m], signed
+  std::vector<std::size_t> source;                // the driven grains
+  std::vector<std::vector<std::size_t>> planes;   // network grains in each plane's two slabs
+  std::uint64_t steps = 0;                        // time steps of the run
+  std::uint64_t stride = 1;                       // steps between samples; the first at step 0
+  double time_step = 0.0;                         // [s]
+  double displacement(double t) const;            // u(t) of the source [m]
+};
+// A copy of the packing where every pulse starts: at rest, its grain order
+// fixed (the slabs are index lists), its forces primed.
+System pulse_start(const System& packing);
+// `start` as pulse_start returns it. InputError for a slab without grains.
+PulsePlan plan_pulse(const System& start, const PulseSettings& settings, int sign);
+// The record of a run sampled at steps 0, stride, 2 stride, ... (signal: samples x planes).
+PulseRecord pulse_record(const PulsePlan& plan, Eigen::MatrixXd signal, double seconds);
+
+// Runs one pulse on a copy of the packing, which should be at equilibrium
+// (the caller checks), with granpack's own velocity Verlet.
 // progress(fraction done) is called now and then.
 PulseRecord run_pulse(const System& packing, const PulseSettings& settings, int sign = 1,
                       const std::function<void(double)>& progress = {});
+
+// Who integrates the pulses of a sound experiment: granpack itself
+// (BuiltInPulseEngine, run_pulse) or LAMMPS (protocol/lammps_pulse.h).
+class PulseEngine {
+ public:
+  virtual ~PulseEngine() = default;
+  virtual const char* name() const = 0;
+  // InputError where this engine cannot run pulses on `packing` (its law or its state).
+  virtual void check(const System& packing) const = 0;
+  virtual PulseRecord run(const System& packing, const PulseSettings& settings, int sign,
+                          const std::function<void(double)>& progress) = 0;
+};
+
+class BuiltInPulseEngine final : public PulseEngine {
+ public:
+  const char* name() const override { return "granpack"; }
+  void check(const System&) const override {}
+  PulseRecord run(const System& packing, const PulseSettings& settings, int sign,
+                  const std::function<void(double)>& progress) override {
+    return run_pulse(packing, settings, sign, progress);
+  }
+};
 
 }  // namespace granpack

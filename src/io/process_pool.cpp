@@ -1,4 +1,4 @@
-#include "cli/process_pool.h"
+#include "io/process_pool.h"
 
 #include <fcntl.h>
 #include <sched.h>
@@ -7,20 +7,21 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <thread>
 
 #include <fmt/format.h>
 
-#include "cli/signals.h"
 
 extern char** environ;
 
-namespace granpack::cli {
+namespace granpack::io {
 
 namespace {
 
@@ -98,7 +99,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const PoolSetting
   std::vector<JobOutcome> outcomes(jobs.size());
   for (std::size_t k = 0; k < jobs.size(); ++k) outcomes[k].index = k;
   std::vector<std::string> overrides = settings.environment;
-  overrides.push_back(fmt::format("{}={}", kParentPidVariable, getpid()));  // the pool runs in the thread that spawns (cli/signals.h)
+  overrides.push_back(fmt::format("{}={}", kParentPidVariable, getpid()));  // the pool runs in the thread that spawns
   std::vector<std::string> env = child_environment(overrides);
   std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running;
   const std::size_t slots = settings.slots > 0 ? settings.slots : 1;
@@ -140,6 +141,24 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const PoolSetting
   return outcomes;
 }
 
+std::filesystem::path find_program(const std::string& name) {
+  const auto runnable = [](const std::filesystem::path& p) {
+    std::error_code ec;
+    return std::filesystem::is_regular_file(p, ec) && access(p.c_str(), X_OK) == 0;
+  };
+  if (name.empty()) return {};
+  if (name.find('/') != std::string::npos) return runnable(name) ? std::filesystem::absolute(name) : std::filesystem::path();
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  for (std::size_t start = 0; start <= dirs.size();) {
+    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+    const std::filesystem::path candidate = std::filesystem::path(end > start ? dirs.substr(start, end - start) : ".") / name;
+    if (runnable(candidate)) return candidate;
+    start = end + 1;
+  }
+  return {};
+}
+
 std::filesystem::path current_executable() {
   std::error_code ec;
   std::filesystem::path p = std::filesystem::read_symlink("/proc/self/exe", ec);
@@ -157,4 +176,4 @@ std::size_t available_cores() {
   return n > 0 ? n : 1;
 }
 
-}  // namespace granpack::cli
+}  // namespace granpack::io

@@ -12,7 +12,12 @@
 #include <string>
 #include <vector>
 
-namespace granpack::cli {
+namespace granpack::io {
+
+// The variable through which the pool names itself to its children
+// (GRANPACK_PARENT_PID=<pid>): a granpack child then stops with its parent
+// (cli/signals.h `stop_with_parent`); other programs ignore it.
+inline constexpr const char* kParentPidVariable = "GRANPACK_PARENT_PID";
 
 struct Job {
   std::vector<std::string> arguments;  // argv[1...] of the executable
@@ -41,9 +46,12 @@ struct PoolSettings {
 // started = false and exit_code 127.
 std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, const PoolSettings& settings, const JobFinished& on_finish);
 
+// `name` as the shell would run it: itself where it holds a '/', else the
+// first executable of that name on PATH; empty where there is none.
+std::filesystem::path find_program(const std::string& name);
 // The running program (readlink of /proc/self/exe).
 std::filesystem::path current_executable();
 // Cores this process may run on (sched_getaffinity), at least 1.
 std::size_t available_cores();
 
-}  // namespace granpack::cli
+}  // namespace granpack::io
