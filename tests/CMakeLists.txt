@@ -66,6 +66,7 @@ granpack_test(test_prepare physics)
 granpack_test(test_enthalpy_preparation physics)
 granpack_test(test_reference_packings physics)
 granpack_test(test_sound physics)
+granpack_test(test_lammps_pulse physics)
 
 # The repository's text cites only files inside it (docs/equations.md for
 # the paper's numbers): a grep, no build.

@@ -145,6 +145,11 @@ TEST_F(BadInput, SoundAndModesRefuseWhatTheyCannotMeasure) {
   // At 1 MPa the overlaps are about 6e-4 R: a strain of 3e-3 opens contacts.
   expect_refused("sound --in '" + data + "/3d_sound_1MPa/packing.h5' --polarisation longitudinal --strain 3e-3",
                  "outside the linear window");
+  // The LAMMPS engine's options, and what it cannot carry (protocol/lammps_pulse.h).
+  expect_refused("sound --in '" + data + "/3d_sound_1MPa/packing.h5' --mpi 2", "are for --engine lammps");
+  expect_refused("sound --in '" + data + "/3d_sound_1MPa/packing.h5' --engine lammps --lammps /nonexistent/lmp", "not found");
+  expect_refused("sound --in '" + data + "/3d_frictional/packing.h5' --engine lammps",
+                 "no tangential history");
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 // summary.json (speeds from the pulses beside the linear response's, the
 // linearity check, dispersion and attenuation), one waveforms CSV per pulse,
 // arrivals.csv, dispersion.csv, and the figures (arrival-time diagram and
-// waveforms, python/plot_sound.py).
+// waveforms, python/plot_sound.py); with --engine lammps, each pulse's
+// deck, data file, log and signals under lammps/.
 #include <fmt/format.h>
 
 #include <cstdlib>
@@ -59,13 +60,17 @@ void run_sound(SoundOptions o) {
   io::LoadedState loaded = io::read_state_file(o.in);
   System& packing = loaded.system;
   const SoundSettings s = sound_settings(o.request, loaded.record.material.density);
+  const std::unique_ptr<PulseEngine> engine = pulse_engine(o.request, out.dir() / "lammps");
   const JudgedPacking judged =
       judge_packing(packing, loaded.record, o.in, o.equilibrium.tolerances, o.force, "a pulse needs a packing at rest");
   fmt::print("{}\n", verdict_line("sound", judged.verdict));
 
-  const SoundExperiment e = sound_experiment(packing, s, [&](const std::string& what, double f) {
-    out.progress(fmt::format("sound: {}: {:.0f} %", what, 100.0 * f));
-  });
+  if (o.request.engine == "lammps")
+    fmt::print("sound: pulses on LAMMPS, {} MPI rank{}; decks, data files and logs in {}\n", o.request.mpi,
+               o.request.mpi > 1 ? "s" : "", (out.dir() / "lammps").string());
+  const SoundExperiment e = sound_experiment(
+      packing, s, [&](const std::string& what, double f) { out.progress(fmt::format("sound: {}: {:.0f} %", what, 100.0 * f)); },
+      engine.get());
   out.end_progress();
 
   std::string arrivals_csv = "pulse,distance_m,first_break_s,peak_s,peak_amplitude_m,grains\n";
@@ -131,6 +136,18 @@ void add_sound_command(CLI::App& app) {
   cmd->add_option("--pulse-friction", o->friction,
                   "Coulomb coefficient during the pulse, or 'packing' for the packing's own (whose contacts at the "
                   "Coulomb limit make every amplitude nonlinear); frictional laws only")
+      ->capture_default_str();
+  cmd->add_option("--engine", o->request.engine,
+                  "who runs the pulses: granpack, or lammps (Debian's LAMMPS, frictionless packings or fresh springs; "
+                  "docs/sound.md \"Pulses on LAMMPS\")")
+      ->check(CLI::IsMember({"granpack", "lammps"}))
+      ->capture_default_str();
+  cmd->add_option("--mpi", o->request.mpi, "with --engine lammps: MPI ranks (1: LAMMPS alone)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--lammps", o->request.lammps, "with --engine lammps: the LAMMPS executable")->capture_default_str();
+  cmd->add_option("--mpi-launcher", o->request.mpi_launcher,
+                  "with --engine lammps --mpi K > 1: runs '<launcher> -n K <lammps>' (mpirun, srun, ...)")
       ->capture_default_str();
   cmd->add_flag("--force", o->force, "run on a packing that is not at equilibrium (recorded in summary.json)");
   cmd->add_flag("--no-plots", o->no_plots, "skip the figures");

@@ -30,4 +30,11 @@ void write_text_atomically(const std::filesystem::path& target, const std::strin
   });
 }
 
+std::filesystem::path fresh_temporary_folder(const std::string& prefix) {
+  std::string name = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
+  if (mkdtemp(name.data()) == nullptr)
+    throw std::runtime_error(fmt::format("cannot create a temporary folder {}", name));
+  return name;
+}
+
 }  // namespace granpack::io

@@ -15,4 +15,8 @@ void write_atomically(const std::filesystem::path& target, const std::function<v
 // Text files (JSON, CSV) through the same mechanism.
 void write_text_atomically(const std::filesystem::path& target, const std::string& text);
 
+// A new, empty folder <system temporary folder>/<prefix>-XXXXXX (mkdtemp),
+// for a caller that names none; it is kept.
+std::filesystem::path fresh_temporary_folder(const std::string& prefix);
+
 }  // namespace granpack::io

@@ -54,9 +54,11 @@ SoundExperiment sound_experiment(const System& given, const SoundSettings& s,
     law.friction = *s.friction;
     packing.set_law(law);
   }
+  engine.check(packing);  // before the settling, to refuse early
   const auto t0 = std::chrono::steady_clock::now();
   const double diameter = 2.0 * packing.particles().mean_radius();
   SoundExperiment out;
+  out.engine = engine.name();
   out.friction = packing.law().friction;
   out.tangential = packing.law().has_tangential();
   out.highest_frequency_bound =
@@ -75,8 +77,7 @@ SoundExperiment sound_experiment(const System& given, const SoundSettings& s,
     out.settled = settle(packing, settling, s.settle_tolerance, &out.settle_steps);
   }
   out.balance_after = current_balance(packing);
-  engine.check(packing);
-  out.engine = engine.name();
+  engine.check(packing);  // the settled state, before the linear response's cost
   // A sample too short is refused before anything runs.
   const PulseGeometry geometry = pulse_geometry(packing, pulse_settings(s, diameter, Polarisation::transverse));
   LinearResponseOptions lro;

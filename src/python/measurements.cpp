@@ -12,6 +12,7 @@
 #include "workflow/packing_gates.h"
 #include "workflow/moduli_report.h"
 #include "workflow/moduli_job.h"
+#include "io/atomic_write.h"
 #include "workflow/sound_job.h"
 #include "python/arguments.h"
 #include "python/convergence.h"
@@ -149,7 +150,8 @@ py::dict modes(const py::object& packing_or_path, const std::optional<double>& a
 
 py::dict sound(const py::object& packing_or_path, const std::string& polarisation, const py::object& strain, double wavelength,
                double slab, int planes, const std::optional<double>& alpha, const std::optional<double>& pulse_friction,
-               bool force, const py::object& progress) {
+               bool force, const std::string& engine, int mpi, const std::string& lammps, const std::string& mpi_launcher,
+               const std::optional<std::string>& lammps_dir, const py::object& progress) {
   const py::object held = packing_argument(packing_or_path);
   const Packing& p = held.cast<const Packing&>();
   SoundRequest request;
@@ -160,7 +162,15 @@ py::dict sound(const py::object& packing_or_path, const std::string& polarisatio
   request.planes = planes;
   request.alpha = alpha;
   request.pulse_friction = pulse_friction;
+  request.engine = engine;
+  request.mpi = mpi;
+  request.lammps = lammps;
+  request.mpi_launcher = mpi_launcher;
   const SoundSettings s = sound_settings(request, p.state.record.material.density);
+  const std::filesystem::path decks = lammps_dir ? std::filesystem::path(*lammps_dir)
+                                      : engine == "lammps" ? io::fresh_temporary_folder("granpack-lammps")
+                                                           : std::filesystem::path();
+  const std::unique_ptr<PulseEngine> pulse_runner = pulse_engine(request, decks);
   System packing = p.state.system;
   nlohmann::json summary;
   SoundExperiment e;
@@ -168,9 +178,10 @@ py::dict sound(const py::object& packing_or_path, const std::string& polarisatio
     const py::gil_scoped_release release;
     const JudgedPacking judged =
         judge_packing(packing, p.state.record, p.source, {}, force, "a pulse needs a packing at rest");
-    e = sound_experiment(packing, s, python_progress(progress));
+    e = sound_experiment(packing, s, python_progress(progress), pulse_runner.get());
     summary = judged_packing_json(p.source, judged);
     summary.update(sound_json(e, s, packing, judged.measures));
+    if (engine == "lammps") summary["lammps_dir"] = decks.string();
   }
   py::dict out = to_python(summary);
   py::list pulses = out["pulses"];
@@ -220,11 +231,15 @@ void bind_measurements(py::module_& m) {
   m.def("sound", &sound, py::arg("packing"), py::arg("polarisation") = SoundRequest{}.polarisation,
         py::arg("strain") = SoundRequest{}.strains, py::arg("wavelength") = SoundRequest{}.wavelength,
         py::arg("slab") = SoundRequest{}.slab, py::arg("planes") = SoundRequest{}.planes, py::arg("alpha") = py::none(),
-        py::arg("pulse_friction") = SoundRequest{}.pulse_friction, py::arg("force") = false, py::arg("progress") = py::none(),
+        py::arg("pulse_friction") = SoundRequest{}.pulse_friction, py::arg("force") = false,
+        py::arg("engine") = SoundRequest{}.engine, py::arg("mpi") = SoundRequest{}.mpi, py::arg("lammps") = SoundRequest{}.lammps,
+        py::arg("mpi_launcher") = SoundRequest{}.mpi_launcher, py::arg("lammps_dir") = py::none(), py::arg("progress") = py::none(),
         "Sound pulses through a long packing (docs/sound.md), as `granpack sound` reports them: a dict with 'pulses', each "
         "with its speeds [m/s] beside the linear response's, the linearity check, dispersion, and time [s], distance [m] "
         "and signal (time x planes, mean displacement [m]) as numpy arrays. wavelength and slab in mean grain diameters; "
-        "pulse_friction=None keeps the packing's own Coulomb coefficient. progress(what, fraction) is called as it runs; "
+        "pulse_friction=None keeps the packing's own Coulomb coefficient. engine='lammps' runs the pulses on LAMMPS "
+        "(docs/sound.md \"Pulses on LAMMPS\"; mpi ranks, the lammps executable, the mpi_launcher), its decks in lammps_dir "
+        "(None: a new temporary folder, named in the dict's 'lammps_dir'). progress(what, fraction) is called as it runs; "
         "Ctrl-C stops it.");
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "protocol/lammps_pulse.h"
 #include "workflow/option_names.h"
 
 namespace granpack {
@@ -53,6 +54,30 @@ SoundSettings sound_settings(const SoundRequest& r, double grain_density) {
   s.friction = r.pulse_friction;
   s.grain_density = grain_density;
   return s;
+}
+
+std::unique_ptr<PulseEngine> pulse_engine(const SoundRequest& r, const std::filesystem::path& directory) {
+  const SoundRequest defaults;
+  if (r.engine == "granpack") {
+    if (r.mpi != defaults.mpi || r.lammps != defaults.lammps || r.mpi_launcher != defaults.mpi_launcher)
+      throw InputError(fmt::format("{}, {} and {} are for {}", option("mpi"), option("lammps"), option("mpi-launcher"),
+                                   option_value("engine", "lammps")));
+    return std::make_unique<BuiltInPulseEngine>();
+  }
+  if (r.engine != "lammps")
+    throw InputError(fmt::format("{}: must be 'granpack' or 'lammps'", option_value("engine", fmt::format("'{}'", r.engine))));
+  if (r.mpi < 1) throw InputError(fmt::format("{}: must be >= 1", option_value("mpi", r.mpi)));
+  LammpsSettings settings;
+  settings.executable = r.lammps;
+  settings.ranks = r.mpi;
+  settings.launcher = r.mpi_launcher;
+  settings.directory = directory;
+  try {
+    return std::make_unique<LammpsPulseEngine>(settings);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{} ({}, {}, {})", e.what(), option_value("lammps", r.lammps), option_value("mpi", r.mpi),
+                                 option_value("mpi-launcher", r.mpi_launcher)));
+  }
 }
 
 json pulse_json(const PulseMeasurement& m, const SoundExperiment& e) {
@@ -125,6 +150,7 @@ json sound_json(const SoundExperiment& e, const SoundSettings& s, const System& 
   json pulses = json::array();
   for (const PulseMeasurement& m : e.pulses) pulses.push_back(pulse_json(m, e));
   j["pulses"] = pulses;
+  j["engine"] = e.engine;
   j["seconds"] = e.seconds;
   return j;
 }

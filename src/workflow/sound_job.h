@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,11 +27,20 @@ struct SoundRequest {
   int planes = 24;
   std::optional<double> alpha;        // the strain steps' law with this alpha; none: the packing's own law
   std::optional<double> pulse_friction = kModuliFriction;  // Coulomb mu_f during the pulse; none: the packing's own
+  std::string engine = "granpack";    // who runs the pulses: granpack | lammps (protocol/lammps_pulse.h)
+  int mpi = 1;                        // lammps: MPI ranks (1: LAMMPS alone, no launcher)
+  std::string lammps = "lmp";         // lammps: the executable
+  std::string mpi_launcher = "mpirun";  // lammps: runs `<launcher> -n <mpi> <lammps>`
 };
 
 // The experiment's settings for a packing of grains of density rho_g
 // (InputError naming the option for a value out of range).
 SoundSettings sound_settings(const SoundRequest& request, double grain_density);
+
+// The engine the request names, the LAMMPS one with its decks in
+// `directory` (InputError naming the option for a bad value, or a program
+// that is not there).
+std::unique_ptr<PulseEngine> pulse_engine(const SoundRequest& request, const std::filesystem::path& directory);
 
 // One pulse: arrivals, speeds, the linearity check, dispersion.
 nlohmann::json pulse_json(const PulseMeasurement& m, const SoundExperiment& e);

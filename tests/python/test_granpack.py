@@ -178,6 +178,10 @@ def test_bad_input_raises_value_error_naming_the_argument(packing, tmp_path):
         granpack.sound(packing, polarisation="up")
     with pytest.raises(ValueError, match="sample too short"):
         granpack.sound(packing)
+    with pytest.raises(ValueError, match="mpi, lammps and mpi_launcher are for engine = lammps"):
+        granpack.sound(packing, mpi=2)
+    with pytest.raises(ValueError, match="LAMMPS '/nonexistent/lmp' not found"):
+        granpack.sound(packing, engine="lammps", lammps="/nonexistent/lmp", lammps_dir=str(tmp_path))
     with pytest.raises(ValueError, match="unknown extension"):
         packing.write(str(tmp_path / "x.xyz"))
     with pytest.raises(ValueError, match="threads = 0"):
