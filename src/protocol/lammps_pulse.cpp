@@ -94,11 +94,13 @@ std::string deck(const System& start, const PulsePlan& plan, std::size_t layers,
   in += fmt::format("variable u_before equal \"{}\"\n", u_of("time-dt"));
   in += "variable du equal \"(v_u-v_u_before)/dt\"\n";
   const char* axis[] = {"x", "y", "z"};
-  for (int c = 0; c < 3; ++c) {
+  for (int c = 0; c < start.dim(); ++c) {
     in += fmt::format("variable u{} equal \"{:.17g}*v_u\"\n", axis[c], u(c));
     in += fmt::format("variable v{} equal \"{:.17g}*v_du\"\n", axis[c], u(c));
   }
-  in += "fix source source move variable v_ux v_uy v_uz v_vx v_vy v_vz\n";
+  // 2D: fix move takes no z (enforce2d keeps it)
+  in += start.dim() == 3 ? "fix source source move variable v_ux v_uy v_uz v_vx v_vy v_vz\n"
+                         : "fix source source move variable v_ux v_uy NULL v_vx v_vy NULL\n";
   in += "fix integrate mobile nve/sphere\n";
   if (start.dim() == 2) in += "fix plane all enforce2d\n";
   in += "compute displacement all displace/atom\n";
@@ -115,14 +117,17 @@ std::string deck(const System& start, const PulsePlan& plan, std::size_t layers,
   return in;
 }
 
-// The last lines of a log, for an error message.
-std::string tail_of(const fs::path& log, std::size_t lines) {
-  std::ifstream in(log);
-  std::vector<std::string> all;
-  for (std::string line; std::getline(in, line);) all.push_back(line);
-  std::string out;
-  for (std::size_t k = all.size() > lines ? all.size() - lines : 0; k < all.size(); ++k) out += "\n  " + all[k];
-  return out;
+// What LAMMPS said when it stopped: its first ERROR line, else the last line of its output.
+std::string failure_of(const std::vector<fs::path>& outputs) {
+  std::string last;
+  for (const fs::path& file : outputs) {
+    std::ifstream in(file);
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("ERROR", 0) == 0) return line;
+      if (!line.empty()) last = line;
+    }
+  }
+  return last.empty() ? "no output" : last;
 }
 
 // signal(sample, plane): each plane's mean over its grains, from the layers' chunk means and counts.
@@ -244,13 +249,12 @@ PulseRecord LammpsPulseEngine::run(const System& packing, const PulseSettings& s
   const fs::path output = dir / "lammps.out";
   const std::vector<io::JobOutcome> outcome =
       io::run_jobs({io::Job{arguments, output}}, io::PoolSettings{program, environment, 1}, {});
-  if (!outcome.front().started)
-    throw std::runtime_error(fmt::format("LAMMPS: could not start {}", program.string()));
-  if (outcome.front().exit_code != 0) {
-    std::string log = tail_of(dir / "log.lammps", 8);
-    if (log.empty()) log = tail_of(output, 8);
-    throw std::runtime_error(fmt::format("LAMMPS failed (exit {}) in {}:{}", outcome.front().exit_code, dir.string(), log));
-  }
+  if (!outcome.front().started) throw InputError(fmt::format("LAMMPS: could not start {}", program.string()));
+  // A LAMMPS that cannot run the deck (a build without GRANULAR, an MPI
+  // that does not start) is this machine's set-up: exit 2, like a missing program.
+  if (outcome.front().exit_code != 0)
+    throw InputError(fmt::format("LAMMPS failed (exit {}) in {}: {} (log.lammps and lammps.out there)",
+                                 outcome.front().exit_code, dir.string(), failure_of({dir / "log.lammps", output})));
   Eigen::MatrixXd signal = read_signals(plan, layers.size(), dir);
   if (progress) progress(1.0);
   return pulse_record(plan, std::move(signal), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
