@@ -135,6 +135,17 @@ TEST_F(BadInput, UnknownOutputFormat) {
   EXPECT_FALSE(fs::exists(dir / "x.xyz"));
 }
 
+// A LAMMPS that cannot run the deck: exit 2 with what it said, and the deck kept to look at.
+TEST_F(BadInput, SoundSaysWhyLammpsFailed) {
+  const std::string data = GRANPACK_TEST_DATA;
+  const auto r = testing::run_granpack("sound --in '" + data + "/3d_sound_1MPa/packing.h5' --engine lammps --lammps /bin/false "
+                                       "--polarisation longitudinal --no-plots --out '" + (dir / "out").string() + "'",
+                                       dir);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("LAMMPS failed (exit 1)"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out" / "lammps" / "01_longitudinal_1e-07_background_check" / "in.pulse"));
+}
+
 TEST_F(BadInput, SoundAndModesRefuseWhatTheyCannotMeasure) {
   const std::string data = GRANPACK_TEST_DATA;
   expect_refused("sound --in '" + good_h5.string() + "'", "not at equilibrium");
