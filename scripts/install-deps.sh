@@ -12,7 +12,8 @@ set -euo pipefail
 # venv, pip, setuptools and wheel: `pip install .` into a virtual
 # environment (docs/python.md "Installing");
 # distributed (Dask) and mpi4py with OpenMPI: the sweeps' executors
-# (granpack.sweep, docs/python.md "Sweeps on Dask or MPI").
+# (granpack.sweep, docs/python.md "Sweeps on Dask or MPI"); lammps and
+# OpenMPI's mpirun: the peer tests and `sound --engine lammps --mpi K`.
 # libomp-dev: OpenMP for clang (the fuzz build's find_package(OpenMP)).
 # libopenblas0-openmp: takes over libblas.so.3 / liblapack.so.3 (Debian
 # alternatives), so CHOLMOD's supernodal factorisation runs on OpenBLAS
