@@ -147,7 +147,8 @@ void add_sound_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--lammps", o->request.lammps, "with --engine lammps: the LAMMPS executable")->capture_default_str();
   cmd->add_option("--mpi-launcher", o->request.mpi_launcher,
-                  "with --engine lammps --mpi K > 1: runs '<launcher> -n K <lammps>' (mpirun, srun, ...)")
+                  "with --engine lammps --mpi K > 1: runs '<launcher> -n K <lammps>'; a program and its options (mpirun, srun, "
+                  "'mpirun --oversubscribe')")
       ->capture_default_str();
   cmd->add_flag("--force", o->force, "run on a packing that is not at equilibrium (recorded in summary.json)");
   cmd->add_flag("--no-plots", o->no_plots, "skip the figures");

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "core/error.h"
@@ -117,17 +118,23 @@ std::string deck(const System& start, const PulsePlan& plan, std::size_t layers,
   return in;
 }
 
-// What LAMMPS said when it stopped: its first ERROR line, else the last line of its output.
-std::string failure_of(const std::vector<fs::path>& outputs) {
-  std::string last;
-  for (const fs::path& file : outputs) {
+// What stopped the run: LAMMPS's first ERROR line, else the launcher's
+// first line of words (mpirun frames its messages in dashes), else the
+// last line LAMMPS wrote.
+std::string failure_of(const fs::path& log, const fs::path& output) {
+  const auto lines = [](const fs::path& file) {
+    std::vector<std::string> out;
     std::ifstream in(file);
-    for (std::string line; std::getline(in, line);) {
+    for (std::string line; std::getline(in, line);)
+      if (line.find_first_not_of(" -=\t") != std::string::npos) out.push_back(line);
+    return out;
+  };
+  const std::vector<std::string> from_log = lines(log), from_output = lines(output);
+  for (const auto* said : {&from_log, &from_output})
+    for (const std::string& line : *said)
       if (line.rfind("ERROR", 0) == 0) return line;
-      if (!line.empty()) last = line;
-    }
-  }
-  return last.empty() ? "no output" : last;
+  if (!from_output.empty()) return from_output.front();
+  return from_log.empty() ? "no output" : from_log.back();
 }
 
 // signal(sample, plane): each plane's mean over its grains, from the layers' chunk means and counts.
@@ -164,6 +171,13 @@ Eigen::MatrixXd read_signals(const PulsePlan& plan, std::size_t layers, const fs
   return sum.cwiseQuotient(count);
 }
 
+std::vector<std::string> words_of(const std::string& command) {
+  std::istringstream in(command);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
 }  // namespace
 
 void LammpsSettings::validate() const {
@@ -172,7 +186,8 @@ void LammpsSettings::validate() const {
     throw InputError(fmt::format("LAMMPS '{}' not found: install Debian's package lammps (scripts/install-deps.sh), or name "
                                  "the executable",
                                  executable));
-  if (ranks > 1 && io::find_program(launcher).empty())
+  const std::vector<std::string> launch = words_of(launcher);
+  if (ranks > 1 && (launch.empty() || io::find_program(launch.front()).empty()))
     throw InputError(fmt::format("MPI launcher '{}' not found for {} ranks: install openmpi-bin (it comes with lammps), or name "
                                  "the launcher",
                                  launcher, ranks));
@@ -182,7 +197,11 @@ void LammpsSettings::validate() const {
 LammpsPulseEngine::LammpsPulseEngine(LammpsSettings settings) : settings_(std::move(settings)) {
   settings_.validate();
   executable_ = io::find_program(settings_.executable);
-  if (settings_.ranks > 1) launcher_ = io::find_program(settings_.launcher);
+  if (settings_.ranks > 1) {
+    launcher_options_ = words_of(settings_.launcher);
+    launcher_ = io::find_program(launcher_options_.front());
+    launcher_options_.erase(launcher_options_.begin());
+  }
 }
 
 void LammpsPulseEngine::check(const System& packing) const {
@@ -233,7 +252,8 @@ PulseRecord LammpsPulseEngine::run(const System& packing, const PulseSettings& s
   fs::path program = executable_;
   if (settings_.ranks > 1) {
     program = launcher_;
-    arguments = {"-n", std::to_string(settings_.ranks), executable_.string()};
+    arguments = launcher_options_;
+    for (const std::string& a : {std::string("-n"), std::to_string(settings_.ranks), executable_.string()}) arguments.push_back(a);
   }
   for (const std::string a : {"-nocite", "-screen", "none", "-log"}) arguments.push_back(a);
   arguments.push_back((dir / "log.lammps").string());
@@ -254,7 +274,7 @@ PulseRecord LammpsPulseEngine::run(const System& packing, const PulseSettings& s
   // that does not start) is this machine's set-up: exit 2, like a missing program.
   if (outcome.front().exit_code != 0)
     throw InputError(fmt::format("LAMMPS failed (exit {}) in {}: {} (log.lammps and lammps.out there)",
-                                 outcome.front().exit_code, dir.string(), failure_of({dir / "log.lammps", output})));
+                                 outcome.front().exit_code, dir.string(), failure_of(dir / "log.lammps", output)));
   Eigen::MatrixXd signal = read_signals(plan, layers.size(), dir);
   if (progress) progress(1.0);
   return pulse_record(plan, std::move(signal), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

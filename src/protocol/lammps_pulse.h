@@ -26,6 +26,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "protocol/sound_pulse.h"
 
@@ -34,7 +35,9 @@ namespace granpack {
 struct LammpsSettings {
   std::string executable = "lmp";    // LAMMPS, a path or a name on PATH
   int ranks = 1;                     // MPI ranks; 1: LAMMPS runs alone, without the launcher
-  std::string launcher = "mpirun";   // runs `<launcher> -n ranks <executable> ...` (mpirun, srun, ...)
+  // runs `<launcher> -n ranks <executable> ...`: a program and its own
+  // options, split at spaces ("mpirun", "srun", "mpirun --oversubscribe")
+  std::string launcher = "mpirun";
   std::filesystem::path directory;   // the pulses' folders
   void validate() const;             // InputError naming the setting (a program not found among them)
 };
@@ -50,6 +53,7 @@ class LammpsPulseEngine final : public PulseEngine {
  private:
   LammpsSettings settings_;
   std::filesystem::path executable_, launcher_;
+  std::vector<std::string> launcher_options_;
   int runs_ = 0;  // numbers the pulses' folders
 };
 
