@@ -1,29 +1,17 @@
 #include "io/lammps_chunks.h"
 
-#include <sstream>
 #include <string>
 
 #include "io/line_reader.h"
 
 namespace granpack::io {
 
-namespace {
-
-std::vector<std::string> words_of(const std::string& line) {
-  std::istringstream s(line);
-  std::vector<std::string> out;
-  for (std::string w; s >> w;) out.push_back(w);
-  return out;
-}
-
-}  // namespace
-
 std::vector<ChunkFrame> read_ave_chunk(const std::filesystem::path& path) {
   LineReader in(path, "fix ave/chunk output");
   std::vector<ChunkFrame> frames;
   while (const std::optional<std::string> line = in.maybe_next()) {
     if (line->empty() || (*line)[0] == '#') continue;
-    const std::vector<std::string> head = words_of(*line);
+    const std::vector<std::string> head = split_words(*line);
     if (head.size() != 3) in.fail(fmt::format("expected 'timestep chunks total-count', got '{}'", *line));
     ChunkFrame f;
     f.timestep = in.integer(head[0], "timestep");

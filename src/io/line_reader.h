@@ -19,6 +19,14 @@
 
 namespace granpack::io {
 
+// The whitespace-separated words of a line.
+inline std::vector<std::string> split_words(const std::string& line) {
+  std::istringstream s(line);
+  std::vector<std::string> out;
+  for (std::string w; s >> w;) out.push_back(w);
+  return out;
+}
+
 class LineReader {
  public:
   LineReader(const std::filesystem::path& path, const std::string& kind) : path_(path.string()), kind_(kind), in_(path) {
@@ -48,9 +56,7 @@ class LineReader {
   // The next line as exactly `count` whitespace-separated words.
   std::vector<std::string> words(const std::string& expecting, std::size_t count) {
     const std::string line = next(expecting);
-    std::istringstream s(line);
-    std::vector<std::string> out;
-    for (std::string w; s >> w;) out.push_back(w);
+    const std::vector<std::string> out = split_words(line);
     if (out.size() != count) fail(fmt::format("expected {} ({} numbers), got '{}'", expecting, count, line));
     return out;
   }

@@ -6,13 +6,13 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "core/error.h"
 #include "io/atomic_write.h"
 #include "io/lammps_chunks.h"
 #include "io/lammps_data.h"
+#include "io/line_reader.h"
 #include "io/process_pool.h"
 #include "measure/contacts.h"
 
@@ -171,13 +171,6 @@ Eigen::MatrixXd read_signals(const PulsePlan& plan, std::size_t layers, const fs
   return sum.cwiseQuotient(count);
 }
 
-std::vector<std::string> words_of(const std::string& command) {
-  std::istringstream in(command);
-  std::vector<std::string> out;
-  for (std::string w; in >> w;) out.push_back(w);
-  return out;
-}
-
 }  // namespace
 
 void LammpsSettings::validate() const {
@@ -186,7 +179,7 @@ void LammpsSettings::validate() const {
     throw InputError(fmt::format("LAMMPS '{}' not found: install Debian's package lammps (scripts/install-deps.sh), or name "
                                  "the executable",
                                  executable));
-  const std::vector<std::string> launch = words_of(launcher);
+  const std::vector<std::string> launch = io::split_words(launcher);
   if (ranks > 1 && (launch.empty() || io::find_program(launch.front()).empty()))
     throw InputError(fmt::format("MPI launcher '{}' not found for {} ranks: install openmpi-bin (it comes with lammps), or name "
                                  "the launcher",
@@ -198,7 +191,7 @@ LammpsPulseEngine::LammpsPulseEngine(LammpsSettings settings) : settings_(std::m
   settings_.validate();
   executable_ = io::find_program(settings_.executable);
   if (settings_.ranks > 1) {
-    launcher_options_ = words_of(settings_.launcher);
+    launcher_options_ = io::split_words(settings_.launcher);
     launcher_ = io::find_program(launcher_options_.front());
     launcher_options_.erase(launcher_options_.begin());
   }
