@@ -156,21 +156,6 @@ void evaluate_pairs(const PairPass& in, std::vector<BlockTotals>& totals, int th
 // are zeroed, as in the reference. The block's totals are summed lane by
 // lane and then added: a fixed order for any thread count, though not the
 // reference's, so the stress agrees with it to round-off.
-// The vectorised pass runs over a block's pairs in chunks of kPairChunk, in
-// two loops: the geometry and normal force of every pair of the chunk, kept
-// in these columns (36 KiB, within a 48 KiB first-level cache), then the
-// spring and the force from them. Each loop keeps fewer values live than
-// one loop over both, which spilled about 2.5 times as many registers to
-// the stack and ran 8 % slower (one thread, N = 10^4, Hertz–Mindlin;
-// bench/results/2026-12-25-engine-two-loops.md).
-constexpr int kPairChunk = 512;
-struct PairGeometryColumns {
-  alignas(64) double d0[kPairChunk], d1[kPairChunk], d2[kPairChunk];  // the branch vector d
-  alignas(64) double n0[kPairChunk], n1[kPairChunk], n2[kPairChunk];  // n = d / |d|
-  alignas(64) double fn[kPairChunk], sqrt_R_xi[kPairChunk];           // F_n and (R xi)^(1/2)
-  alignas(64) double touching[kPairChunk];                            // 1 where xi > 0, else 0
-};
-
 template <bool Tangential, bool Strained>
 void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, int threads) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
@@ -202,122 +187,99 @@ void evaluate_hertz_pairs(const PairPass& in, std::vector<BlockTotals>& totals, 
                e21 = de(2, 1), e22 = de(2, 2);
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
-    PairGeometryColumns col;
     const auto [first_block, last_block] =
         pair_balanced_blocks(in.row, n, blocks, omp_get_thread_num(), omp_get_num_threads());
     for (std::size_t blk = first_block; blk < last_block; ++blk) {
       double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0, s5 = 0.0, overlap_ratio = 0.0, frequency2 = 0.0;
       std::size_t contacts = 0;
-      const int block_first = static_cast<int>(in.row[blk * kForceBlock]);
-      const int block_last = static_cast<int>(in.row[std::min(n, (blk + 1) * kForceBlock)]);
-      for (int first = block_first; first < block_last; first += kPairChunk) {
-        const int count = std::min(kPairChunk, block_last - first);
-        // Part 1: the geometry and the normal force of the chunk's pairs, kept in columns.
-#pragma omp simd reduction(+ : contacts) reduction(max : overlap_ratio, frequency2)
-        for (int m = 0; m < count; ++m) {
-          const int p = first + m;
-          const int i = static_cast<int>(owner[p]), j = static_cast<int>(partner[p]);
-          // 1. geometry. The image shift H n, decoded in arithmetic rather
-          // than gathered from a table: n in {-1, 0, 1}, so each product is
-          // exact and the sums, in Cell::image_shift's order, give its bits.
-          // (code / 9 and rest / 3 as multiply-shifts, exact for codes 0..26.)
-          const int code = image[p];
-          const int q0 = (code * 57) >> 9, rest = code - 9 * q0, q1 = (rest * 11) >> 5;
-          const double m0 = q0 - 1, m1 = q1 - 1, m2 = rest - 3 * q1 - 1;
-          const double d0 = X[3 * j] - X[3 * i] + (h00 * m0 + h01 * m1 + h02 * m2),
-                       d1 = X[3 * j + 1] - X[3 * i + 1] + (h10 * m0 + h11 * m1 + h12 * m2),
-                       d2 = X[3 * j + 2] - X[3 * i + 2] + (h20 * m0 + h21 * m1 + h22 * m2);
-          const double r2 = d0 * d0 + d1 * d1 + d2 * d2;
-          const double contact = pair_contact[p];
-          const bool touching = r2 < contact * contact;
-          const double r = std::sqrt(r2);
-          const double inv_r = 1.0 / r;
-          const double xi = touching ? 0.5 * (contact - r) : 0.0;
-          const double sqrt_R_xi = std::sqrt(pair_R[p] * xi);
-          // 3. normal elastic (no damping: step 4 is the reference kernel's)
-          const NormalForce normal = hertz_normal(k_n, xi, sqrt_R_xi);
-          col.d0[m] = d0;
-          col.d1[m] = d1;
-          col.d2[m] = d2;
-          col.n0[m] = d0 * inv_r;
-          col.n1[m] = d1 * inv_r;
-          col.n2[m] = d2 * inv_r;
-          col.fn[m] = normal.force;
-          col.sqrt_R_xi[m] = sqrt_R_xi;
-          col.touching[m] = touching ? 1.0 : 0.0;
-          contacts += touching ? 1 : 0;
-          overlap_ratio = std::max(overlap_ratio, xi * pair_inv_R[p]);
-          frequency2 = std::max(frequency2, 0.5 * normal.stiffness * pair_inv_m[p]);
-        }
-        // Part 2: the spring, the force, the torque arm and the stress.
-#pragma omp simd reduction(+ : s0, s1, s2, s3, s4, s5)
-        for (int m = 0; m < count; ++m) {
-          const int p = first + m;
-          const double d0 = col.d0[m], d1 = col.d1[m], d2 = col.d2[m];
-          const double n0 = col.n0[m], n1 = col.n1[m], n2 = col.n2[m];
-          const double fn = col.fn[m];
-          double g0 = -fn * n0, g1 = -fn * n1, g2 = -fn * n2;  // the force on i
-          double f0 = 0.0, f1 = 0.0, f2 = 0.0;                 // the spring F_t
-          if constexpr (Tangential) {
-            // 2. the motion of the pair over the step (PairMotion), then rel =
-            // translation - rotation x n and its tangential part.
-            const int i = static_cast<int>(owner[p]), j = static_cast<int>(partner[p]);
-            const double Ri = R[i], Rj = R[j];
-            double t0 = (U[3 * j] - U[3 * i]) * dt, t1 = (U[3 * j + 1] - U[3 * i + 1]) * dt,
-                   t2 = (U[3 * j + 2] - U[3 * i + 2]) * dt;
-            if constexpr (Strained) {
-              t0 += e00 * d0 + e01 * d1 + e02 * d2;
-              t1 += e10 * d0 + e11 * d1 + e12 * d2;
-              t2 += e20 * d0 + e21 * d1 + e22 * d2;
-            }
-            const double o0 = (Ri * Om[3 * i] + Rj * Om[3 * j]) * dt, o1 = (Ri * Om[3 * i + 1] + Rj * Om[3 * j + 1]) * dt,
-                         o2 = (Ri * Om[3 * i + 2] + Rj * Om[3 * j + 2]) * dt;
-            const double rel0 = t0 - (o1 * n2 - o2 * n1), rel1 = t1 - (o2 * n0 - o0 * n2), rel2 = t2 - (o0 * n1 - o1 * n0);
-            const double rel_n = rel0 * n0 + rel1 * n1 + rel2 * n2;
-            const double rt0 = rel0 - rel_n * n0, rt1 = rel1 - rel_n * n1, rt2 = rel2 - rel_n * n2;
-            // 5. the stored spring carried into the tangent plane
-            // (rotate_into_tangent_plane), then the Mindlin increment.
-            const double h0 = H[3 * p], h1 = H[3 * p + 1], h2 = H[3 * p + 2];
-            const double along = h0 * n0 + h1 * n1 + h2 * n2;
-            const double p0 = h0 - along * n0, p1 = h1 - along * n1, p2 = h2 - along * n2;
-            const double plane2 = p0 * p0 + p1 * p1 + p2 * p2;
-            const double keep = plane2 > 0.0 ? std::sqrt((h0 * h0 + h1 * h1 + h2 * h2) / plane2) : 0.0;
-            const double k_tangential = mindlin_stiffness(alpha_k_t, col.sqrt_R_xi[m]);
-            f0 = p0 * keep + k_tangential * rt0;
-            f1 = p1 * keep + k_tangential * rt1;
-            f2 = p2 * keep + k_tangential * rt2;
-            // 6. the Coulomb cap (coulomb_cap)
-            const double limit = friction * fn;
-            const double spring2 = f0 * f0 + f1 * f1 + f2 * f2;
-            const double cap = spring2 > limit * limit ? limit / std::sqrt(spring2) : 1.0;
-            const double stored = col.touching[m] > 0.0 ? cap : 0.0;
-            f0 *= stored;
-            f1 *= stored;
-            f2 *= stored;
-            // 8. the force (no damping: step 7 is the reference kernel's)
-            g0 += f0;
-            g1 += f1;
-            g2 += f2;
+      const int first = static_cast<int>(in.row[blk * kForceBlock]);
+      const int last = static_cast<int>(in.row[std::min(n, (blk + 1) * kForceBlock)]);
+#pragma omp simd reduction(+ : s0, s1, s2, s3, s4, s5, contacts) reduction(max : overlap_ratio, frequency2)
+      for (int p = first; p < last; ++p) {
+        const int i = static_cast<int>(owner[p]), j = static_cast<int>(partner[p]);
+        // 1. geometry. The image shift H n, decoded in arithmetic rather
+        // than gathered from a table: n in {-1, 0, 1}, so each product is
+        // exact and the sums, in Cell::image_shift's order, give its bits.
+        // (code / 9 and rest / 3 as multiply-shifts, exact for codes 0..26.)
+        const int code = image[p];
+        const int q0 = (code * 57) >> 9, rest = code - 9 * q0, q1 = (rest * 11) >> 5;
+        const double m0 = q0 - 1, m1 = q1 - 1, m2 = rest - 3 * q1 - 1;
+        const double d0 = X[3 * j] - X[3 * i] + (h00 * m0 + h01 * m1 + h02 * m2),
+                     d1 = X[3 * j + 1] - X[3 * i + 1] + (h10 * m0 + h11 * m1 + h12 * m2),
+                     d2 = X[3 * j + 2] - X[3 * i + 2] + (h20 * m0 + h21 * m1 + h22 * m2);
+        const double r2 = d0 * d0 + d1 * d1 + d2 * d2;
+        const double contact = pair_contact[p];
+        const bool touching = r2 < contact * contact;
+        const double r = std::sqrt(r2);
+        const double inv_r = 1.0 / r;
+        const double n0 = d0 * inv_r, n1 = d1 * inv_r, n2 = d2 * inv_r;
+        const double xi = touching ? 0.5 * (contact - r) : 0.0;
+        const double sqrt_R_xi = std::sqrt(pair_R[p] * xi);
+        // 3. normal elastic (no damping: step 4 is the reference kernel's)
+        const NormalForce normal = hertz_normal(k_n, xi, sqrt_R_xi);
+        const double fn = normal.force;
+        double g0 = -fn * n0, g1 = -fn * n1, g2 = -fn * n2;  // the force on i
+        double f0 = 0.0, f1 = 0.0, f2 = 0.0;                 // the spring F_t
+        if constexpr (Tangential) {
+          // 2. the motion of the pair over the step (PairMotion), then rel =
+          // translation - rotation x n and its tangential part.
+          const double Ri = R[i], Rj = R[j];
+          double t0 = (U[3 * j] - U[3 * i]) * dt, t1 = (U[3 * j + 1] - U[3 * i + 1]) * dt, t2 = (U[3 * j + 2] - U[3 * i + 2]) * dt;
+          if constexpr (Strained) {
+            t0 += e00 * d0 + e01 * d1 + e02 * d2;
+            t1 += e10 * d0 + e11 * d1 + e12 * d2;
+            t2 += e20 * d0 + e21 * d1 + e22 * d2;
           }
-          PF[3 * p] = g0;
-          PF[3 * p + 1] = g1;
-          PF[3 * p + 2] = g2;
-          if constexpr (Tangential) {  // 8. the torque arm; frictionless: no spring and no arm to store (System::set_law)
-            H[3 * p] = f0;
-            H[3 * p + 1] = f1;
-            H[3 * p + 2] = f2;
-            PT[3 * p] = n1 * f2 - n2 * f1;  // the torque arm n x F_t
-            PT[3 * p + 1] = n2 * f0 - n0 * f2;
-            PT[3 * p + 2] = n0 * f1 - n1 * f0;
-          }
-          // Love–Weber (Eq. (27)): d (x) f_j with f_j = -f_i, compressive positive.
-          s0 += d0 * -g0;
-          s1 += d1 * -g1;
-          s2 += d2 * -g2;
-          s3 += 0.5 * (d0 * -g1 + d1 * -g0);
-          s4 += 0.5 * (d0 * -g2 + d2 * -g0);
-          s5 += 0.5 * (d1 * -g2 + d2 * -g1);
+          const double o0 = (Ri * Om[3 * i] + Rj * Om[3 * j]) * dt, o1 = (Ri * Om[3 * i + 1] + Rj * Om[3 * j + 1]) * dt,
+                       o2 = (Ri * Om[3 * i + 2] + Rj * Om[3 * j + 2]) * dt;
+          const double rel0 = t0 - (o1 * n2 - o2 * n1), rel1 = t1 - (o2 * n0 - o0 * n2), rel2 = t2 - (o0 * n1 - o1 * n0);
+          const double rel_n = rel0 * n0 + rel1 * n1 + rel2 * n2;
+          const double rt0 = rel0 - rel_n * n0, rt1 = rel1 - rel_n * n1, rt2 = rel2 - rel_n * n2;
+          // 5. the stored spring carried into the tangent plane
+          // (rotate_into_tangent_plane), then the Mindlin increment.
+          const double h0 = H[3 * p], h1 = H[3 * p + 1], h2 = H[3 * p + 2];
+          const double along = h0 * n0 + h1 * n1 + h2 * n2;
+          const double p0 = h0 - along * n0, p1 = h1 - along * n1, p2 = h2 - along * n2;
+          const double plane2 = p0 * p0 + p1 * p1 + p2 * p2;
+          const double keep = plane2 > 0.0 ? std::sqrt((h0 * h0 + h1 * h1 + h2 * h2) / plane2) : 0.0;
+          const double k_tangential = mindlin_stiffness(alpha_k_t, sqrt_R_xi);
+          f0 = p0 * keep + k_tangential * rt0;
+          f1 = p1 * keep + k_tangential * rt1;
+          f2 = p2 * keep + k_tangential * rt2;
+          // 6. the Coulomb cap (coulomb_cap)
+          const double limit = friction * fn;
+          const double spring2 = f0 * f0 + f1 * f1 + f2 * f2;
+          const double cap = spring2 > limit * limit ? limit / std::sqrt(spring2) : 1.0;
+          const double stored = touching ? cap : 0.0;
+          f0 *= stored;
+          f1 *= stored;
+          f2 *= stored;
+          // 8. the force (no damping: step 7 is the reference kernel's)
+          g0 += f0;
+          g1 += f1;
+          g2 += f2;
         }
+        PF[3 * p] = g0;
+        PF[3 * p + 1] = g1;
+        PF[3 * p + 2] = g2;
+        if constexpr (Tangential) {  // 8. the torque arm; frictionless: no spring and no arm to store (System::set_law)
+          H[3 * p] = f0;
+          H[3 * p + 1] = f1;
+          H[3 * p + 2] = f2;
+          PT[3 * p] = n1 * f2 - n2 * f1;  // the torque arm n x F_t
+          PT[3 * p + 1] = n2 * f0 - n0 * f2;
+          PT[3 * p + 2] = n0 * f1 - n1 * f0;
+        }
+        // Love–Weber (Eq. (27)): d (x) f_j with f_j = -f_i, compressive positive.
+        s0 += d0 * -g0;
+        s1 += d1 * -g1;
+        s2 += d2 * -g2;
+        s3 += 0.5 * (d0 * -g1 + d1 * -g0);
+        s4 += 0.5 * (d0 * -g2 + d2 * -g0);
+        s5 += 0.5 * (d1 * -g2 + d2 * -g1);
+        contacts += touching ? 1 : 0;
+        overlap_ratio = std::max(overlap_ratio, xi * pair_inv_R[p]);
+        frequency2 = std::max(frequency2, 0.5 * normal.stiffness * pair_inv_m[p]);
       }
       BlockTotals& acc = totals[blk];
       acc.s[0] = s0;
