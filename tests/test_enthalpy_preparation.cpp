@@ -103,6 +103,36 @@ TEST(EnthalpyPreparation, NewtonPolishReachesTheStatedResidualInFewIterations) {
   EXPECT_LE(std::abs(m.pressure - kPressure) / kPressure, 1e-8);
 }
 
+// Conjugate gradients (response/shifted_solve.h) solve a positive-definite
+// matrix, several right-hand sides at once, and report an indefinite one as
+// no solution: on diag(2, 1, -1) the third direction has negative
+// curvature from the first iteration on, and a right-hand side without it
+// is solved exactly in two iterations (two distinct eigenvalues).
+TEST(ShiftedSolve, ConjugateGradientsSolveOrRefuseIndefinite) {
+  Eigen::SparseMatrix<double> A(3, 3);
+  A.insert(0, 0) = 2.0;
+  A.insert(1, 1) = 1.0;
+  A.insert(2, 2) = -1.0;
+  A.makeCompressed();
+  ShiftedSolveSettings settings;
+  settings.solver = LinearSolver::conjugate_gradient;
+  settings.cg_tolerance = 1e-12;
+  ShiftedSolver solver(A, 3, settings);
+  Eigen::MatrixXd B(3, 2);
+  B << 2.0, 0.0, 1.0, 3.0, 0.0, 0.0;
+  const std::optional<Eigen::MatrixXd> X = solver.solve(0.0, B);
+  ASSERT_TRUE(X.has_value());
+  EXPECT_NEAR((*X)(0, 0), 1.0, 1e-14);
+  EXPECT_NEAR((*X)(1, 0), 1.0, 1e-14);
+  EXPECT_NEAR((*X)(1, 1), 3.0, 1e-14);
+  EXPECT_EQ(solver.cg_iterations(), 2);
+  EXPECT_FALSE(solver.cg_curvature_failed());
+  B(2, 0) = 1.0;
+  EXPECT_FALSE(solver.solve(0.0, B).has_value());
+  EXPECT_TRUE(solver.cg_curvature_failed());
+  EXPECT_TRUE(solver.solve(1.5, B).has_value());  // A + 1.5 I is positive definite
+}
+
 // The two linear solves of the polish (response/shifted_solve.h) are two
 // independent methods for the same Newton step: from the same state they
 // must reach the same minimum.

@@ -291,9 +291,11 @@ TEST_F(MalformedInput, MemoryLimitFromTheEnvironment) {
   setenv("GRANPACK_MEMORY_LIMIT", "65e6", 1);
   expect_refused("prepare --N 10000 --p 1e5", {"--N 10000", "would need about", "GRANPACK_MEMORY_LIMIT"});
   // 150 kB left: enough to read the 50 grains (estimate about 94 kB), not
-  // for the linear response's Cholesky factor on top (about 180 kB more).
+  // for the linear response on top: the cheaper of its two solvers,
+  // conjugate gradients here (about 320 kB), is what the message names.
   setenv("GRANPACK_MEMORY_LIMIT", "6.415e7", 1);
-  expect_refused("moduli --method linear --force --in '" + good_h5.string() + "'", {"Cholesky factor", "GRANPACK_MEMORY_LIMIT"});
+  expect_refused("moduli --method linear --force --in '" + good_h5.string() + "'",
+                 {"conjugate gradients", "GRANPACK_MEMORY_LIMIT"});
   setenv("GRANPACK_MEMORY_LIMIT", "lots", 1);
   expect_refused("prepare --N 100 --p 1e5", {"GRANPACK_MEMORY_LIMIT = 'lots'"});
 }

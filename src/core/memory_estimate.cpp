@@ -70,6 +70,17 @@ MemoryEstimate factor_memory(double n_dof, double nnz, int dim) {
   return e;
 }
 
+MemoryEstimate conjugate_gradient_memory(double n_dof, double nnz) {
+  // Both triangles (2 nnz - n_dof entries, ~12 B each) in three copies (the
+  // stiffness, its Jacobi-scaled form, the row-major one the products
+  // run on) and about 40 vectors of n_dof (right-hand sides, iterates,
+  // residuals, directions and their products for each strain).
+  MemoryEstimate e;
+  e.bytes = 3.0 * 12.0 * (2.0 * nnz) + 40.0 * 8.0 * n_dof;
+  e.breakdown = fmt::format("conjugate gradients on {:.4g} unknowns: three copies of {:.3g} matrix entries", n_dof, 2.0 * nnz);
+  return e;
+}
+
 MemoryEstimate operator+(const MemoryEstimate& a, const MemoryEstimate& b) {
   return {a.bytes + b.bytes, a.breakdown + " + " + b.breakdown};
 }

@@ -11,7 +11,9 @@
 //                   R_min, measured on jammed packings, scaled with the
 //                   cut-off volume for other skins) x kBytesPerPair
 //   factor          linear response: CHOLMOD's L, nnz(L) ~ c n_dof^(4/3)
-//                   (nested-dissection fill of a 3D network; 2D: n log n)
+//                   (nested-dissection fill of a 3D network; 2D: n log n),
+//                   or, where conjugate gradients can stand in for it,
+//                   the matrix in three copies and a few dozen vectors
 //   program         kProgramBytes (code, libraries, thread stacks)
 // Available memory: MemAvailable (/proc/meminfo, else sysconf), lowered by
 // a cgroup v2 limit and by GRANPACK_MEMORY_LIMIT (bytes) when set.
@@ -36,6 +38,8 @@ MemoryEstimate system_memory(double n, int dim, double skin_fraction = 0.1);
 // The sparse Cholesky factor of a stiffness matrix with n_dof unknowns and
 // nnz nonzeros in its upper triangle.
 MemoryEstimate factor_memory(double n_dof, double nnz, int dim);
+// Conjugate gradients on the same matrix (response/shifted_solve.h), six right-hand sides.
+MemoryEstimate conjugate_gradient_memory(double n_dof, double nnz);
 // Sum of estimates (e.g. several runs at once).
 MemoryEstimate operator+(const MemoryEstimate& a, const MemoryEstimate& b);
 MemoryEstimate operator*(double copies, const MemoryEstimate& e);

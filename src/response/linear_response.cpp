@@ -79,6 +79,7 @@ const char* to_string(ResponseStatus s) {
     case ResponseStatus::no_rigid_network: return "no_rigid_network";
     case ResponseStatus::not_positive_definite: return "not_positive_definite";
     case ResponseStatus::ill_conditioned: return "ill_conditioned";
+    case ResponseStatus::not_converged: return "not_converged";
   }
   return "unknown";
 }
@@ -246,6 +247,7 @@ LinearResponse linear_response(const System& system, const LinearResponseOptions
 
   if (own) {
     // The exact tangent is not symmetric: LU, and B from the stress change.
+    out.solver = "lu";
     out.stiffness_antisymmetry = antisymmetry(H);
     const auto solve_lu = [&](const Eigen::SparseMatrix<double>& M, std::optional<Eigen::MatrixXd>& q) -> std::string {
       SparseLU lu;
@@ -300,10 +302,33 @@ LinearResponse linear_response(const System& system, const LinearResponseOptions
   const Eigen::MatrixXd A_network = affine_energy_matrix(kept, strains);
   const Eigen::SparseMatrix<double> Hs = s.asDiagonal() * H * s.asDiagonal();
   const auto t_factor = Clock::now();
-  SparseCholesky chol;
-  const SparseCholesky::Status st = chol.factorize(Hs);
-  out.seconds_factorize = seconds_since(t_factor);
-  if (st != SparseCholesky::Status::ok) {
+  ShiftedSolveSettings settings;
+  settings.solver = options.solver;
+  settings.cg_tolerance = kResponseCgTolerance;
+  settings.max_factor_flops = out.rotations ? kResponseMaxFactorFlops : 0.0;
+  ShiftedSolver solver(Hs, dim, settings);
+  out.solver = linear_solver_name(solver.solver());
+  out.factor_flops = solver.factor_flops();
+  std::optional<Eigen::MatrixXd> x = solver.solve(0.0, s.asDiagonal() * f);
+  if (solver.solver() == LinearSolver::conjugate_gradient) {
+    out.cg_iterations = solver.cg_iterations();
+    out.seconds_solve = seconds_since(t_factor);
+    if (!x)
+      return fail(ResponseStatus::not_converged,
+                  fmt::format("stiffness matrix ({} dofs, {} grains, {} contacts): conjugate gradients {} after {} "
+                              "iterations, short of a relative residual of {:.0e} (the direct factorisation was set "
+                              "aside: {:.3g} operations as analysed)",
+                              dofs.count, out.network_grains, kept.size(),
+                              solver.cg_curvature_failed()
+                                  ? "met a direction of zero or negative curvature (a floppy network, or modes made "
+                                    "unstable by the prestress)"
+                                  : "reached their iteration cap",
+                              out.cg_iterations, kResponseCgTolerance, out.factor_flops));
+  } else {
+    out.seconds_factorize = seconds_since(t_factor);
+  }
+  if (solver.solver() == LinearSolver::cholesky && !x) {
+    const SparseCholesky& chol = solver.cholesky();
     // Round-off leaves zero modes of the unit-diagonal matrix at ~1e-15;
     // genuine pivots are O(1) down to the softest mode of the network.
     const SparseCholesky::Inertia in = SparseCholesky::inertia(Hs, 1e-8);
@@ -320,19 +345,19 @@ LinearResponse linear_response(const System& system, const LinearResponseOptions
                             "failed at column {}; {}. A floppy network or an unremoved rattler has no static response",
                             dofs.count, out.network_grains, kept.size(), chol.failed_column(), inertia));
   }
-  out.pivot_ratio = chol.pivot_ratio();
-  out.factor_nonzeros = chol.factor_nonzeros();
-  if (out.pivot_ratio < options.min_pivot_ratio)
-    return fail(ResponseStatus::ill_conditioned,
-                fmt::format("stiffness matrix ({} dofs) is numerically singular: pivot ratio {:.3g} < {:.3g} (a floppy "
-                            "mode or an unremoved rattler)",
-                            dofs.count, out.pivot_ratio, options.min_pivot_ratio));
+  if (solver.solver() == LinearSolver::cholesky) {
+    out.pivot_ratio = solver.cholesky().pivot_ratio();
+    out.factor_nonzeros = solver.cholesky().factor_nonzeros();
+    if (out.pivot_ratio < options.min_pivot_ratio)
+      return fail(ResponseStatus::ill_conditioned,
+                  fmt::format("stiffness matrix ({} dofs) is numerically singular: pivot ratio {:.3g} < {:.3g} (a "
+                              "floppy mode or an unremoved rattler)",
+                              dofs.count, out.pivot_ratio, options.min_pivot_ratio));
+  }
 
-  const auto t_solve = Clock::now();
-  const Eigen::MatrixXd q = s.asDiagonal() * chol.solve(s.asDiagonal() * f);
+  const Eigen::MatrixXd q = s.asDiagonal() * *x;
   out.relative_residual = residual_of(H, q);
   out.C = (A_network - f.transpose() * q) / out.volume;
-  out.seconds_solve = seconds_since(t_solve);
 
   out.B = out.C + correction;
   out.C_moduli = moduli_of(out.C, dim);

@@ -9,7 +9,11 @@
 //   2. H, the stiffness matrix of the network in (u, phi = R theta), is
 //      assembled with one grain's translation pinned (global translations);
 //   3. H is factorised once (CHOLMOD) and solved for the relaxation q = H^-1 f
-//      under the force field f of each of the six unit strains;
+//      under the force field f of each of the six unit strains; where the
+//      factorisation of a network with rotations would cost more than
+//      kResponseMaxFactorFlops, or the factor would not fit the memory,
+//      conjugate gradients solve for q instead, to a relative residual of
+//      kResponseCgTolerance (response/shifted_solve.h);
 //   4. C = (A - f^T H^-1 f) / V, A / V the affine part, and
 //      B = C + prestress correction (voigt.h), the stress–strain
 //      coefficients a strain step measures (mu_B = mu_C - p/2, K_B = K_C + 2p/3).
@@ -35,13 +39,30 @@
 
 #include "dynamics/system.h"
 #include "measure/contacts.h"
+#include "response/shifted_solve.h"
 #include "response/stiffness.h"
 #include "response/voigt.h"
 
 namespace granpack {
 
+// The fresh-spring solve (step 3). With rotations the network is far from
+// isostatic and conjugate gradients converge; the limit sends to them the
+// factorisations that take many minutes (N = 10^5 with rotations:
+// 1.2e13-2.3e13 operations and 11-16 GB, unfinished after 16 minutes)
+// and keeps the direct one for those that take about a minute or less
+// (N = 10^5 without rotations: 2.8e12). Without rotations (alpha = 0) a
+// frictionless network sits near isostaticity, where CG does not
+// converge at N = 10^5: there the factorisation runs whatever its cost,
+// and CG only where the factor does not fit the memory. At the tolerance
+// CG's moduli agree with Cholesky's to 1e-12 (N = 10^4)
+// (bench/results/2026-12-25-frictional-moduli.md, "N = 10^5 at 1 MPa").
+inline constexpr double kResponseMaxFactorFlops = 3e12;
+inline constexpr double kResponseCgTolerance = 1e-10;
+
 struct LinearResponseOptions {
   Springs springs = Springs::fresh;
+  // The fresh-spring solve: automatic (above), or cholesky / conjugate_gradient outright.
+  LinearSolver solver = LinearSolver::automatic;
   // own springs: a contact is mobilised when |F_t| >= (1 - this) mu_f F_n (measure/contacts.h).
   double mobilised_tolerance = kMobilisedTolerance;
   // Tangential stiffness scale in [0, 1]; default: the law's alpha (0 if it
@@ -62,6 +83,7 @@ enum class ResponseStatus {
   no_rigid_network,       // no grains or no contacts left once rattlers are removed
   not_positive_definite,  // Cholesky broke down: singular (floppy) or indefinite (unstable); own springs: LU singular
   ill_conditioned,        // factorised, but the pivot ratio says numerically singular
+  not_converged,          // conjugate gradients met no positive curvature or reached their iteration cap
 };
 const char* to_string(ResponseStatus s);
 
@@ -114,6 +136,9 @@ struct LinearResponse {
   // others as negative (unstable modes) or positive; -1: not computed.
   long negative_pivots = -1, zero_pivots = -1;
   double relative_residual = 0.0;  // max over the strains of |H q - f| / |f|
+  std::string solver;              // "cholesky", "conjugate_gradient" (fresh springs) or "lu" (own springs)
+  int cg_iterations = 0;           // conjugate gradients: iterations of the solve
+  double factor_flops = 0.0;       // fresh springs: the Cholesky factorisation's operations, as analysed
   double factor_nonzeros = 0.0;
   double seconds_assemble = 0.0, seconds_factorize = 0.0, seconds_solve = 0.0;
 

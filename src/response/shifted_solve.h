@@ -16,8 +16,9 @@
 //                       (bench/results/2026-12-25-choices-in-the-code.md,
 //                       "Conjugate gradients against Cholesky")
 // Either reports a matrix that is not positive definite at this shift as
-// no solution: the factorisation breaks down, or CG does not converge
-// within its iteration cap (on an indefinite matrix it need not).
+// no solution: the factorisation breaks down, or CG meets a direction of
+// zero or negative curvature, or it does not converge within its
+// iteration cap (on an indefinite matrix it need not).
 #pragma once
 
 #include <Eigen/Dense>
@@ -54,6 +55,9 @@ struct ShiftedSolveSettings {
   // stiffness's condition number as n^(1/3) in 3D (n^(1/2) in 2D)
   // (bench/results/2026-12-25-choices-in-the-code.md, "Conjugate gradients against Cholesky").
   int cg_max_iterations = 0;
+  // automatic: CG also where the factor fits but its factorisation, as
+  // analysed, takes more floating-point operations than this (0: no limit).
+  double max_factor_flops = 0.0;
 };
 
 class SparseCholesky;
@@ -71,7 +75,14 @@ class ShiftedSolver {
   std::optional<Eigen::MatrixXd> solve(double shift, const Eigen::MatrixXd& B);
 
   LinearSolver solver() const { return solver_; }        // the one used
+  // The factorisation (solver() == cholesky): its pivot ratio, its nonzeros,
+  // the column where a failed one stopped.
+  const SparseCholesky& cholesky() const { return *cholesky_; }
+  double factor_flops() const { return factor_flops_; }  // as analysed (automatic and cholesky; 0: CG chosen outright)
   int cg_iterations() const { return cg_iterations_; }   // the most over B's columns in the last solve (0: Cholesky)
+  // The last CG solve stopped on a direction of zero or negative curvature
+  // (false: it converged, or reached its iteration cap).
+  bool cg_curvature_failed() const { return cg_curvature_failed_; }
   double factor_bytes() const { return factor_bytes_; }  // Cholesky: the factor as analysed (0: CG)
 
  private:
@@ -81,7 +92,8 @@ class ShiftedSolver {
   LinearSolver solver_;
   std::unique_ptr<SparseCholesky> cholesky_;
   int cg_iterations_ = 0;
-  double factor_bytes_ = 0.0;
+  bool cg_curvature_failed_ = false;
+  double factor_bytes_ = 0.0, factor_flops_ = 0.0;
 };
 
 }  // namespace granpack

@@ -81,6 +81,7 @@ SparseCholesky::Status SparseCholesky::analyze(const Eigen::SparseMatrix<double>
   // The supernodal factor holds xsize values and ssize row indices.
   factor_bytes_ = static_cast<double>(impl_->L->xsize) * sizeof(double) +
                   static_cast<double>(impl_->L->ssize) * sizeof(int);
+  factor_flops_ = c->fl;  // cholmod_analyze's count for the ordering it chose
   return status_ = Status::ok;
 }
 

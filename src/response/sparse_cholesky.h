@@ -38,6 +38,8 @@ class SparseCholesky {
   double factor_nonzeros() const { return factor_nonzeros_; }
   // Bytes of the numeric factor's values and indices, as analysed.
   double factor_bytes() const { return factor_bytes_; }
+  // Floating-point operations of the numeric factorisation, as analysed.
+  double factor_flops() const { return factor_flops_; }
   // X = A^-1 B (after a successful factorize).
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
 
@@ -58,6 +60,7 @@ class SparseCholesky {
   double pivot_ratio_ = 0.0;
   double factor_nonzeros_ = 0.0;
   double factor_bytes_ = 0.0;
+  double factor_flops_ = 0.0;
 };
 
 }  // namespace granpack

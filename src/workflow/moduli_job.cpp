@@ -67,11 +67,13 @@ std::string result_line(double alpha, const char* method, const json& j) {
 }
 
 // The strain steps work on a few copies of the packing; the linear response
-// factorises a stiffness matrix with dim translations (+ rotations, alpha >
-// 0: assume them) per grain and one block per contact: by Cholesky, or with
-// the packing's own springs by UMFPACK's LU, which keeps both triangles and
-// its frontal work: 3.5 times the Cholesky factor's estimate, as measured
-// at N = 3000 and 10^4 (bench/results/2026-12-25-frictional-moduli.md).
+// solves with a stiffness matrix with dim translations (+ rotations, alpha >
+// 0: assume them) per grain and one block per contact: by Cholesky, or by
+// conjugate gradients where the factor does not fit (response/
+// linear_response.h), or with the packing's own springs by UMFPACK's LU,
+// which keeps both triangles and its frontal work: 3.5 times the Cholesky
+// factor's estimate, as measured at N = 3000 and 10^4
+// (bench/results/2026-12-25-frictional-moduli.md).
 constexpr double kLuOverCholesky = 3.5;
 MemoryEstimate moduli_memory(const System& fresh, bool dynamic, bool linear, bool lu) {
   const double n = static_cast<double>(fresh.size());
@@ -80,7 +82,9 @@ MemoryEstimate moduli_memory(const System& fresh, bool dynamic, bool linear, boo
   const double per_grain = fresh.dim() == 3 ? 6.0 : 3.0;
   const double contacts = static_cast<double>(fresh.last_forces().contacts);
   const double nnz = n * per_grain * (per_grain + 1.0) / 2.0 + contacts * per_grain * per_grain;
-  const MemoryEstimate factor = (lu ? kLuOverCholesky : 1.0) * factor_memory(n * per_grain, nnz, fresh.dim());
+  const MemoryEstimate cholesky = factor_memory(n * per_grain, nnz, fresh.dim());
+  const MemoryEstimate cg = conjugate_gradient_memory(n * per_grain, nnz);
+  const MemoryEstimate factor = lu ? kLuOverCholesky * cholesky : (cg.bytes < cholesky.bytes ? cg : cholesky);
   return dynamic ? e + factor : system_memory(n, fresh.dim()) + factor;
 }
 

@@ -79,7 +79,9 @@ json linear_json(const LinearResponse& r, double phi, double rho_g, double wall)
             {"C_affine", matrix_json(r.C_affine)}, {"B", matrix_json(r.B)}, {"B_affine", matrix_json(r.B_affine)},
             {"K_C", r.C_moduli.bulk}, {"mu_C", r.C_moduli.shear}, {"network_grains", r.network_grains},
             {"rattlers", r.rattlers}, {"rolling_removed", r.rolling_removed}, {"dofs", r.dofs},
-            {"relative_residual", r.relative_residual}, {"pivot_ratio", r.pivot_ratio},
+            {"relative_residual", r.relative_residual}, {"solver", r.solver},
+            {"pivot_ratio", r.solver == "conjugate_gradient" ? json(nullptr) : json(r.pivot_ratio)},
+            {"cg_iterations", r.cg_iterations},
             {"negative_pivots", r.negative_pivots}, {"zero_pivots", r.zero_pivots},
             {"unbalanced_force_ratio", r.unbalanced_force_ratio}, {"springs", to_string(r.springs)}, {"wall_s", wall}});
   if (r.springs == Springs::own) {

@@ -103,6 +103,37 @@ TEST(Packing, TensorSymmetriesAndSolverQuality) {
     }
 }
 
+// Where the factorisation would be too costly the relaxation comes from
+// conjugate gradients, to a relative residual of kResponseCgTolerance =
+// 1e-10: the tensors must then equal Cholesky's. The error of C is about
+// the residual times the condition number of the scaled stiffness over
+// its largest eigenvalue; measured here 1.3e-12 to 2.0e-11 of max |C|
+// (3D alpha 0 the largest: the softest network), 1.2e-12 on the N = 10^4
+// bench packing (bench/results/2026-12-25-frictional-moduli.md). Bound
+// 5e-10, 25 times the largest.
+TEST(Packing, ConjugateGradientsGiveCholeskysModuli) {
+  for (int dim : {3, 2})
+    for (double alpha : {0.0, 1.0}) {
+      LinearResponseOptions o;
+      o.alpha = alpha;
+      o.solver = LinearSolver::cholesky;
+      const LinearResponse direct = linear_response(packing(dim).system, o);
+      o.solver = LinearSolver::conjugate_gradient;
+      const LinearResponse cg = linear_response(packing(dim).system, o);
+      ASSERT_TRUE(direct.ok()) << direct.message;
+      ASSERT_TRUE(cg.ok()) << cg.message;
+      EXPECT_EQ(direct.solver, "cholesky");
+      EXPECT_EQ(cg.solver, "conjugate_gradient");
+      EXPECT_GT(cg.cg_iterations, 0);
+      EXPECT_LT(cg.relative_residual, 2e-10);  // the tolerance, recomputed from H and q unscaled
+      const double scale = direct.C.cwiseAbs().maxCoeff();
+      const double difference = (cg.C - direct.C).cwiseAbs().maxCoeff() / scale;
+      std::printf("%dD alpha %.0f: CG %d iterations, residual %.2g, max |C_cg - C_chol| / max |C| %.2g\n", dim, alpha,
+                  cg.cg_iterations, cg.relative_residual, difference);
+      EXPECT_LT(difference, 5e-10);
+    }
+}
+
 TEST(Packing, RelaxationLowersTheModuli) {
   // C_affine - C = (A_rattlers + f^T H^-1 f) / V is positive semidefinite.
   // Round-off in f^T H^-1 f is ~1e-14 of C: tolerance -1e-10 max |C|.
