@@ -311,43 +311,44 @@ LinearResponse linear_response(const System& system, const LinearResponseOptions
   out.factor_flops = solver.factor_flops();
   std::optional<Eigen::MatrixXd> x = solver.solve(0.0, s.asDiagonal() * f);
   if (solver.solver() == LinearSolver::conjugate_gradient) {
-    out.cg_iterations = solver.cg_iterations();
     out.seconds_solve = seconds_since(t_factor);
+    out.cg_iterations = solver.cg_iterations();
     if (!x)
       return fail(ResponseStatus::not_converged,
                   fmt::format("stiffness matrix ({} dofs, {} grains, {} contacts): conjugate gradients {} after {} "
-                              "iterations, short of a relative residual of {:.0e} (the direct factorisation was set "
-                              "aside: {:.3g} operations as analysed)",
+                              "iterations, short of a relative residual of {:.0e}{}",
                               dofs.count, out.network_grains, kept.size(),
                               solver.cg_curvature_failed()
                                   ? "met a direction of zero or negative curvature (a floppy network, or modes made "
                                     "unstable by the prestress)"
                                   : "reached their iteration cap",
-                              out.cg_iterations, kResponseCgTolerance, out.factor_flops));
+                              out.cg_iterations, kResponseCgTolerance,
+                              out.factor_flops > 0.0
+                                  ? fmt::format(" (the direct factorisation was set aside: {:.3g} operations as analysed)",
+                                                out.factor_flops)
+                                  : std::string()));
   } else {
     out.seconds_factorize = seconds_since(t_factor);
-  }
-  if (solver.solver() == LinearSolver::cholesky && !x) {
     const SparseCholesky& chol = solver.cholesky();
-    // Round-off leaves zero modes of the unit-diagonal matrix at ~1e-15;
-    // genuine pivots are O(1) down to the softest mode of the network.
-    const SparseCholesky::Inertia in = SparseCholesky::inertia(Hs, 1e-8);
-    std::string inertia = "LDL^T broke down on a zero pivot: singular";
-    if (in.valid) {
-      out.negative_pivots = in.negative;
-      out.zero_pivots = in.zero;
-      inertia = fmt::format("LDL^T pivots: {} negative (unstable modes under the prestress), {} near zero (floppy "
-                            "modes), {} positive",
-                            in.negative, in.zero, in.positive);
+    if (!x) {
+      // Round-off leaves zero modes of the unit-diagonal matrix at ~1e-15;
+      // genuine pivots are O(1) down to the softest mode of the network.
+      const SparseCholesky::Inertia in = SparseCholesky::inertia(Hs, 1e-8);
+      std::string inertia = "LDL^T broke down on a zero pivot: singular";
+      if (in.valid) {
+        out.negative_pivots = in.negative;
+        out.zero_pivots = in.zero;
+        inertia = fmt::format("LDL^T pivots: {} negative (unstable modes under the prestress), {} near zero (floppy "
+                              "modes), {} positive",
+                              in.negative, in.zero, in.positive);
+      }
+      return fail(ResponseStatus::not_positive_definite,
+                  fmt::format("stiffness matrix ({} dofs, {} grains, {} contacts) is singular or indefinite: Cholesky "
+                              "failed at column {}; {}. A floppy network or an unremoved rattler has no static response",
+                              dofs.count, out.network_grains, kept.size(), chol.failed_column(), inertia));
     }
-    return fail(ResponseStatus::not_positive_definite,
-                fmt::format("stiffness matrix ({} dofs, {} grains, {} contacts) is singular or indefinite: Cholesky "
-                            "failed at column {}; {}. A floppy network or an unremoved rattler has no static response",
-                            dofs.count, out.network_grains, kept.size(), chol.failed_column(), inertia));
-  }
-  if (solver.solver() == LinearSolver::cholesky) {
-    out.pivot_ratio = solver.cholesky().pivot_ratio();
-    out.factor_nonzeros = solver.cholesky().factor_nonzeros();
+    out.pivot_ratio = chol.pivot_ratio();
+    out.factor_nonzeros = chol.factor_nonzeros();
     if (out.pivot_ratio < options.min_pivot_ratio)
       return fail(ResponseStatus::ill_conditioned,
                   fmt::format("stiffness matrix ({} dofs) is numerically singular: pivot ratio {:.3g} < {:.3g} (a "
